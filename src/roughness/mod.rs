@@ -1,0 +1,267 @@
+//! Roughness spectra in one-third-octave *wavelength* bands, their conversion to frequency bands
+//! at a speed, built-in spectra and the synthesis of roughness time histories.
+//!
+//! # Model
+//! Roughness levels are `L = 20 log10(r_rms,band / 1 µm)` per one-third-octave wavelength band, as
+//! TWINS, ISO 3095 and EN 15610 state them. At speed `v` a wavelength `λ` excites frequency
+//! `f = v / λ`. Constant-percentage bands map onto constant-percentage bands, so a band level is
+//! preserved and only its centre moves; to evaluate the spectrum on the standard frequency bands the
+//! levels are interpolated linearly in `log λ` (no bandwidth correction). Outside the tabulated
+//! wavelengths the roughness is taken to be zero (no energy is invented).
+//!
+//! The time history is synthesised as in the paper (§2.2): an equivalent narrow-band spectrum with
+//! random phase on every FFT line, inverse real FFT. Each band's mean square is shared equally
+//! among the FFT lines it holds, so the synthesised band levels equal the target exactly (up to
+//! rounding) whatever the line count.
+
+mod builtin;
+mod synthesis;
+
+pub use builtin::{BrakeType, PaperRoughness};
+pub use synthesis::{RoughnessHistory, Synthesis};
+
+use crate::error::{validate, Error, Result};
+use crate::spectrum::{BandSet, BandSpectrum, Reference};
+
+/// A roughness spectrum: levels in dB re 1 µm at one-third-octave wavelength band centres.
+///
+/// ```
+/// use wheelrail::roughness::RoughnessSpectrum;
+/// let iso = RoughnessSpectrum::iso3095_limit();
+/// let v = 100.0 / 3.6; // 100 km/h
+/// let r = iso.rms_m(v, 250.0, 5000.0).unwrap();
+/// assert!(r > 1e-6 && r < 10e-6);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct RoughnessSpectrum {
+    /// Band-centre wavelengths, m, strictly decreasing.
+    wavelengths_m: Vec<f64>,
+    /// Levels, dB re 1 µm.
+    levels_db: Vec<f64>,
+}
+
+impl RoughnessSpectrum {
+    /// From band-centre wavelengths (m, any order, distinct) and levels (dB re 1 µm).
+    ///
+    /// # Errors
+    /// Empty, non-finite or mismatched inputs, non-positive or repeated wavelengths.
+    pub fn new(wavelengths_m: Vec<f64>, levels_db: Vec<f64>) -> Result<Self> {
+        validate::finite_slice("wavelengths_m", &wavelengths_m)?;
+        validate::finite_slice("levels_db", &levels_db)?;
+        validate::same_len("levels_db", levels_db.len(), wavelengths_m.len())?;
+        if let Some(w) = wavelengths_m.iter().find(|w| **w <= 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "wavelengths_m",
+                value: *w,
+                reason: "must be positive",
+            });
+        }
+        let mut pairs: Vec<(f64, f64)> = wavelengths_m.into_iter().zip(levels_db).collect();
+        pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
+        if let Some(w) = pairs.windows(2).find(|w| w[0].0.total_cmp(&w[1].0).is_eq()) {
+            return Err(Error::InvalidParameter {
+                name: "wavelengths_m",
+                value: w[0].0,
+                reason: "appears twice",
+            });
+        }
+        Ok(Self {
+            wavelengths_m: pairs.iter().map(|p| p.0).collect(),
+            levels_db: pairs.iter().map(|p| p.1).collect(),
+        })
+    }
+
+    /// From levels on the standard one-third-octave wavelength bands given by their nominal
+    /// wavelengths in millimetres (2000, 1600, …, 1.0, 0.8 mm); the exact base-10 centre
+    /// `10^(−x/10)` m nearest each nominal value is used.
+    ///
+    /// # Errors
+    /// As [`RoughnessSpectrum::new`].
+    pub fn from_nominal_mm(nominal_mm: &[f64], levels_db: &[f64]) -> Result<Self> {
+        validate::finite_slice("nominal_mm", nominal_mm)?;
+        let exact = nominal_mm
+            .iter()
+            .map(|mm| {
+                validate::positive("nominal_mm", *mm)?;
+                let x = (-10.0 * (mm * 1e-3).log10()).round();
+                Ok(10f64.powf(-x / 10.0))
+            })
+            .collect::<Result<Vec<f64>>>()?;
+        Self::new(exact, levels_db.to_vec())
+    }
+
+    /// Band-centre wavelengths, m, longest first.
+    pub fn wavelengths_m(&self) -> &[f64] {
+        &self.wavelengths_m
+    }
+
+    /// Levels, dB re 1 µm, in the order of [`RoughnessSpectrum::wavelengths_m`].
+    pub fn levels_db(&self) -> &[f64] {
+        &self.levels_db
+    }
+
+    /// Level at wavelength `lambda_m`, interpolated linearly in `log λ`; `None` outside the
+    /// tabulated range.
+    pub fn level_at_wavelength_db(&self, lambda_m: f64) -> Option<f64> {
+        let w = &self.wavelengths_m;
+        let n = w.len();
+        let tol = 1e-9;
+        if !(lambda_m.is_finite() && lambda_m > 0.0) {
+            return None;
+        }
+        if lambda_m > w[0] * (1.0 + tol) || lambda_m < w[n - 1] * (1.0 - tol) {
+            return None;
+        }
+        if n == 1 {
+            return Some(self.levels_db[0]);
+        }
+        // first index with w[i] <= lambda (w decreasing)
+        let i = w.partition_point(|&x| x > lambda_m).clamp(1, n - 1);
+        let (x0, x1) = (w[i - 1].ln(), w[i].ln());
+        let t = ((lambda_m.ln() - x0) / (x1 - x0)).clamp(0.0, 1.0);
+        Some(self.levels_db[i - 1] + t * (self.levels_db[i] - self.levels_db[i - 1]))
+    }
+
+    /// The spectrum on one-third-octave *frequency* bands at `speed_m_per_s` (dB re 1 µm); bands
+    /// whose wavelength `v/f_m` lies outside the table carry no energy.
+    ///
+    /// # Errors
+    /// Non-positive or non-finite speed.
+    pub fn to_frequency_bands(&self, speed_m_per_s: f64, bands: BandSet) -> Result<BandSpectrum> {
+        validate::positive("speed_m_per_s", speed_m_per_s)?;
+        let ms = bands
+            .bands()
+            .map(|b| {
+                self.level_at_wavelength_db(speed_m_per_s / b.center_hz())
+                    .map_or(0.0, |l| 1e-12 * 10f64.powf(l / 10.0))
+            })
+            .collect();
+        BandSpectrum::from_mean_squares(bands, ms, Reference::Displacement)
+    }
+
+    /// Root-mean-square roughness over the frequency bands `low_hz..=high_hz` at
+    /// `speed_m_per_s`, m: `1e-6 · sqrt(Σ 10^(L_i/10))` (e.g. 250–5000 Hz, the paper's r_rms).
+    ///
+    /// # Errors
+    /// Non-positive speed, an empty band range.
+    pub fn rms_m(&self, speed_m_per_s: f64, low_hz: f64, high_hz: f64) -> Result<f64> {
+        Ok(self
+            .to_frequency_bands(speed_m_per_s, BandSet::new(low_hz, high_hz)?)?
+            .rms())
+    }
+
+    /// The same shape with every level raised by `offset_db`.
+    ///
+    /// # Errors
+    /// Non-finite offset.
+    pub fn shifted_db(&self, offset_db: f64) -> Result<Self> {
+        validate::finite("offset_db", offset_db)?;
+        Ok(Self {
+            wavelengths_m: self.wavelengths_m.clone(),
+            levels_db: self.levels_db.iter().map(|l| l + offset_db).collect(),
+        })
+    }
+
+    /// The same shape scaled so that its r.m.s. over `low_hz..=high_hz` at `speed_m_per_s`
+    /// equals `target_rms_m`.
+    ///
+    /// ```
+    /// use wheelrail::roughness::{BrakeType, RoughnessSpectrum};
+    /// let v = 100.0 / 3.6;
+    /// let s = RoughnessSpectrum::cnossos_wheel(BrakeType::CastIronBlock)
+    ///     .scaled_to_rms(7.6e-6, v, 250.0, 5000.0).unwrap();
+    /// assert!((s.rms_m(v, 250.0, 5000.0).unwrap() - 7.6e-6).abs() < 1e-12);
+    /// ```
+    ///
+    /// # Errors
+    /// Non-positive target or speed; a spectrum with no energy in the range.
+    pub fn scaled_to_rms(
+        &self,
+        target_rms_m: f64,
+        speed_m_per_s: f64,
+        low_hz: f64,
+        high_hz: f64,
+    ) -> Result<Self> {
+        validate::positive("target_rms_m", target_rms_m)?;
+        let now = self.rms_m(speed_m_per_s, low_hz, high_hz)?;
+        if now <= 0.0 {
+            return Err(Error::InvalidInput {
+                name: "roughness spectrum",
+                reason: format!("has no energy between {low_hz} and {high_hz} Hz at this speed"),
+            });
+        }
+        self.shifted_db(20.0 * (target_rms_m / now).log10())
+    }
+
+    /// Incoherent (energy) sum with another spectrum, e.g. wheel + rail roughness:
+    /// `L = 10 log10(10^(L1/10) + 10^(L2/10))`, on this spectrum's wavelengths (the other one
+    /// interpolated; where it is undefined it adds nothing).
+    pub fn combine_incoherent(&self, other: &Self) -> Self {
+        let levels_db = self
+            .wavelengths_m
+            .iter()
+            .zip(&self.levels_db)
+            .map(|(w, l)| match other.level_at_wavelength_db(*w) {
+                Some(m) => 10.0 * (10f64.powf(l / 10.0) + 10f64.powf(m / 10.0)).log10(),
+                None => *l,
+            })
+            .collect();
+        Self {
+            wavelengths_m: self.wavelengths_m.clone(),
+            levels_db,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolation_is_linear_in_log_wavelength() {
+        let s = RoughnessSpectrum::new(vec![0.1, 0.01], vec![10.0, -10.0]).unwrap();
+        assert_eq!(s.level_at_wavelength_db(0.1), Some(10.0));
+        // a quarter of the way in log λ
+        assert!((s.level_at_wavelength_db(10f64.powf(-1.25)).unwrap() - 5.0).abs() < 1e-9);
+        assert!((s.level_at_wavelength_db(10f64.powf(-1.5)).unwrap()).abs() < 1e-9);
+        assert_eq!(s.level_at_wavelength_db(0.2), None);
+        assert_eq!(s.level_at_wavelength_db(0.001), None);
+    }
+
+    #[test]
+    fn band_levels_are_preserved_under_speed_change() {
+        // A level tabulated at λ appears unchanged at f = v/λ, whatever the speed.
+        let s = RoughnessSpectrum::cnossos_wheel(BrakeType::CastIronBlock);
+        for v in [10.0, 27.0, 40.0] {
+            let bands = BandSet::new(100.0, 2000.0).unwrap();
+            let fb = s.to_frequency_bands(v, bands).unwrap();
+            for (b, l) in bands.bands().zip(fb.levels_db()) {
+                let expect = s.level_at_wavelength_db(v / b.center_hz()).unwrap();
+                assert!((l - expect).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn incoherent_sum_of_equal_spectra_adds_3db() {
+        let s = RoughnessSpectrum::iso3095_limit();
+        let t = s.combine_incoherent(&s);
+        for (a, b) in s.levels_db().iter().zip(t.levels_db()) {
+            assert!((b - a - 10.0 * 2f64.log10()).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn bad_spectra_are_rejected() {
+        assert!(RoughnessSpectrum::new(vec![], vec![]).is_err());
+        assert!(RoughnessSpectrum::new(vec![0.1], vec![f64::NAN]).is_err());
+        assert!(RoughnessSpectrum::new(vec![0.1, -0.1], vec![0.0, 0.0]).is_err());
+        assert!(RoughnessSpectrum::new(vec![0.1, 0.1], vec![0.0, 0.0]).is_err());
+        assert!(RoughnessSpectrum::new(vec![0.1], vec![0.0, 1.0]).is_err());
+        let s = RoughnessSpectrum::iso3095_limit();
+        assert!(s.rms_m(0.0, 250.0, 5000.0).is_err());
+        assert!(s.rms_m(-3.0, 250.0, 5000.0).is_err());
+        assert!(s.scaled_to_rms(-1.0, 27.0, 250.0, 5000.0).is_err());
+    }
+}

@@ -1,0 +1,275 @@
+//! Levels per one-third-octave band.
+
+use super::{a_weighting_db, BandSet, ThirdOctaveBand};
+use crate::error::{validate, Error, Result};
+
+/// The reference quantity of a level in dB.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum Reference {
+    /// Force, dB re 1 N.
+    Force,
+    /// Displacement or roughness, dB re 1 µm (1e-6 m).
+    Displacement,
+    /// Velocity, dB re 1e-9 m/s.
+    Velocity,
+    /// Sound power, dB re 1 pW (1e-12 W). Levels of power are `10 log10(P/P_ref)`.
+    SoundPower,
+    /// Any other root-mean-square quantity with the given reference value (SI units).
+    Custom(f64),
+}
+
+impl Reference {
+    /// The reference value of the *mean square* (or of the power, for [`Reference::SoundPower`]),
+    /// so that `L = 10 log10(ms / reference_mean_square)`.
+    pub fn reference_mean_square(&self) -> f64 {
+        match *self {
+            Reference::Force => 1.0,
+            Reference::Displacement => 1e-12,
+            Reference::Velocity => 1e-18,
+            Reference::SoundPower => 1e-12,
+            Reference::Custom(r) => r * r,
+        }
+    }
+}
+
+/// Mean-square values (or powers) per one-third-octave band, with their dB reference.
+///
+/// The type stores linear mean squares; levels are derived from them. Bands with no energy have a
+/// level of −∞ dB, and operations that would turn such a band into NaN return an error instead.
+///
+/// ```
+/// use wheelrail::spectrum::{BandSet, BandSpectrum, Reference};
+/// let bands = BandSet::new(100.0, 125.0).unwrap();
+/// let s = BandSpectrum::from_levels_db(bands, vec![60.0, 60.0], Reference::Force).unwrap();
+/// assert!((s.overall_db() - 63.0103).abs() < 1e-3); // two equal bands add 3 dB
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct BandSpectrum {
+    bands: BandSet,
+    mean_squares: Vec<f64>,
+    reference: Reference,
+}
+
+impl BandSpectrum {
+    /// From mean-square values (SI units squared) per band.
+    ///
+    /// # Errors
+    /// Length different from the band count; negative or non-finite entries.
+    pub fn from_mean_squares(
+        bands: BandSet,
+        mean_squares: Vec<f64>,
+        reference: Reference,
+    ) -> Result<Self> {
+        validate::same_len("mean_squares", mean_squares.len(), bands.len())?;
+        validate::finite_slice("mean_squares", &mean_squares)?;
+        if let Some(v) = mean_squares.iter().find(|v| **v < 0.0) {
+            return Err(Error::InvalidInput {
+                name: "mean_squares",
+                reason: format!("entry {v} is negative"),
+            });
+        }
+        Ok(Self {
+            bands,
+            mean_squares,
+            reference,
+        })
+    }
+
+    /// From levels in dB re `reference` per band.
+    ///
+    /// # Errors
+    /// Length different from the band count; NaN or +∞ levels (−∞ is an empty band).
+    pub fn from_levels_db(
+        bands: BandSet,
+        levels_db: Vec<f64>,
+        reference: Reference,
+    ) -> Result<Self> {
+        validate::same_len("levels_db", levels_db.len(), bands.len())?;
+        if let Some(v) = levels_db
+            .iter()
+            .find(|v| v.is_nan() || **v == f64::INFINITY)
+        {
+            return Err(Error::InvalidInput {
+                name: "levels_db",
+                reason: format!("entry {v} is not a level"),
+            });
+        }
+        let r = reference.reference_mean_square();
+        let mean_squares = levels_db.iter().map(|l| r * 10f64.powf(l / 10.0)).collect();
+        Ok(Self {
+            bands,
+            mean_squares,
+            reference,
+        })
+    }
+
+    /// The bands.
+    pub fn bands(&self) -> BandSet {
+        self.bands
+    }
+
+    /// The dB reference.
+    pub fn reference(&self) -> Reference {
+        self.reference
+    }
+
+    /// Mean square per band, SI units squared.
+    pub fn mean_squares(&self) -> &[f64] {
+        &self.mean_squares
+    }
+
+    /// Level per band, dB re the reference (−∞ for an empty band).
+    pub fn levels_db(&self) -> Vec<f64> {
+        let r = self.reference.reference_mean_square();
+        self.mean_squares
+            .iter()
+            .map(|m| 10.0 * (m / r).log10())
+            .collect()
+    }
+
+    /// The level of one band, if it belongs to the set.
+    pub fn level_db(&self, band: ThirdOctaveBand) -> Option<f64> {
+        let r = self.reference.reference_mean_square();
+        self.bands
+            .position(band)
+            .map(|i| 10.0 * (self.mean_squares[i] / r).log10())
+    }
+
+    /// Root-mean-square value over all bands (square root of the summed mean squares), SI units.
+    pub fn rms(&self) -> f64 {
+        self.mean_squares.iter().sum::<f64>().sqrt()
+    }
+
+    /// Overall level: energy sum over all bands, dB.
+    pub fn overall_db(&self) -> f64 {
+        10.0 * (self.mean_squares.iter().sum::<f64>() / self.reference.reference_mean_square())
+            .log10()
+    }
+
+    /// Overall A-weighted level, `10 log10 Σ 10^((L_i + A_i)/10)`, dB(A).
+    pub fn a_weighted_db(&self) -> f64 {
+        let total: f64 = self
+            .bands
+            .bands()
+            .zip(&self.mean_squares)
+            .map(|(b, m)| m * 10f64.powf(a_weighting_db(b.center_hz()) / 10.0))
+            .sum();
+        10.0 * (total / self.reference.reference_mean_square()).log10()
+    }
+
+    /// Energy (incoherent) sum of two spectra on the same bands and reference.
+    ///
+    /// # Errors
+    /// Different band sets or references.
+    pub fn add_incoherent(&self, other: &Self) -> Result<Self> {
+        self.check_compatible(other)?;
+        Ok(Self {
+            bands: self.bands,
+            mean_squares: self
+                .mean_squares
+                .iter()
+                .zip(&other.mean_squares)
+                .map(|(a, b)| a + b)
+                .collect(),
+            reference: self.reference,
+        })
+    }
+
+    /// Level difference `self − other` per band, dB.
+    ///
+    /// # Errors
+    /// Different band sets or references, or a band that is empty in either spectrum (its
+    /// difference would be undefined).
+    pub fn difference_db(&self, other: &Self) -> Result<Vec<f64>> {
+        self.check_compatible(other)?;
+        self.bands
+            .bands()
+            .zip(self.mean_squares.iter().zip(&other.mean_squares))
+            .map(|(band, (a, b))| {
+                if *a > 0.0 && *b > 0.0 {
+                    Ok(10.0 * (a / b).log10())
+                } else {
+                    Err(Error::InvalidInput {
+                        name: "spectrum",
+                        reason: format!(
+                            "band {} Hz has no energy; its level difference is undefined",
+                            band.nominal_hz()
+                        ),
+                    })
+                }
+            })
+            .collect()
+    }
+
+    /// The spectrum with every mean square multiplied by `factor` (≥ 0): e.g. the ratio of the
+    /// record length to an averaging time.
+    ///
+    /// # Errors
+    /// Negative or non-finite factor.
+    pub fn scaled(&self, factor: f64) -> Result<Self> {
+        validate::non_negative("factor", factor)?;
+        Ok(Self {
+            bands: self.bands,
+            mean_squares: self.mean_squares.iter().map(|m| m * factor).collect(),
+            reference: self.reference,
+        })
+    }
+
+    fn check_compatible(&self, other: &Self) -> Result<()> {
+        if self.bands != other.bands {
+            return Err(Error::InvalidInput {
+                name: "spectrum",
+                reason: "band sets differ".into(),
+            });
+        }
+        if self.reference != other.reference {
+            return Err(Error::InvalidInput {
+                name: "spectrum",
+                reason: "dB references differ".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn levels_round_trip_and_arithmetic() {
+        let bands = BandSet::new(100.0, 160.0).unwrap();
+        let a = BandSpectrum::from_levels_db(bands, vec![0.0, 10.0, 20.0], Reference::Displacement)
+            .unwrap();
+        for (l, e) in a.levels_db().iter().zip([0.0, 10.0, 20.0]) {
+            assert!((l - e).abs() < 1e-12);
+        }
+        assert!((a.mean_squares()[0] - 1e-12).abs() < 1e-24);
+        let sum = a.add_incoherent(&a).unwrap();
+        for d in sum.difference_db(&a).unwrap() {
+            assert!((d - 10.0 * 2f64.log10()).abs() < 1e-12);
+        }
+        let overall = 10.0 * (1.0f64 + 10.0 + 100.0).log10();
+        assert!((a.overall_db() - overall).abs() < 1e-12);
+        let f =
+            BandSpectrum::from_levels_db(bands, vec![0.0, 10.0, 20.0], Reference::Force).unwrap();
+        assert!(a.difference_db(&f).is_err());
+        let empty =
+            BandSpectrum::from_mean_squares(bands, vec![0.0, 1.0, 1.0], Reference::Force).unwrap();
+        assert!(f.difference_db(&empty).is_err());
+        assert!(BandSpectrum::from_levels_db(bands, vec![0.0], Reference::Force).is_err());
+        assert!(
+            BandSpectrum::from_mean_squares(bands, vec![0.0, -1.0, 1.0], Reference::Force).is_err()
+        );
+    }
+
+    #[test]
+    fn a_weighted_overall_of_a_single_band() {
+        let bands = BandSet::new(100.0, 100.0).unwrap();
+        let s = BandSpectrum::from_levels_db(bands, vec![80.0], Reference::SoundPower).unwrap();
+        assert!((s.a_weighted_db() - 60.9).abs() < 0.05);
+    }
+}
