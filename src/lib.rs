@@ -49,6 +49,11 @@
 //!
 //! * [`spectrum`] — one-third-octave bands, band spectra, A-weighting, FFT band analysis.
 //! * [`roughness`] — roughness spectra, built-in spectra, time-history synthesis.
+//! * [`system`] — the receptance and state-space traits every model implements.
+//! * [`contact`] — the Hertzian contact spring and its linearisation.
+//! * [`wheel`] — rigid, mass–spring and modal wheels.
+//! * [`track`] — Timoshenko and Euler–Bernoulli tracks and the fitted rational track.
+//! * [`presets`] — the reference parameter sets.
 //!
 //! ## Feature flags
 //!
@@ -59,9 +64,14 @@
 // Tests compare exact table values and exactly representable results on purpose.
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
+pub mod contact;
 pub mod error;
+pub mod presets;
 pub mod roughness;
 pub mod spectrum;
+pub mod system;
+pub mod track;
+pub mod wheel;
 
 pub use error::{Error, Result};
 

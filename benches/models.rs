@@ -1,0 +1,25 @@
+//! Cost of the rational track fit and of the receptance evaluations.
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+use wheelrail::system::Receptance;
+use wheelrail::track::{FitOptions, RationalTrack, TimoshenkoTrack};
+
+fn bench(c: &mut Criterion) {
+    let t = TimoshenkoTrack::standard();
+    let o = FitOptions::default();
+    let mut g = c.benchmark_group("rational fit of the standard track, 50-5000 Hz");
+    g.sample_size(10);
+    g.bench_function("order 4", |b| {
+        b.iter(|| RationalTrack::fit(black_box(&t), 50.0, 5000.0, 4, &o).unwrap())
+    });
+    g.bench_function("order 8", |b| {
+        b.iter(|| RationalTrack::fit(black_box(&t), 50.0, 5000.0, 8, &o).unwrap())
+    });
+    g.finish();
+    c.bench_function("Timoshenko receptance", |b| {
+        b.iter(|| t.receptance_hz(black_box(1000.0)))
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

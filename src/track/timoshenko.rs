@@ -1,0 +1,243 @@
+use super::{propagating_first, Foundation, Rail, WaveguideTrack};
+use crate::error::Result;
+use crate::system::Receptance;
+use num_complex::Complex64;
+
+/// An infinite Timoshenko rail on a continuous one- or two-layer support.
+///
+/// # Model
+/// With complex moduli `E(1+iη)`, `G(1+iη)` and the foundation stiffness per metre `s(ω)`, free
+/// waves `e^{i(ωt − kx)}` satisfy `k⁴ − B k² − C = 0` with
+///
+/// ```text
+/// B = ρω²/E + ρω²/(κG) − s/(κGA)
+/// C = (ρAω² − s)/(EI) · (1 − ρIω²/(κGA))
+/// ```
+///
+/// The roots `k_{1,2}` are taken with `Im k < 0`. With `β_j = κGA / (EI k_j² + κGA − ρIω²)`
+/// the point receptance under a unit force is
+/// `α = −i / (2κGA (β₂ − β₁)) · (β₂/k₁ − β₁/k₂)`, which tends to the Euler–Bernoulli form as
+/// `κG → ∞` and to `1/(8EIβ³)` at `ω = 0`. It is checked against the wavenumber integral
+/// `α = (1/π) ∫₀^∞ dk / Z(k)` in the tests.
+///
+/// ```
+/// use wheelrail::system::Receptance;
+/// use wheelrail::track::TimoshenkoTrack;
+/// let t = TimoshenkoTrack::standard();
+/// let a0 = t.receptance(0.0).norm();
+/// assert!((a0 - 7.5e-9).abs() < 0.2e-9); // static, m/N
+/// ```
+///
+/// # References
+/// K. F. Graff, *Wave Motion in Elastic Solids*; D. J. Thompson, *Railway Noise and Vibration*,
+/// ch. 3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct TimoshenkoTrack {
+    rail: Rail,
+    foundation: Foundation,
+}
+
+impl TimoshenkoTrack {
+    /// A rail on a foundation.
+    ///
+    /// # Errors
+    /// Non-positive or non-finite rail or support parameters, negative damping.
+    pub fn new(rail: Rail, foundation: Foundation) -> Result<Self> {
+        rail.validate()?;
+        foundation.validate()?;
+        Ok(Self { rail, foundation })
+    }
+
+    /// UIC60 on the standard ballasted support of REFERENCE §2.5.
+    pub fn standard() -> Self {
+        Self {
+            rail: Rail::uic60(),
+            foundation: Foundation::standard_ballasted(),
+        }
+    }
+
+    /// The rail.
+    pub fn rail(&self) -> &Rail {
+        &self.rail
+    }
+
+    /// The foundation.
+    pub fn foundation(&self) -> &Foundation {
+        &self.foundation
+    }
+
+    /// `(k₁, k₂, β₁, β₂, κGA)` at `omega`, roots with `Im k < 0`.
+    fn roots(&self, w: f64) -> (Complex64, Complex64, Complex64, Complex64, Complex64) {
+        let r = &self.rail;
+        let damp = Complex64::new(1.0, r.loss_factor);
+        let e = r.youngs_modulus_pa * damp;
+        let g = r.shear_modulus_pa * damp;
+        let kga = r.shear_coefficient * g * r.area_m2;
+        let ei = e * r.second_moment_m4;
+        let rho = r.density_kg_per_m3;
+        let s = self.foundation.stiffness_per_m(w);
+        let w2 = w * w;
+        let b = rho * w2 / e + rho * w2 / (r.shear_coefficient * g) - s / kga;
+        let c = (rho * r.area_m2 * w2 - s) / ei * (1.0 - rho * r.second_moment_m4 * w2 / kga);
+        let disc = (b * b + 4.0 * c).sqrt();
+        let root = |k2: Complex64| {
+            let k = k2.sqrt();
+            if k.im > 0.0 {
+                -k
+            } else {
+                k
+            }
+        };
+        let k1 = root(0.5 * (b + disc));
+        let k2 = root(0.5 * (b - disc));
+        let beta = |k: Complex64| kga / (ei * k * k + kga - rho * r.second_moment_m4 * w2);
+        (k1, k2, beta(k1), beta(k2), kga)
+    }
+}
+
+impl Receptance for TimoshenkoTrack {
+    fn receptance(&self, w: f64) -> Complex64 {
+        let (k1, k2, b1, b2, kga) = self.roots(w);
+        -Complex64::i() / (2.0 * kga * (b2 - b1)) * (b2 / k1 - b1 / k2)
+    }
+}
+
+impl WaveguideTrack for TimoshenkoTrack {
+    fn wavenumbers(&self, w: f64) -> (Complex64, Complex64) {
+        let (k1, k2, ..) = self.roots(w);
+        propagating_first(k1, k2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::track::{EulerBernoulliTrack, SupportLayer};
+    use std::f64::consts::PI;
+
+    /// Slow oracle: α = (1/π) ∫₀^∞ dk / Z(k) by dense trapezoidal quadrature plus the tail.
+    fn wavenumber_integral(t: &TimoshenkoTrack, w: f64) -> Complex64 {
+        let r = t.rail;
+        let damp = Complex64::new(1.0, r.loss_factor);
+        let kga = r.shear_coefficient * r.shear_modulus_pa * damp * r.area_m2;
+        let ei = r.youngs_modulus_pa * damp * r.second_moment_m4;
+        let s = t.foundation.stiffness_per_m(w);
+        let z = |k: f64| {
+            kga * k * k
+                - (kga * k) * (kga * k)
+                    / (ei * k * k + kga - r.density_kg_per_m3 * r.second_moment_m4 * w * w)
+                + s
+                - r.density_kg_per_m3 * r.area_m2 * w * w
+        };
+        let k_max = 400.0;
+        let n = 4_000_000;
+        let h = k_max / n as f64;
+        let mut sum = 0.5 * (1.0 / z(0.0) + 1.0 / z(k_max));
+        for i in 1..n {
+            sum += 1.0 / z(i as f64 * h);
+        }
+        (sum * h + 1.0 / (kga * k_max)) / PI
+    }
+
+    #[test]
+    fn closed_form_matches_wavenumber_integral() {
+        let t = TimoshenkoTrack::standard();
+        for f in [50.0, 260.0, 550.0, 1000.0, 3000.0, 5000.0] {
+            let w = 2.0 * PI * f;
+            let a = t.receptance(w);
+            let q = wavenumber_integral(&t, w);
+            assert!((a - q).norm() < 1e-4 * a.norm(), "{f} Hz: {a} vs {q}");
+        }
+    }
+
+    /// Landmarks of REFERENCE §2.6.
+    #[test]
+    fn standard_track_landmarks() {
+        let t = TimoshenkoTrack::standard();
+        let mag = |f: f64| t.receptance_hz(f).norm();
+        let scan = |lo: f64, hi: f64, max: bool| {
+            let mut best = (lo, mag(lo));
+            let mut f = lo;
+            while f <= hi {
+                let m = mag(f);
+                if (max && m > best.1) || (!max && m < best.1) {
+                    best = (f, m);
+                }
+                f *= 1.0005;
+            }
+            best
+        };
+        let (f1, m1) = scan(30.0, 150.0, true);
+        let (fd, md) = scan(150.0, 400.0, false);
+        let (f2, m2) = scan(400.0, 800.0, true);
+        let close = |x: f64, y: f64, tol: f64| (x / y - 1.0).abs() < tol;
+        assert!(
+            close(f1, 76.0, 0.03) && close(m1, 9.1e-9, 0.03),
+            "first peak {f1} Hz {m1:e}"
+        );
+        assert!(
+            close(fd, 259.0, 0.02) && close(md, 1.07e-9, 0.03),
+            "dip {fd} Hz {md:e}"
+        );
+        assert!(
+            close(f2, 549.0, 0.02) && close(m2, 4.2e-9, 0.03),
+            "second peak {f2} Hz {m2:e}"
+        );
+        assert!(close(t.receptance(0.0).norm(), 7.5e-9, 0.02));
+    }
+
+    /// REFERENCE §2.6 table: f, |α_T|, phase (deg), decay rate (dB/m).
+    #[test]
+    fn standard_track_table() {
+        let rows = [
+            (100.0, 7.80e-9, -81.0, 5.3),
+            (200.0, 1.77e-9, -97.0, 5.7),
+            (251.0, 1.08e-9, -66.0, 15.1),
+            (316.0, 1.42e-9, -31.0, 20.0),
+            (501.0, 3.63e-9, -44.0, 11.9),
+            (631.0, 2.95e-9, -103.0, 4.2),
+            (1000.0, 8.76e-10, -116.0, 1.32),
+            (1585.0, 4.21e-10, -109.0, 0.91),
+            (2512.0, 2.40e-10, -100.0, 0.92),
+            (5012.0, 1.21e-10, -91.0, 1.42),
+        ];
+        let t = TimoshenkoTrack::standard();
+        for (f, m, ph, dr) in rows {
+            let a = t.receptance_hz(f);
+            assert!(
+                (a.norm() / m - 1.0).abs() < 0.01,
+                "{f} Hz |α| {:e}",
+                a.norm()
+            );
+            assert!(
+                (a.arg().to_degrees() - ph).abs() < 1.0,
+                "{f} Hz phase {}",
+                a.arg().to_degrees()
+            );
+            let d = t.decay_rate_db_per_m(2.0 * PI * f);
+            assert!((d / dr - 1.0).abs() < 0.02, "{f} Hz decay {d}");
+            assert!(a.im <= 0.0, "passive");
+        }
+    }
+
+    #[test]
+    fn stiff_shear_limit_is_euler_bernoulli() {
+        let mut rail = Rail::uic60();
+        rail.shear_modulus_pa *= 1e6;
+        let found = Foundation::OneLayer {
+            pad: SupportLayer::hysteretic(1e8, 0.1),
+            spacing_m: 0.6,
+        };
+        let t = TimoshenkoTrack::new(rail, found).unwrap();
+        let eb = EulerBernoulliTrack::new(rail, found).unwrap();
+        // statically there is no rotary inertia: the limit is exact
+        assert!((t.receptance(0.0) - eb.receptance(0.0)).norm() < 1e-6 * eb.receptance(0.0).norm());
+        // the remaining difference is rotary inertia, (I/A)k² ≲ 0.3 % up to 100 Hz
+        for f in [20.0, 50.0, 100.0] {
+            let (a, b) = (t.receptance_hz(f), eb.receptance_hz(f));
+            assert!((a - b).norm() < 3e-3 * b.norm(), "{f} Hz");
+        }
+    }
+}

@@ -1,0 +1,103 @@
+use super::WheelModel;
+use crate::error::{validate, Result};
+use crate::system::{Receptance, StateSpace, StateSpaceModel};
+use nalgebra::{dmatrix, dvector};
+use num_complex::Complex64;
+
+/// A rigid wheel: a mass `M` (kg), `M ẍ_w = W − F`, `α_w = −1/(M ω²)`.
+///
+/// The mass is the unsprung mass per wheel, i.e. half a wheelset (default 600 kg: REFERENCE §4.1;
+/// the paper's 30 km/h onset of contact loss for a 2 mm flat at 100 kN points to about this).
+///
+/// ```
+/// use wheelrail::system::Receptance;
+/// use wheelrail::wheel::RigidWheel;
+/// let w = RigidWheel::new(600.0).unwrap();
+/// let a = w.receptance_hz(100.0);
+/// assert!((a.re + 1.0 / (600.0 * (200.0 * std::f64::consts::PI).powi(2))).abs() < 1e-18);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct RigidWheel {
+    mass_kg: f64,
+}
+
+impl RigidWheel {
+    /// A wheel of mass `mass_kg`.
+    ///
+    /// # Errors
+    /// Non-positive or non-finite mass.
+    pub fn new(mass_kg: f64) -> Result<Self> {
+        Ok(Self {
+            mass_kg: validate::positive("mass_kg", mass_kg)?,
+        })
+    }
+
+    /// The mass, kg.
+    pub fn mass_kg(&self) -> f64 {
+        self.mass_kg
+    }
+}
+
+impl Default for RigidWheel {
+    /// The half wheelset of 600 kg.
+    fn default() -> Self {
+        Self { mass_kg: 600.0 }
+    }
+}
+
+impl Receptance for RigidWheel {
+    fn receptance(&self, w: f64) -> Complex64 {
+        Complex64::new(-1.0 / (self.mass_kg * w * w), 0.0)
+    }
+}
+
+impl StateSpaceModel for RigidWheel {
+    fn state_dim(&self) -> usize {
+        2
+    }
+    fn state_space(&self) -> StateSpace {
+        StateSpace {
+            a: dmatrix![0.0, 1.0; 0.0, 0.0],
+            b: dvector![0.0, 1.0 / self.mass_kg],
+            c: dvector![1.0, 0.0],
+        }
+    }
+    #[inline]
+    fn derivative(&self, x: &[f64], u: f64, dx: &mut [f64]) {
+        dx[0] = x[1];
+        dx[1] = u / self.mass_kg;
+    }
+    #[inline]
+    fn output(&self, x: &[f64]) -> f64 {
+        x[0]
+    }
+    fn max_rate_rad_per_s(&self) -> f64 {
+        0.0
+    }
+}
+
+impl WheelModel for RigidWheel {
+    fn rest_state(&self, x_w: f64, state: &mut [f64]) {
+        state[0] = x_w;
+        state[1] = 0.0;
+    }
+    fn total_mass_kg(&self) -> f64 {
+        self.mass_kg
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::system::testing::assert_realises_receptance;
+
+    #[test]
+    fn state_space_realises_receptance() {
+        assert_realises_receptance(&RigidWheel::default(), 1e-9);
+        assert!(RigidWheel::new(0.0).is_err());
+        assert!(RigidWheel::new(-600.0).is_err());
+        assert!(RigidWheel::new(f64::NAN).is_err());
+    }
+}
