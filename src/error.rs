@@ -72,6 +72,20 @@ pub enum Error {
         /// The largest admissible step for the chosen integrator, s.
         max_step_s: f64,
     },
+    /// The output sample rate is too low for the models with a fixed number of substeps.
+    #[error(
+        "sample rate {sample_rate_hz} Hz is too low: the coupled model's fastest time scale \
+         ({max_frequency_hz:.1} Hz) needs at least {min_sample_rate_hz:.0} Hz with this integrator \
+         (or use automatic substeps)"
+    )]
+    SampleRateTooLow {
+        /// The requested sample rate, Hz.
+        sample_rate_hz: f64,
+        /// The smallest admissible sample rate, Hz.
+        min_sample_rate_hz: f64,
+        /// The fastest time scale of the coupled model, as a frequency, Hz.
+        max_frequency_hz: f64,
+    },
     /// The integration produced a non-finite state or force.
     #[error("solver diverged at t = {time_s} s: {reason}")]
     Diverged {

@@ -66,13 +66,18 @@
 
 pub mod contact;
 pub mod error;
+pub mod excitation;
+pub mod integrate;
+pub mod linear;
 pub mod presets;
 pub mod roughness;
+pub mod solver;
 pub mod spectrum;
 pub mod system;
 pub mod track;
 pub mod wheel;
 
+pub use contact::ContactLaw;
 pub use error::{Error, Result};
 
 /// Re-exported so that users need not depend on the same versions themselves.

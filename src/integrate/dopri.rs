@@ -1,0 +1,276 @@
+// Index loops over the stage vectors read like the method's formulas.
+#![allow(clippy::needless_range_loop)]
+
+use super::{Integrator, OdeSystem, StepStats};
+use crate::error::{validate, Error, Result};
+
+/// The Dormand–Prince 5(4) embedded Runge–Kutta method with adaptive step-size control.
+///
+/// # Method
+/// Each step computes a fifth-order solution and a fourth-order embedded estimate; the
+/// difference `e` is measured per state against `atol + rtol · s_i`, where `s_i` is the largest
+/// `|y_i|` seen so far in the run (states of a wheel/rail model differ by many orders of
+/// magnitude, so a common absolute tolerance would not do). A step is accepted when the RMS of
+/// these ratios is ≤ 1, and the next step is `h · clamp(0.9 err^{-1/5}, 0.2, 5)`.
+///
+/// Steps never cross an output sample: results are delivered exactly on the user's grid.
+/// Where the system's switching function (the contact compression) changes sign within a step,
+/// the step is shortened to end just past the estimated crossing, so that the kink of the contact
+/// force at loss and regain of contact lies at a step boundary rather than inside a step.
+///
+/// ```
+/// use wheelrail::integrate::{DormandPrince, Integrator, OdeSystem};
+/// struct Oscillator; // ÿ = −y
+/// impl OdeSystem for Oscillator {
+///     fn dim(&self) -> usize { 2 }
+///     fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) { dy[0] = y[1]; dy[1] = -y[0]; }
+///     fn max_rate_rad_per_s(&self) -> f64 { 1.0 }
+/// }
+/// let dp = DormandPrince::new(1e-10, 1e-14).unwrap();
+/// let mut ws = dp.workspace(2);
+/// let plan = dp.plan(&Oscillator, 0.1).unwrap();
+/// let mut y = [1.0, 0.0];
+/// for i in 0..63 {
+///     dp.advance(&Oscillator, &plan, i as f64 * 0.1, (i + 1) as f64 * 0.1, &mut y, &mut ws).unwrap();
+/// }
+/// assert!((y[0] - 6.3f64.cos()).abs() < 1e-8);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct DormandPrince {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance, in the units of each state (SI).
+    pub atol: f64,
+    /// Smallest step before the run is declared failed, s.
+    pub min_step_s: f64,
+    /// Shortest step used to land on a contact event, as a fraction of the output step.
+    pub event_resolution: f64,
+}
+
+impl Default for DormandPrince {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-8,
+            atol: 1e-16,
+            min_step_s: 1e-13,
+            event_resolution: 1e-4,
+        }
+    }
+}
+
+impl DormandPrince {
+    /// With relative and absolute tolerances.
+    ///
+    /// # Errors
+    /// Non-positive tolerances.
+    pub fn new(rtol: f64, atol: f64) -> Result<Self> {
+        Ok(Self {
+            rtol: validate::positive("rtol", rtol)?,
+            atol: validate::positive("atol", atol)?,
+            ..Self::default()
+        })
+    }
+}
+
+/// Stage vectors and step-size memory of [`DormandPrince`].
+#[derive(Debug, Clone)]
+pub struct DopriWorkspace {
+    k: [Vec<f64>; 7],
+    tmp: Vec<f64>,
+    y_new: Vec<f64>,
+    scale: Vec<f64>,
+    h: f64,
+    stats: StepStats,
+}
+
+const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
+const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
+];
+/// Fifth-order weights minus fourth-order weights.
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+
+impl Integrator for DormandPrince {
+    type Workspace = DopriWorkspace;
+    /// Initial step, s.
+    type Plan = f64;
+
+    fn workspace(&self, dim: usize) -> DopriWorkspace {
+        DopriWorkspace {
+            k: std::array::from_fn(|_| vec![0.0; dim]),
+            tmp: vec![0.0; dim],
+            y_new: vec![0.0; dim],
+            scale: vec![0.0; dim],
+            h: 0.0,
+            stats: StepStats::default(),
+        }
+    }
+
+    fn plan<S: OdeSystem>(&self, system: &S, output_step_s: f64) -> Result<f64> {
+        validate::positive("output_step_s", output_step_s)?;
+        validate::positive("rtol", self.rtol)?;
+        validate::positive("atol", self.atol)?;
+        validate::positive("min_step_s", self.min_step_s)?;
+        validate::in_range("event_resolution", self.event_resolution, 1e-12, 1.0)?;
+        let rate = system.max_rate_rad_per_s();
+        Ok(if rate > 0.0 && rate.is_finite() {
+            output_step_s.min(0.1 / rate)
+        } else {
+            output_step_s
+        })
+    }
+
+    fn advance<S: OdeSystem>(
+        &self,
+        sys: &S,
+        h0: &f64,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        ws: &mut DopriWorkspace,
+    ) -> Result<()> {
+        let n = y.len();
+        if ws.h <= 0.0 {
+            ws.h = *h0;
+            for (s, v) in ws.scale.iter_mut().zip(y.iter()) {
+                *s = v.abs();
+            }
+        }
+        let h_event = self.event_resolution * (t1 - t0);
+        let mut t = t0;
+        sys.rhs(t, y, &mut ws.k[0]);
+        ws.stats.rhs_evaluations += 1;
+        let mut g_old = sys.switching(t, y);
+        while t1 - t > 1e-12 * (t1 - t0) {
+            let clipped = ws.h >= t1 - t;
+            let mut h = ws.h.min(t1 - t);
+            let mut tries_at_event = 0;
+            let mut shortened = false;
+            loop {
+                if h < self.min_step_s {
+                    return Err(Error::StepSizeTooSmall {
+                        time_s: t,
+                        step_s: h,
+                    });
+                }
+                // stages 2..7
+                for s in 1..7 {
+                    for j in 0..n {
+                        let mut acc = y[j];
+                        for (r, a) in A[s].iter().enumerate().take(s) {
+                            acc += h * a * ws.k[r][j];
+                        }
+                        ws.tmp[j] = acc;
+                    }
+                    if s == 6 {
+                        ws.y_new.copy_from_slice(&ws.tmp);
+                    }
+                    let (done, rest) = ws.k.split_at_mut(s);
+                    let _ = done;
+                    sys.rhs(t + C[s] * h, &ws.tmp, &mut rest[0]);
+                }
+                ws.stats.rhs_evaluations += 6;
+                let mut err = 0.0;
+                for j in 0..n {
+                    let e: f64 = (0..7).map(|s| E[s] * ws.k[s][j]).sum::<f64>() * h;
+                    let sc =
+                        self.atol + self.rtol * ws.scale[j].max(y[j].abs()).max(ws.y_new[j].abs());
+                    err += (e / sc).powi(2);
+                }
+                let err = (err / n as f64).sqrt();
+                if !err.is_finite() {
+                    return Err(Error::Diverged {
+                        time_s: t,
+                        reason: "non-finite state or error estimate",
+                    });
+                }
+                if err > 1.0 {
+                    ws.stats.rejected_steps += 1;
+                    h *= (0.9 * err.powf(-0.2)).clamp(0.2, 1.0);
+                    shortened = true;
+                    continue;
+                }
+                // locate a sign change of the switching function inside the step
+                let g_new = sys.switching(t + h, &ws.y_new);
+                if let (Some(a), Some(b)) = (g_old, g_new) {
+                    let crosses = (a > 0.0) != (b > 0.0);
+                    if crosses && h > h_event && tries_at_event < 8 {
+                        let theta = (a / (a - b)).clamp(0.0, 1.0);
+                        let target = (theta * h * (1.0 + 1e-6)).max(h_event);
+                        if target < 0.999 * h {
+                            tries_at_event += 1;
+                            ws.stats.events_located += 1;
+                            h = target;
+                            continue;
+                        }
+                    }
+                }
+                // accept
+                t += h;
+                y.copy_from_slice(&ws.y_new);
+                for (s, v) in ws.scale.iter_mut().zip(y.iter()) {
+                    *s = s.max(v.abs());
+                }
+                let (first, last) = ws.k.split_at_mut(6);
+                first[0].copy_from_slice(&last[0]); // FSAL
+                g_old = g_new;
+                ws.stats.accepted_steps += 1;
+                let grow = if err > 0.0 {
+                    (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+                } else {
+                    5.0
+                };
+                // a step clipped to land on an output sample (and not shortened otherwise) says
+                // nothing about the step the error allows: keep the previous proposal then
+                ws.h = if clipped && !shortened && tries_at_event == 0 {
+                    ws.h.max(h * grow)
+                } else {
+                    h * grow
+                };
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    fn stats(&self, ws: &DopriWorkspace) -> StepStats {
+        ws.stats
+    }
+}

@@ -1,0 +1,137 @@
+//! Time integrators.
+//!
+//! An [`Integrator`] advances an [`OdeSystem`] `ẏ = f(t, y)` over one output interval. The
+//! integrator is the *algorithm*; the system (wheel + track + contact + excitation, assembled by
+//! the [`InteractionSolver`](crate::solver::InteractionSolver)) is the *problem* — the same split
+//! as argmin's solver/cost function.
+//!
+//! * [`Rk4`] — classical fixed-step Runge–Kutta, with the internal step chosen from the model's
+//!   fastest eigenvalue or fixed by the user (and refused when too coarse);
+//! * [`DormandPrince`] — adaptive embedded Runge–Kutta 5(4) with error control, landing on every
+//!   output sample and locating the loss and regain of contact (sign changes of the system's
+//!   switching function) instead of stepping over them.
+//!
+//! Both keep their stage vectors in a workspace allocated once per run, so the step loop does not
+//! allocate. An exact-discretisation integrator (matrix exponential of the linear wheel and track
+//! parts, the scalar contact force treated numerically) can be added without changing the solver:
+//! [`OdeSystem::linear_structure`] exposes the linear part and the contact coupling.
+
+mod dopri;
+mod rk4;
+
+pub use dopri::DormandPrince;
+pub use rk4::{Rk4, Substeps};
+
+use crate::error::Result;
+use nalgebra::{DMatrix, DVector};
+
+/// A system of ordinary differential equations `ẏ = f(t, y)`.
+pub trait OdeSystem {
+    /// Number of states.
+    fn dim(&self) -> usize;
+
+    /// Writes `f(t, y)` into `dy`. Must not allocate.
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
+
+    /// A scalar whose sign changes mark a non-smooth event (for the interaction: the contact
+    /// compression `d`, whose sign change is a loss or regain of contact). `None` for a smooth
+    /// system.
+    fn switching(&self, _t: f64, _y: &[f64]) -> Option<f64> {
+        None
+    }
+
+    /// The fastest time scale of the system near its operating point, rad/s (largest eigenvalue
+    /// magnitude of its linearisation). Explicit integrators bound their step with it.
+    fn max_rate_rad_per_s(&self) -> f64;
+
+    /// The linear structure `ẏ = A y + b_F F(t, y) + e(t)`, where the only non-linear term is
+    /// the scalar contact force `F` acting through `b_F`, if the system has one. Lets an
+    /// exponential (exact-discretisation) integrator treat `A` exactly.
+    fn linear_structure(&self) -> Option<LinearStructure> {
+        None
+    }
+}
+
+/// The linear part of a system whose only non-linearity is a scalar force
+/// (see [`OdeSystem::linear_structure`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearStructure {
+    /// State matrix of the uncoupled linear parts.
+    pub a: DMatrix<f64>,
+    /// Input vector of the scalar force `F` (rail driven by `+F`, wheel by `−F`).
+    pub force_input: DVector<f64>,
+    /// Constant input (the preload acting on the wheel).
+    pub constant_input: DVector<f64>,
+    /// Output row giving the compression without the excitation: `d = c·y − r(t)`.
+    pub compression_output: DVector<f64>,
+}
+
+/// Counters of one integration run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct StepStats {
+    /// Accepted internal steps.
+    pub accepted_steps: u64,
+    /// Rejected trial steps (adaptive integrators).
+    pub rejected_steps: u64,
+    /// Evaluations of the right-hand side.
+    pub rhs_evaluations: u64,
+    /// Steps shortened to land on a sign change of the switching function.
+    pub events_located: u64,
+}
+
+/// A time-stepping algorithm.
+///
+/// ```
+/// use wheelrail::integrate::{Integrator, OdeSystem, Rk4};
+/// /// ẏ = −y
+/// struct Decay;
+/// impl OdeSystem for Decay {
+///     fn dim(&self) -> usize { 1 }
+///     fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) { dy[0] = -y[0]; }
+///     fn max_rate_rad_per_s(&self) -> f64 { 1.0 }
+/// }
+/// let rk4 = Rk4::default();
+/// let mut ws = rk4.workspace(1);
+/// let mut y = [1.0];
+/// let plan = rk4.plan(&Decay, 0.01).unwrap();
+/// for i in 0..100 {
+///     rk4.advance(&Decay, &plan, i as f64 * 0.01, (i + 1) as f64 * 0.01, &mut y, &mut ws).unwrap();
+/// }
+/// assert!((y[0] - (-1.0f64).exp()).abs() < 1e-9);
+/// ```
+pub trait Integrator: Send + Sync {
+    /// Scratch space for one run, allocated once.
+    type Workspace: Send;
+    /// What the integrator decided before the run (e.g. the internal step).
+    type Plan: Clone + Send + Sync + std::fmt::Debug;
+
+    /// A workspace for a system of `dim` states.
+    fn workspace(&self, dim: usize) -> Self::Workspace;
+
+    /// Checks the settings against the system for output steps of `output_step_s` and returns
+    /// the plan.
+    ///
+    /// # Errors
+    /// [`Error::StepTooCoarse`](crate::Error::StepTooCoarse) when a fixed step cannot resolve
+    /// the system's fastest time scale; invalid settings.
+    fn plan<S: OdeSystem>(&self, system: &S, output_step_s: f64) -> Result<Self::Plan>;
+
+    /// Advances `y` from `t0` to `t1` (one output interval), in place.
+    ///
+    /// # Errors
+    /// A non-finite state ([`Error::Diverged`](crate::Error::Diverged)); for adaptive
+    /// integrators a step-size collapse.
+    fn advance<S: OdeSystem>(
+        &self,
+        system: &S,
+        plan: &Self::Plan,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        ws: &mut Self::Workspace,
+    ) -> Result<()>;
+
+    /// Counters accumulated in a workspace.
+    fn stats(&self, ws: &Self::Workspace) -> StepStats;
+}

@@ -1,0 +1,223 @@
+//! Linear frequency-domain coupling of wheel, rail and contact (paper eq. 3).
+//!
+//! # Model
+//! With the contact linearised (`α_c = 1/k_H`), a roughness `r` at frequency ω gives
+//!
+//! ```text
+//! S = α_w + α_r + α_c
+//! x_w = r α_w / S,   x_r = −r α_r / S,   F = −r / S,   d = −r α_c / S       (eq. 3)
+//! ```
+//!
+//! (`F` is the fluctuating contact force; its sign follows from `d = x_w − x_r − r` with
+//! displacements positive downwards and `r` positive for an indentation.) For several coordinate
+//! directions the receptances become matrices: see [`MatrixCoupling`].
+
+mod matrix;
+
+pub use matrix::{MatrixCoupling, MatrixResponse};
+
+use crate::error::{validate, Error, Result};
+use crate::spectrum::{BandSpectrum, Reference, ThirdOctaveBand};
+use crate::system::Receptance;
+use num_complex::Complex64;
+
+/// Response per unit roughness at one frequency (all complex, `e^{iωt}`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transfer {
+    /// Contact force per unit roughness `F/r = −1/S`, N/m.
+    pub force_n_per_m: Complex64,
+    /// Wheel displacement per unit roughness `x_w/r = α_w/S`.
+    pub wheel: Complex64,
+    /// Rail displacement per unit roughness `x_r/r = −α_r/S`.
+    pub rail: Complex64,
+    /// Contact compression per unit roughness `d/r = −α_c/S`.
+    pub compression: Complex64,
+}
+
+/// The single-direction linear coupling of a wheel, a track and a linear contact spring.
+///
+/// ```
+/// use wheelrail::linear::LinearCoupling;
+/// use wheelrail::wheel::RigidWheel;
+/// use wheelrail::presets;
+/// let k_h = presets::hertz().linear_stiffness(100e3).unwrap();
+/// let wheel = RigidWheel::default();
+/// let track = presets::standard_track();
+/// let c = LinearCoupling::new(&wheel, &track, k_h).unwrap();
+/// let t = c.transfer_hz(2000.0);
+/// // kinematics: x_w − x_r − r = d
+/// assert!((t.wheel - t.rail - 1.0 - t.compression).norm() < 1e-12);
+/// ```
+pub struct LinearCoupling<'a> {
+    wheel: &'a dyn Receptance,
+    track: &'a dyn Receptance,
+    contact_receptance_m_per_n: f64,
+}
+
+impl<'a> LinearCoupling<'a> {
+    /// From the wheel and track receptances and the linear contact stiffness `k_H` (N/m).
+    ///
+    /// # Errors
+    /// Non-positive or non-finite stiffness.
+    pub fn new(
+        wheel: &'a dyn Receptance,
+        track: &'a dyn Receptance,
+        contact_stiffness_n_per_m: f64,
+    ) -> Result<Self> {
+        validate::positive("contact_stiffness_n_per_m", contact_stiffness_n_per_m)?;
+        Ok(Self {
+            wheel,
+            track,
+            contact_receptance_m_per_n: 1.0 / contact_stiffness_n_per_m,
+        })
+    }
+
+    /// The contact receptance `α_c = 1/k_H`, m/N.
+    pub fn contact_receptance_m_per_n(&self) -> f64 {
+        self.contact_receptance_m_per_n
+    }
+
+    /// The sum `S = α_w + α_r + α_c` at `omega`, m/N.
+    pub fn total_receptance(&self, omega: f64) -> Complex64 {
+        self.wheel.receptance(omega)
+            + self.track.receptance(omega)
+            + self.contact_receptance_m_per_n
+    }
+
+    /// Eq. 3 at circular frequency `omega` (rad/s).
+    pub fn transfer(&self, omega: f64) -> Transfer {
+        let (aw, ar) = (self.wheel.receptance(omega), self.track.receptance(omega));
+        let s = aw + ar + self.contact_receptance_m_per_n;
+        Transfer {
+            force_n_per_m: -1.0 / s,
+            wheel: aw / s,
+            rail: -ar / s,
+            compression: -self.contact_receptance_m_per_n / s,
+        }
+    }
+
+    /// Eq. 3 at frequency `f_hz` (Hz).
+    pub fn transfer_hz(&self, f_hz: f64) -> Transfer {
+        self.transfer(2.0 * std::f64::consts::PI * f_hz)
+    }
+
+    /// The band average of `|g(f)|²` over a band: `(1/Δf) ∫ |g|² df` by the midpoint rule on 64
+    /// points (uniform in frequency, as for a roughness whose spectral density is constant
+    /// across the band).
+    pub fn band_average(&self, band: ThirdOctaveBand, g: impl Fn(&Transfer) -> Complex64) -> f64 {
+        band_average(band, |f| g(&self.transfer_hz(f)).norm_sqr())
+    }
+
+    /// One-third-octave spectrum of the contact force (dB re 1 N) for a roughness band spectrum
+    /// (dB re 1 µm, on frequency bands): `F²_i = r²_i ⟨|1/S|²⟩_i`, energy-averaged over each
+    /// band rather than taken at the mid-band frequency.
+    ///
+    /// # Errors
+    /// A roughness spectrum not in displacement units.
+    pub fn force_spectrum(&self, roughness: &BandSpectrum) -> Result<BandSpectrum> {
+        self.band_response(roughness, Reference::Force, |t| t.force_n_per_m)
+    }
+
+    /// One-third-octave spectrum of the wheel displacement (dB re 1 µm) for a roughness band
+    /// spectrum.
+    ///
+    /// # Errors
+    /// As [`LinearCoupling::force_spectrum`].
+    pub fn wheel_spectrum(&self, roughness: &BandSpectrum) -> Result<BandSpectrum> {
+        self.band_response(roughness, Reference::Displacement, |t| t.wheel)
+    }
+
+    /// One-third-octave spectrum of the rail displacement (dB re 1 µm) for a roughness band
+    /// spectrum.
+    ///
+    /// # Errors
+    /// As [`LinearCoupling::force_spectrum`].
+    pub fn rail_spectrum(&self, roughness: &BandSpectrum) -> Result<BandSpectrum> {
+        self.band_response(roughness, Reference::Displacement, |t| t.rail)
+    }
+
+    fn band_response(
+        &self,
+        roughness: &BandSpectrum,
+        reference: Reference,
+        g: impl Fn(&Transfer) -> Complex64,
+    ) -> Result<BandSpectrum> {
+        check_displacement(roughness)?;
+        let bands = roughness.bands();
+        let ms = bands
+            .bands()
+            .zip(roughness.mean_squares())
+            .map(|(b, r2)| r2 * self.band_average(b, &g))
+            .collect();
+        BandSpectrum::from_mean_squares(bands, ms, reference)
+    }
+}
+
+pub(crate) fn check_displacement(s: &BandSpectrum) -> Result<()> {
+    if s.reference() != Reference::Displacement {
+        return Err(Error::InvalidInput {
+            name: "roughness",
+            reason: "must be a displacement spectrum (dB re 1 µm)".into(),
+        });
+    }
+    Ok(())
+}
+
+/// `(1/Δf) ∫_band h(f) df` by the midpoint rule on 64 points.
+pub(crate) fn band_average(band: ThirdOctaveBand, h: impl Fn(f64) -> f64) -> f64 {
+    let (lo, hi) = (band.lower_hz(), band.upper_hz());
+    let n = 64;
+    let df = (hi - lo) / n as f64;
+    (0..n).map(|i| h(lo + (i as f64 + 0.5) * df)).sum::<f64>() / n as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spectrum::BandSet;
+    use crate::system::FnReceptance;
+
+    /// Wheel mass on a contact spring on a rigid rail: F/r = −1/(α_w + α_c) has its resonance
+    /// at √(k_H/M).
+    #[test]
+    fn mass_on_contact_spring_resonance() {
+        let m = 600.0;
+        let k = 1.44e9;
+        let wheel = crate::wheel::RigidWheel::new(m).unwrap();
+        let rigid = FnReceptance(|_w: f64| Complex64::new(0.0, 0.0));
+        let c = LinearCoupling::new(&wheel, &rigid, k).unwrap();
+        let w0 = (k / m).sqrt();
+        assert!(c.total_receptance(w0).norm() < 1e-12 * c.contact_receptance_m_per_n());
+        // quasi-static limit: the wheel follows the roughness, the force is −M ω² r ... → 0
+        let t = c.transfer(1.0);
+        assert!((t.wheel - 1.0).norm() < 1e-6);
+    }
+
+    #[test]
+    fn band_force_spectrum_is_energy_averaged() {
+        let wheel = crate::wheel::RigidWheel::default();
+        let track = crate::track::TimoshenkoTrack::standard();
+        let c = LinearCoupling::new(&wheel, &track, 1.4e9).unwrap();
+        let bands = BandSet::new(100.0, 1000.0).unwrap();
+        let r =
+            BandSpectrum::from_levels_db(bands, vec![0.0; bands.len()], Reference::Displacement)
+                .unwrap();
+        let f = c.force_spectrum(&r).unwrap();
+        for (b, ms) in bands.bands().zip(f.mean_squares()) {
+            // slow oracle: 2000-point trapezoid over the band
+            let n = 2000;
+            let (lo, hi) = (b.lower_hz(), b.upper_hz());
+            let mut acc = 0.0;
+            for i in 0..=n {
+                let fq = lo + (hi - lo) * i as f64 / n as f64;
+                let w = if i == 0 || i == n { 0.5 } else { 1.0 };
+                acc += w * c.transfer_hz(fq).force_n_per_m.norm_sqr();
+            }
+            let oracle = 1e-12 * acc / n as f64;
+            assert!((ms / oracle - 1.0).abs() < 1e-3, "{} Hz", b.nominal_hz());
+        }
+        let force_ref =
+            BandSpectrum::from_levels_db(bands, vec![0.0; bands.len()], Reference::Force).unwrap();
+        assert!(c.force_spectrum(&force_ref).is_err());
+    }
+}

@@ -1,0 +1,404 @@
+//! The time-domain solver against its oracles: eq. 3 for a linear contact, analytic limits,
+//! RK4's convergence order, and the adaptive integrator against a tiny-step reference.
+
+use std::f64::consts::PI;
+use std::ops::ControlFlow;
+use wheelrail::contact::{ContactLaw, Hertz, LinearContact};
+use wheelrail::excitation::{FnExcitation, Sinusoid, Smooth};
+use wheelrail::integrate::{DormandPrince, Integrator, Rk4};
+use wheelrail::linear::LinearCoupling;
+use wheelrail::solver::{InteractionSolver, RunSettings, Simulation};
+use wheelrail::system::{Receptance, StateSpaceModel};
+use wheelrail::track::{RationalTrack, TrackModel};
+use wheelrail::wheel::{MassSpringWheel, ModalWheel, RigidWheel, WheelModel};
+use wheelrail::{presets, Error};
+
+/// Least-squares amplitude of the component at `f` (with a constant) over the record.
+fn amplitude_at(sim: &Simulation, f: f64) -> f64 {
+    let w = 2.0 * PI * f;
+    let (mut scc, mut sss, mut scs, mut sc, mut ss, mut yc, mut ys, mut y1, mut y0) =
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let n = sim.len() as f64;
+    for (t, fo) in sim.time_s.iter().zip(&sim.force_n) {
+        let (c, s) = ((w * t).cos(), (w * t).sin());
+        let y = fo - sim.preload_n;
+        scc += c * c;
+        sss += s * s;
+        scs += c * s;
+        sc += c;
+        ss += s;
+        yc += y * c;
+        ys += y * s;
+        y1 += y;
+        y0 += 1.0;
+    }
+    let m = wheelrail::nalgebra::Matrix3::new(scc, scs, sc, scs, sss, ss, sc, ss, n);
+    let x = m
+        .lu()
+        .solve(&wheelrail::nalgebra::Vector3::new(yc, ys, y1))
+        .unwrap();
+    let _ = y0;
+    x[0].hypot(x[1])
+}
+
+fn check_against_eq3<W: WheelModel + Clone>(wheel: W, name: &str) {
+    let track = presets::standard_track_fit();
+    let w = 100e3;
+    let lin = LinearContact::about(&presets::hertz(), w).unwrap();
+    let coupling = LinearCoupling::new(&wheel, &track, lin.stiffness_n_per_m()).unwrap();
+    let solver = InteractionSolver::new(wheel.clone(), track.clone(), lin, Rk4::default());
+    let fs = 102_400.0;
+    for f in [63.0f64, 100.0, 250.0, 500.0, 1000.0, 2000.0, 4000.0] {
+        let amp = 1e-6;
+        // settle 0.3 s, then fit over an integer number of periods (~0.2 s)
+        let periods = (0.2 * f).round();
+        let dur = periods / f;
+        let sim = solver
+            .run(
+                &Sinusoid::new(amp, f).unwrap(),
+                &RunSettings::new(w, fs, dur).with_settling(0.3),
+            )
+            .unwrap();
+        let got = amplitude_at(&sim, f);
+        let expect = coupling.transfer_hz(f).force_n_per_m.norm() * amp;
+        let db = 20.0 * (got / expect).log10();
+        eprintln!("{name:<12} {f:>6} Hz: time domain {got:.4} N, eq. 3 {expect:.4} N, {db:+.4} dB");
+        assert!(db.abs() < 0.05, "{name} at {f} Hz: {db} dB");
+    }
+}
+
+#[test]
+fn linear_contact_matches_eq3_rigid_wheel() {
+    check_against_eq3(RigidWheel::default(), "rigid");
+}
+
+#[test]
+fn linear_contact_matches_eq3_mass_spring_wheel() {
+    check_against_eq3(MassSpringWheel::default(), "mass-spring");
+}
+
+#[test]
+fn linear_contact_matches_eq3_modal_wheel() {
+    check_against_eq3(ModalWheel::synthetic_freight(), "modal");
+}
+
+#[test]
+fn zero_roughness_keeps_the_static_force() {
+    let w = 75e3;
+    let track = presets::standard_track_fit();
+    let check = |sim: Simulation, what: &str| {
+        let dev = sim
+            .force_n
+            .iter()
+            .map(|f| (f / w - 1.0).abs())
+            .fold(0.0, f64::max);
+        assert!(dev < 1e-9, "{what}: relative deviation {dev:e}");
+    };
+    let s = RunSettings::new(w, 20_000.0, 2.0);
+    check(
+        InteractionSolver::new(
+            RigidWheel::default(),
+            track.clone(),
+            presets::hertz(),
+            Rk4::default(),
+        )
+        .run(&Smooth, &s)
+        .unwrap(),
+        "rigid, RK4",
+    );
+    check(
+        InteractionSolver::new(
+            MassSpringWheel::default(),
+            track.clone(),
+            presets::hertz(),
+            Rk4::default(),
+        )
+        .run(&Smooth, &s)
+        .unwrap(),
+        "mass-spring, RK4",
+    );
+    check(
+        InteractionSolver::new(
+            ModalWheel::synthetic_freight(),
+            track.clone(),
+            presets::hertz(),
+            Rk4::default(),
+        )
+        .run(&Smooth, &RunSettings::new(w, 20_000.0, 0.5))
+        .unwrap(),
+        "modal, RK4",
+    );
+    check(
+        InteractionSolver::new(
+            RigidWheel::default(),
+            track,
+            presets::hertz(),
+            DormandPrince::default(),
+        )
+        .run(&Smooth, &s)
+        .unwrap(),
+        "rigid, Dormand-Prince",
+    );
+}
+
+/// A track 1e5 times stiffer than the contact: H = b/(s + a), H(0) = 1e-14 m/N, pole at 1e5 rad/s.
+fn near_rigid_track() -> RationalTrack {
+    RationalTrack::new(vec![1e-9], vec![1e5]).unwrap()
+}
+
+/// The wheel mass bouncing on the linearised Hertz spring: f0 = √(k_H/M)/2π (≈ 246 Hz at
+/// 100 kN, 600 kg), measured from zero crossings of the free vibration after a small bump.
+#[test]
+fn wheel_on_contact_spring_natural_frequency() {
+    let w = 100e3;
+    let hertz = presets::hertz();
+    let k_h = hertz.linear_stiffness(w).unwrap();
+    let m = 600.0;
+    // series compliance of the near-rigid track (1e-14 m/N) shifts it by 7e-6 relative
+    let k_eff = 1.0 / (1.0 / k_h + 1e-14);
+    let f0 = (k_eff / m).sqrt() / (2.0 * PI);
+    let bump = FnExcitation(|t: f64| {
+        if t < 1e-3 {
+            1e-7 * (PI * t / 1e-3).sin().powi(2)
+        } else {
+            0.0
+        }
+    });
+    let solver = InteractionSolver::new(
+        RigidWheel::new(m).unwrap(),
+        near_rigid_track(),
+        hertz,
+        Rk4::default(),
+    );
+    let sim = solver
+        .run(&bump, &RunSettings::new(w, 200_000.0, 0.2))
+        .unwrap();
+    let start = (0.01 * sim.sample_rate_hz) as usize;
+    let x: Vec<f64> = sim.force_n[start..].iter().map(|f| f - w).collect();
+    let crossings: Vec<f64> = x
+        .windows(2)
+        .enumerate()
+        .filter(|(_, p)| p[0] <= 0.0 && p[1] > 0.0)
+        .map(|(i, p)| {
+            (start + i) as f64 / sim.sample_rate_hz + p[0] / (p[0] - p[1]) / sim.sample_rate_hz
+        })
+        .collect();
+    let n = crossings.len() - 1;
+    let f = n as f64 / (crossings[n] - crossings[0]);
+    assert!(
+        (f / f0 - 1.0).abs() < 1e-3,
+        "measured {f} Hz, analytic {f0} Hz"
+    );
+}
+
+/// After a slow ramp of the roughness by h, the wheel has risen... sunk by h and the contact is
+/// back at its Hertzian static deflection d0 = (W/C_H)^{2/3}.
+#[test]
+fn static_deflection_after_a_slow_step() {
+    let w = 50e3;
+    let hertz = Hertz::new(9.41e10).unwrap();
+    let d0 = (w / 9.41e10f64).powf(2.0 / 3.0);
+    let h = 20e-6;
+    let ramp = FnExcitation(move |t: f64| {
+        h * if t < 0.2 {
+            0.5 - 0.5 * (PI * t / 0.2).cos()
+        } else {
+            1.0
+        }
+    });
+    let track = presets::standard_track_fit();
+    let solver =
+        InteractionSolver::new(RigidWheel::default(), track.clone(), hertz, Rk4::default());
+    let sim = solver
+        .run(&ramp, &RunSettings::new(w, 10_000.0, 1.5))
+        .unwrap();
+    let last = sim.len() - 1;
+    assert!(
+        (sim.compression_m[last] / d0 - 1.0).abs() < 1e-4,
+        "{} vs {d0}",
+        sim.compression_m[last]
+    );
+    let x_r0 = track.static_receptance_m_per_n() * w;
+    assert!((sim.rail_displacement_m[last] / x_r0 - 1.0).abs() < 1e-4);
+    assert!((sim.wheel_displacement_m[last] - (x_r0 + d0 + h)).abs() < 1e-3 * h);
+}
+
+fn nonlinear_reference_solver<I: Integrator>(
+    i: I,
+) -> InteractionSolver<MassSpringWheel, RationalTrack, Hertz, I> {
+    InteractionSolver::new(
+        MassSpringWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        i,
+    )
+}
+
+/// Fixed-step RK4 is fourth order: halving the step cuts the error ≈ 16×.
+#[test]
+fn rk4_convergence_order() {
+    let exc = Sinusoid::new(20e-6, 700.0).unwrap();
+    let settings = RunSettings::new(100e3, 10_000.0, 0.02);
+    let reference = nonlinear_reference_solver(Rk4::with_substeps(2048))
+        .run(&exc, &settings)
+        .unwrap();
+    let err = |n: usize| {
+        let s = nonlinear_reference_solver(Rk4::with_substeps(n))
+            .run(&exc, &settings)
+            .unwrap();
+        s.force_n
+            .iter()
+            .zip(&reference.force_n)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    let (e1, e2, e3) = (err(16), err(32), err(64));
+    let (r1, r2) = (e1 / e2, e2 / e3);
+    eprintln!("RK4 errors {e1:e} {e2:e} {e3:e}, ratios {r1:.2} {r2:.2}");
+    assert!(
+        r1 > 12.0 && r1 < 20.0 && r2 > 12.0 && r2 < 20.0,
+        "ratios {r1} {r2}"
+    );
+}
+
+/// The adaptive integrator agrees with the tiny-step RK4 reference to its tolerance, also
+/// through loss and regain of contact.
+#[test]
+fn dormand_prince_matches_tiny_step_reference() {
+    // large enough to lose contact: above 1 kHz d ≈ r, and r = 1.5 d0
+    let exc = Sinusoid::new(150e-6, 1000.0).unwrap();
+    let settings = RunSettings::new(100e3, 10_000.0, 0.03);
+    let reference = nonlinear_reference_solver(Rk4::with_substeps(1024))
+        .run(&exc, &settings)
+        .unwrap();
+    assert!(
+        reference.contact_loss_fraction() > 0.05,
+        "the case must lose contact"
+    );
+    for rtol in [1e-6, 1e-9] {
+        let dp = DormandPrince {
+            rtol,
+            ..DormandPrince::default()
+        };
+        let sim = nonlinear_reference_solver(dp).run(&exc, &settings).unwrap();
+        let err = sim
+            .force_n
+            .iter()
+            .zip(&reference.force_n)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+            / reference.peak_force_n();
+        eprintln!(
+            "Dormand-Prince rtol {rtol:e}: max force error {err:e} of peak, {:?}",
+            sim.stats
+        );
+        assert!(err < 20.0 * rtol, "rtol {rtol}: error {err}");
+        assert!(sim.stats.events_located > 0);
+    }
+}
+
+#[test]
+fn too_coarse_steps_and_bad_settings_are_refused() {
+    let solver = InteractionSolver::new(
+        MassSpringWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::one_step_per_sample(),
+    );
+    match solver.run(&Smooth, &RunSettings::new(100e3, 20_000.0, 0.1)) {
+        Err(Error::SampleRateTooLow {
+            min_sample_rate_hz, ..
+        }) => {
+            assert!(min_sample_rate_hz > 20_000.0);
+            // and the minimum it names is enough
+            solver
+                .run(
+                    &Smooth,
+                    &RunSettings::new(100e3, min_sample_rate_hz * 1.01, 0.01),
+                )
+                .unwrap();
+        }
+        other => panic!("expected SampleRateTooLow, got {other:?}"),
+    }
+    let ok = InteractionSolver::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+    );
+    for s in [
+        RunSettings::new(0.0, 1e4, 0.1),
+        RunSettings::new(1e5, 0.0, 0.1),
+        RunSettings::new(1e5, 1e4, -0.1),
+        RunSettings::new(1e5, 1e4, f64::NAN),
+        RunSettings::new(1e5, 1e4, 0.1).with_settling(-1.0),
+    ] {
+        assert!(ok.run(&Smooth, &s).is_err(), "{s:?}");
+    }
+    let nan = FnExcitation(|t: f64| if t > 0.05 { f64::NAN } else { 0.0 });
+    assert!(ok.run(&nan, &RunSettings::new(1e5, 1e4, 0.1)).is_err());
+}
+
+/// A contact law that blows up is reported as divergence, not returned as NaN.
+#[test]
+fn divergence_is_an_error() {
+    struct Exploding;
+    impl ContactLaw for Exploding {
+        fn force(&self, d: f64) -> f64 {
+            1e9 * d * (1.0 + 1e12 * d * d).exp()
+        }
+        fn stiffness(&self, _d: f64) -> f64 {
+            1e9
+        }
+        fn static_compression(&self, w: f64) -> wheelrail::Result<f64> {
+            Ok(w / 1e9)
+        }
+    }
+    let solver = InteractionSolver::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        Exploding,
+        Rk4::default(),
+    );
+    let e = solver
+        .run(
+            &Sinusoid::new(1e-4, 100.0).unwrap(),
+            &RunSettings::new(1e5, 1e4, 0.1),
+        )
+        .unwrap_err();
+    assert!(matches!(e, Error::Diverged { .. }), "{e:?}");
+}
+
+#[test]
+fn observer_reports_progress_and_cancels() {
+    let solver = InteractionSolver::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+    );
+    let mut seen = Vec::new();
+    let mut obs = |t: f64, frac: f64| {
+        seen.push((t, frac));
+        if frac > 0.5 {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    };
+    let e = solver
+        .run_observed(&Smooth, &RunSettings::new(1e5, 1e4, 1.0), &mut obs)
+        .unwrap_err();
+    assert!(matches!(e, Error::Cancelled { .. }));
+    assert!(seen.len() > 10 && seen.windows(2).all(|p| p[1].1 > p[0].1));
+}
+
+#[test]
+fn receptances_used_by_the_solver_are_the_models() {
+    // sanity of the composition: the fitted track's static receptance sets the rail's
+    // static displacement
+    let t = presets::standard_track_fit();
+    let mut z = vec![0.0; 4];
+    t.static_state(1e5, &mut z);
+    assert!((t.output(&z) - t.receptance(0.0).re * 1e5).abs() < 1e-15);
+}
