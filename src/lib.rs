@@ -27,6 +27,32 @@
 //! # Ok::<(), wheelrail::Error>(())
 //! ```
 //!
+//! A non-linear time-domain run — rigid wheel, the paper's fitted fourth-order track, Hertzian
+//! contact — compared with the linear model on the same roughness:
+//!
+//! ```
+//! use wheelrail::contact::LinearContact;
+//! use wheelrail::integrate::Rk4;
+//! use wheelrail::roughness::{PaperRoughness, Synthesis};
+//! use wheelrail::solver::{InteractionSolver, RunSettings};
+//! use wheelrail::spectrum::BandSet;
+//! use wheelrail::{presets, wheel::RigidWheel};
+//!
+//! let (w, v, fs) = (50e3, 100.0 / 3.6, 32_768.0);
+//! let r = PaperRoughness::Corrugated.spectrum(v)?.synthesize(&Synthesis::new(v, fs, 16_384, 1))?;
+//! let settings = RunSettings::new(w, fs, 0.5).with_settling(0.05);
+//! let hertz = presets::hertz();
+//! let nl = InteractionSolver::new(RigidWheel::default(), presets::standard_track_fit(), hertz, Rk4::default())
+//!     .run(&r, &settings)?;
+//! let lin = InteractionSolver::new(RigidWheel::default(), presets::standard_track_fit(), LinearContact::about(&hertz, w)?, Rk4::default())
+//!     .run(&r, &settings)?;
+//! let bands = BandSet::rolling_noise();
+//! let diff = nl.force_band_spectrum(bands)?.difference_db(&lin.force_band_spectrum(bands)?)?;
+//! assert_eq!(diff.len(), 21);
+//! assert!(nl.min_force_n() >= 0.0 && lin.min_force_n() < nl.min_force_n()); // the linear spring pulls
+//! # Ok::<(), wheelrail::Error>(())
+//! ```
+//!
 //! ## Conventions (stated once, used everywhere)
 //!
 //! * **Units**: SI throughout — N, m, s, kg, Hz, Pa. Names carry their unit where it is not
@@ -54,6 +80,11 @@
 //! * [`wheel`] — rigid, mass–spring and modal wheels.
 //! * [`track`] — Timoshenko and Euler–Bernoulli tracks and the fitted rational track.
 //! * [`presets`] — the reference parameter sets.
+//! * [`excitation`] — roughness histories, sinusoids and profiles as time inputs `r(t)`.
+//! * [`integrate`] — fixed-step RK4 and adaptive Dormand–Prince integrators.
+//! * [`solver`] — the generic time-domain [`InteractionSolver`](solver::InteractionSolver).
+//! * [`linear`] — frequency-domain coupling (paper eq. 3), scalar and matrix.
+//! * [`scenario`] (feature `serde`) — JSON scenario files.
 //!
 //! ## Feature flags
 //!
@@ -71,6 +102,8 @@ pub mod integrate;
 pub mod linear;
 pub mod presets;
 pub mod roughness;
+#[cfg(feature = "serde")]
+pub mod scenario;
 pub mod solver;
 pub mod spectrum;
 pub mod system;

@@ -9,6 +9,7 @@ use crate::spectrum::{BandSet, BandSpectrum, Reference};
 use crate::track::TrackModel;
 use crate::wheel::WheelModel;
 use nalgebra::{DMatrix, DVector};
+use std::cell::Cell;
 use std::ops::ControlFlow;
 
 /// Settings of one run.
@@ -157,13 +158,27 @@ struct Coupled<'a, W, T, C, E: ?Sized> {
     preload_n: f64,
     n_track: usize,
     max_rate: f64,
+    /// The last excitation evaluation `(t, r(t))`: RK4 evaluates the midpoint twice and the end
+    /// of one step is the start of the next, so this saves a quarter to a half of the calls.
+    last_r: Cell<(f64, f64)>,
 }
 
 impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> Coupled<'_, W, T, C, E> {
     #[inline]
+    fn excitation_at(&self, t: f64) -> f64 {
+        let (tc, rc) = self.last_r.get();
+        if tc.to_bits() == t.to_bits() {
+            return rc;
+        }
+        let r = self.excitation.displacement_m(t);
+        self.last_r.set((t, r));
+        r
+    }
+
+    #[inline]
     fn compression(&self, t: f64, y: &[f64]) -> f64 {
         let (z, w) = y.split_at(self.n_track);
-        self.wheel.output(w) - self.track.output(z) - self.excitation.displacement_m(t)
+        self.wheel.output(w) - self.track.output(z) - self.excitation_at(t)
     }
 }
 
@@ -332,6 +347,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             preload_n: w,
             n_track: self.track.state_dim(),
             max_rate: self.coupled_max_rate(w)?,
+            last_r: Cell::new((f64::NAN, 0.0)),
         };
         let plan = self.integrator.plan(&sys, dt).map_err(|e| match e {
             Error::StepTooCoarse {
@@ -386,7 +402,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             let (z, wh) = y.split_at(nt);
             let x_r = self.track.output(z);
             let x_w = self.wheel.output(wh);
-            let r = excitation.displacement_m(ti);
+            let r = sys.excitation_at(ti);
             let d = x_w - x_r - r;
             let f = self.contact.force(d);
             if !f.is_finite() {

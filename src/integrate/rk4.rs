@@ -135,24 +135,32 @@ impl Integrator for Rk4 {
     ) -> Result<()> {
         let h = (t1 - t0) / *substeps as f64;
         let n = y.len();
+        let ws_ = &mut *ws;
+        let (k1, k2, k3, k4, tmp) = (
+            &mut ws_.k1[..n],
+            &mut ws_.k2[..n],
+            &mut ws_.k3[..n],
+            &mut ws_.k4[..n],
+            &mut ws_.tmp[..n],
+        );
         for i in 0..*substeps {
             let t = t0 + i as f64 * h;
-            sys.rhs(t, y, &mut ws.k1);
-            for j in 0..n {
-                ws.tmp[j] = y[j] + 0.5 * h * ws.k1[j];
+            sys.rhs(t, y, k1);
+            for ((x, y), k) in tmp.iter_mut().zip(y.iter()).zip(k1.iter()) {
+                *x = y + 0.5 * h * k;
             }
-            sys.rhs(t + 0.5 * h, &ws.tmp, &mut ws.k2);
-            for j in 0..n {
-                ws.tmp[j] = y[j] + 0.5 * h * ws.k2[j];
+            sys.rhs(t + 0.5 * h, tmp, k2);
+            for ((x, y), k) in tmp.iter_mut().zip(y.iter()).zip(k2.iter()) {
+                *x = y + 0.5 * h * k;
             }
-            sys.rhs(t + 0.5 * h, &ws.tmp, &mut ws.k3);
-            for j in 0..n {
-                ws.tmp[j] = y[j] + h * ws.k3[j];
+            sys.rhs(t + 0.5 * h, tmp, k3);
+            for ((x, y), k) in tmp.iter_mut().zip(y.iter()).zip(k3.iter()) {
+                *x = y + h * k;
             }
-            sys.rhs(t + h, &ws.tmp, &mut ws.k4);
+            sys.rhs(t + h, tmp, k4);
             let mut finite = true;
             for j in 0..n {
-                y[j] += h / 6.0 * (ws.k1[j] + 2.0 * (ws.k2[j] + ws.k3[j]) + ws.k4[j]);
+                y[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
                 finite &= y[j].is_finite();
             }
             if !finite {

@@ -99,10 +99,13 @@ impl RoughnessHistory {
     /// periodic by construction).
     pub fn value_at(&self, t_s: f64) -> f64 {
         let n = self.samples.len();
-        let pos = (t_s * self.sample_rate_hz).rem_euclid(n as f64);
-        let i = pos.floor() as usize % n;
-        let frac = pos - pos.floor();
-        let j = (i + 1) % n;
+        let mut pos = t_s * self.sample_rate_hz;
+        if !(0.0..n as f64).contains(&pos) {
+            pos = pos.rem_euclid(n as f64);
+        }
+        let i = (pos as usize).min(n - 1);
+        let frac = pos - i as f64;
+        let j = if i + 1 == n { 0 } else { i + 1 };
         self.samples[i] + frac * (self.samples[j] - self.samples[i])
     }
 

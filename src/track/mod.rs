@@ -9,7 +9,7 @@
 //!
 //! A track is driven by the contact force `F` (N, downward on the rail) and its output is the
 //! rail displacement `x_r` (m, downward). Every track gives its point receptance through
-//! [`Receptance`](crate::system::Receptance); tracks that can run in the time domain implement
+//! [`Receptance`]; tracks that can run in the time domain implement
 //! [`TrackModel`].
 
 mod euler_bernoulli;

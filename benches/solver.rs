@@ -1,0 +1,156 @@
+#![allow(clippy::needless_range_loop)]
+//! Cost of one RK4 step of the non-linear model (standard order-4 track + Hertz) at 102.4 kHz
+//! with the rigid, mass–spring and 12-mode wheels. Reported per output sample: divide by the
+//! substep count printed for the stiffer wheels.
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use std::hint::black_box;
+use wheelrail::excitation::Sinusoid;
+use wheelrail::integrate::Rk4;
+use wheelrail::presets;
+use wheelrail::roughness::{PaperRoughness, Synthesis};
+use wheelrail::solver::{InteractionSolver, RunSettings};
+use wheelrail::wheel::{MassSpringWheel, ModalWheel, RigidWheel, WheelModel};
+
+const FS: f64 = 102_400.0;
+const N: u64 = 102_400;
+
+fn bench_wheel<W: WheelModel + Clone>(c: &mut Criterion, name: &str, wheel: W) {
+    let solver = InteractionSolver::new(
+        wheel,
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+    );
+    let settings = RunSettings::new(100e3, FS, N as f64 / FS);
+    let v = 100.0 / 3.6;
+    let rough = PaperRoughness::Moderate
+        .spectrum(v)
+        .unwrap()
+        .synthesize(&Synthesis::new(v, FS, N as usize, 1))
+        .unwrap();
+    let sine = Sinusoid::new(10e-6, 800.0).unwrap();
+    let rate = solver.coupled_max_rate(100e3).unwrap();
+    let substeps = ((1.0 / FS) * rate / 0.5).ceil().max(1.0);
+    eprintln!("{name}: {substeps} RK4 substep(s) per sample at {FS} Hz");
+    let mut g = c.benchmark_group(format!("RK4 non-linear, {name} wheel, 1 s at 102.4 kHz"));
+    g.throughput(Throughput::Elements(N));
+    g.sample_size(10);
+    g.bench_function("sinusoidal roughness", |b| {
+        b.iter(|| solver.run(black_box(&sine), &settings).unwrap())
+    });
+    g.bench_function("synthesised roughness", |b| {
+        b.iter(|| solver.run(black_box(&rough), &settings).unwrap())
+    });
+    g.finish();
+}
+
+/// The marginal cost of one RK4 step, without the per-sample recording: compare a run with one
+/// substep per sample and one with five (the difference is four steps per sample).
+fn bench_step(c: &mut Criterion) {
+    let settings = RunSettings::new(100e3, FS, N as f64 / FS);
+    let sine = Sinusoid::new(10e-6, 800.0).unwrap();
+    let mut g = c.benchmark_group("RK4 non-linear, rigid wheel, sinusoid: substeps per sample");
+    g.throughput(Throughput::Elements(N));
+    g.sample_size(20);
+    for n in [1usize, 5] {
+        let solver = InteractionSolver::new(
+            RigidWheel::default(),
+            presets::standard_track_fit(),
+            presets::hertz(),
+            Rk4::with_substeps(n),
+        );
+        g.bench_function(format!("{n}"), |b| {
+            b.iter(|| solver.run(black_box(&sine), &settings).unwrap())
+        });
+    }
+    g.finish();
+}
+
+/// A hand-specialised loop of the same model (fixed arrays, the track in the same scaled
+/// companion form, three sin() per step), to see what the generic solver costs over it.
+fn bench_hand_specialised(c: &mut Criterion) {
+    let track = presets::standard_track_fit();
+    let c_h = presets::hertz().hertz_constant();
+    let w = 100e3;
+    let m = 600.0;
+    let w0 = track.time_scale_rad_per_s();
+    let n = track.order();
+    let a: Vec<f64> = track
+        .denominator()
+        .iter()
+        .enumerate()
+        .map(|(i, ai)| ai / w0.powi(i as i32 + 1))
+        .collect();
+    let cc: Vec<f64> = (0..n)
+        .map(|j| track.numerator()[n - 1 - j] / w0.powi((n - j) as i32))
+        .collect();
+    let (a1, a2, a3, a4) = (a[0], a[1], a[2], a[3]);
+    let (c1, c2, c3, c4) = (cc[0], cc[1], cc[2], cc[3]);
+    let amp = 10e-6;
+    let om = 2.0 * std::f64::consts::PI * 800.0;
+    let h = 1.0 / FS;
+    let f = |y: &[f64; 6], r: f64| -> [f64; 6] {
+        let xr = c1 * y[0] + c2 * y[1] + c3 * y[2] + c4 * y[3];
+        let d = y[4] - xr - r;
+        let force = if d > 0.0 { c_h * d * d.sqrt() } else { 0.0 };
+        [
+            w0 * y[1],
+            w0 * y[2],
+            w0 * y[3],
+            w0 * (force - a4 * y[0] - a3 * y[1] - a2 * y[2] - a1 * y[3]),
+            y[5],
+            (w - force) / m,
+        ]
+    };
+    let d0 = (w / c_h).powf(2.0 / 3.0);
+    let z0 = w / a4;
+    let y0 = [z0, 0.0, 0.0, 0.0, c4 * z0 + d0, 0.0];
+    let mut g = c.benchmark_group("hand-specialised RK4, rigid wheel, sinusoid, 1 s at 102.4 kHz");
+    g.throughput(Throughput::Elements(N));
+    g.sample_size(20);
+    g.bench_function("fixed arrays", |b| {
+        b.iter(|| {
+            let mut y = y0;
+            let mut peak = 0.0f64;
+            for i in 0..N {
+                let t = i as f64 * h;
+                let (r0, rm, r1) = (
+                    amp * (om * t).sin(),
+                    amp * (om * (t + 0.5 * h)).sin(),
+                    amp * (om * (t + h)).sin(),
+                );
+                let k1 = f(&y, r0);
+                let mut tmp = [0.0; 6];
+                for j in 0..6 {
+                    tmp[j] = y[j] + 0.5 * h * k1[j];
+                }
+                let k2 = f(&tmp, rm);
+                for j in 0..6 {
+                    tmp[j] = y[j] + 0.5 * h * k2[j];
+                }
+                let k3 = f(&tmp, rm);
+                for j in 0..6 {
+                    tmp[j] = y[j] + h * k3[j];
+                }
+                let k4 = f(&tmp, r1);
+                for j in 0..6 {
+                    y[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+                }
+                peak = peak.max(y[4]);
+            }
+            black_box(peak)
+        })
+    });
+    g.finish();
+}
+
+fn bench(c: &mut Criterion) {
+    bench_wheel(c, "rigid", RigidWheel::default());
+    bench_wheel(c, "mass-spring", MassSpringWheel::default());
+    bench_wheel(c, "12-mode", ModalWheel::synthetic_freight());
+    bench_step(c);
+    bench_hand_specialised(c);
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
