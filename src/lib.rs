@@ -84,6 +84,9 @@
 //! * [`integrate`] — fixed-step RK4 and adaptive Dormand–Prince integrators.
 //! * [`solver`] — the generic time-domain [`InteractionSolver`](solver::InteractionSolver).
 //! * [`linear`] — frequency-domain coupling (paper eq. 3), scalar and matrix.
+//! * [`study`] — the paper's roughness study (Figs 4–5), parallel sweeps, the linear-validity
+//!   advisor.
+//! * [`hybrid`] — the equivalent roughness of a non-linear contact force (paper §3.2).
 //! * [`scenario`] (feature `serde`) — JSON scenario files.
 //!
 //! ## Feature flags
@@ -98,6 +101,7 @@
 pub mod contact;
 pub mod error;
 pub mod excitation;
+pub mod hybrid;
 pub mod integrate;
 pub mod linear;
 pub mod presets;
@@ -106,6 +110,7 @@ pub mod roughness;
 pub mod scenario;
 pub mod solver;
 pub mod spectrum;
+pub mod study;
 pub mod system;
 pub mod track;
 pub mod wheel;

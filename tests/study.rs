@@ -1,0 +1,212 @@
+//! The paper's §2 claims (REFERENCE §13.1) on a short study, parallel = serial, and the hybrid
+//! method's small-roughness limit.
+
+use wheelrail::hybrid::equivalent_roughness;
+use wheelrail::linear::LinearCoupling;
+use wheelrail::roughness::PaperRoughness;
+use wheelrail::study::{advise, RoughnessStudy, StudyCase, StudyConfig, StudyResult};
+use wheelrail::ContactLaw;
+use wheelrail::{presets, wheel::RigidWheel};
+
+fn study(seeds: usize) -> RoughnessStudy<RigidWheel, wheelrail::track::RationalTrack> {
+    let config = StudyConfig {
+        duration_s: 0.5,
+        settle_s: 0.1,
+        seeds,
+        ..StudyConfig::default()
+    };
+    RoughnessStudy::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        config,
+    )
+}
+
+fn cases(v: f64) -> Vec<(PaperRoughness, StudyCase)> {
+    let mut out = Vec::new();
+    for c in PaperRoughness::ALL {
+        for w in presets::PAPER_LOADS_N {
+            out.push((
+                c,
+                StudyCase {
+                    spectrum: c.spectrum(v).unwrap(),
+                    load_n: w,
+                    speed_m_per_s: v,
+                },
+            ));
+        }
+    }
+    out
+}
+
+#[test]
+fn paper_section_2_claims() {
+    let v = 120.0 / 3.6;
+    let cs = cases(v);
+    let s = study(1);
+    let res: Vec<StudyResult> = s
+        .sweep(&cs.iter().map(|c| c.1.clone()).collect::<Vec<_>>())
+        .unwrap();
+    let get = |c: PaperRoughness, w_kn: f64| {
+        cs.iter()
+            .zip(&res)
+            .find(|((k, case), _)| *k == c && (case.load_n - w_kn * 1e3).abs() < 1.0)
+            .unwrap()
+            .1
+    };
+    let max_band = |r: &StudyResult| r.difference_db.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    // R3: 7.6 µm — linear ≈ non-linear at every load, every band within 0.5 dB
+    for w in [10.0, 15.0, 25.0, 35.0, 50.0, 70.0, 100.0] {
+        let r = get(PaperRoughness::Moderate, w);
+        assert!(max_band(r) < 0.5, "moderate {w} kN: {} dB", max_band(r));
+    }
+    // R4: 13.2 µm — deviations only at the two lowest loads
+    for w in [25.0, 35.0, 50.0, 70.0, 100.0] {
+        assert!(get(PaperRoughness::Intermediate, w).mean_abs_difference_db <= 0.3);
+    }
+    for w in [10.0, 15.0] {
+        assert!(
+            get(PaperRoughness::Intermediate, w).mean_abs_difference_db
+                > get(PaperRoughness::Intermediate, 25.0).mean_abs_difference_db
+        );
+    }
+    // R5: 25 µm — small for W ≥ 50 kN, significant below
+    for w in [50.0, 70.0, 100.0] {
+        assert!(
+            get(PaperRoughness::Corrugated, w).mean_abs_difference_db <= 0.7,
+            "corrugated {w} kN"
+        );
+    }
+    for w in [10.0, 15.0, 25.0, 35.0] {
+        assert!(
+            get(PaperRoughness::Corrugated, w).mean_abs_difference_db >= 1.0,
+            "corrugated {w} kN"
+        );
+    }
+    // R6: 50 µm — significant at all loads but 100 kN, decreasing with load
+    let ext: Vec<f64> = presets::PAPER_LOADS_N
+        .iter()
+        .map(|w| get(PaperRoughness::Extreme, w / 1e3).mean_abs_difference_db)
+        .collect();
+    assert!(ext.windows(2).all(|p| p[1] < p[0]), "{ext:?}");
+    assert!(ext[..6].iter().all(|d| *d >= 1.0) && ext[6] < ext[5]);
+    // R7/R8: small below r/d0 = 1/3, no contact loss below 0.3, > 1 % by 0.45–0.5, growth above 1/2
+    for r in &res {
+        if r.ratio() < 1.0 / 3.0 {
+            assert!(
+                r.mean_abs_difference_db < 0.4,
+                "ratio {}: {}",
+                r.ratio(),
+                r.mean_abs_difference_db
+            );
+        }
+        if r.ratio() < 0.3 {
+            assert!(
+                r.contact_loss_fraction < 1e-3,
+                "ratio {}: loss {}",
+                r.ratio(),
+                r.contact_loss_fraction
+            );
+        }
+        if r.ratio() > 0.45 {
+            assert!(
+                r.contact_loss_fraction > 0.01,
+                "ratio {}: loss {}",
+                r.ratio(),
+                r.contact_loss_fraction
+            );
+        }
+        if r.ratio() > 1.0 {
+            assert!(r.mean_abs_difference_db > 1.0);
+        }
+        // R9: peaks of 2–3.5 W before contact loss sets in
+        if r.contact_loss_fraction == 0.0 && (0.25..=0.35).contains(&r.ratio()) {
+            assert!(
+                (2.0..=3.5).contains(&r.peak_force_ratio),
+                "ratio {}: peak {}",
+                r.ratio(),
+                r.peak_force_ratio
+            );
+        }
+    }
+    // the advisor against the time domain
+    let agree = cs
+        .iter()
+        .zip(&res)
+        .filter(|((_, c), r)| {
+            let a = advise(
+                &c.spectrum,
+                v,
+                c.load_n,
+                &s.wheel,
+                &s.track,
+                &s.hertz,
+                s.config.synthesis_bands,
+            )
+            .unwrap();
+            a.linear_within_1_db() == (r.mean_abs_difference_db < 1.0)
+        })
+        .count();
+    eprintln!("advisor agrees in {agree} of 28 cases");
+    assert!(agree >= 25, "advisor agrees in only {agree} of 28 cases");
+}
+
+#[test]
+fn parallel_equals_serial() {
+    let v = 100.0 / 3.6;
+    let cs: Vec<StudyCase> = cases(v).into_iter().step_by(5).map(|c| c.1).collect();
+    let s = study(2);
+    assert_eq!(s.sweep(&cs).unwrap(), s.sweep_serial(&cs).unwrap());
+}
+
+/// At small roughness the non-linear force maps back to the input roughness (hybrid method).
+#[test]
+fn equivalent_roughness_equals_input_at_small_roughness() {
+    let v = 100.0 / 3.6;
+    let w = 100e3;
+    let s = study(1);
+    let hertz = presets::hertz();
+    let d0 = hertz.static_compression(w).unwrap();
+    let spectrum = PaperRoughness::Moderate
+        .spectrum(v)
+        .unwrap()
+        .scaled_to_rms(0.05 * d0, v, 250.0, 5000.0)
+        .unwrap();
+    let r = s
+        .run_case(
+            &StudyCase {
+                spectrum: spectrum.clone(),
+                load_n: w,
+                speed_m_per_s: v,
+            },
+            0,
+        )
+        .unwrap();
+    let simple =
+        LinearCoupling::new(&s.wheel, &s.track, hertz.linear_stiffness(w).unwrap()).unwrap();
+    let req = equivalent_roughness(&r.nonlinear, &simple).unwrap();
+    let input = spectrum.to_frequency_bands(v, s.config.bands).unwrap();
+    for (d, b) in req
+        .difference_db(&input)
+        .unwrap()
+        .iter()
+        .zip(s.config.bands.bands())
+    {
+        assert!(d.abs() < 0.5, "{} Hz: {d} dB", b.nominal_hz());
+    }
+}
+
+#[test]
+fn unresolvable_bands_are_refused() {
+    let mut s = study(1);
+    s.config.sample_rate_hz = 8000.0;
+    let v = 30.0;
+    let c = StudyCase {
+        spectrum: PaperRoughness::Moderate.spectrum(v).unwrap(),
+        load_n: 1e5,
+        speed_m_per_s: v,
+    };
+    let e = s.run_case(&c, 0).unwrap_err();
+    assert!(e.to_string().contains("Nyquist"), "{e}");
+}
