@@ -87,6 +87,7 @@
 //! * [`study`] — the paper's roughness study (Figs 4–5), parallel sweeps, the linear-validity
 //!   advisor.
 //! * [`hybrid`] — the equivalent roughness of a non-linear contact force (paper §3.2).
+//! * [`defect`] — wheel flats, rail joints and the geometric filter of a rolling wheel.
 //! * [`scenario`] (feature `serde`) — JSON scenario files.
 //!
 //! ## Feature flags
@@ -99,6 +100,7 @@
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
 pub mod contact;
+pub mod defect;
 pub mod error;
 pub mod excitation;
 pub mod hybrid;

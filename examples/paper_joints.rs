@@ -1,0 +1,255 @@
+//! Rail joints (paper §4, Figs 12–13) and the modal wheel at a joint (§5, Figs 14–15).
+//!
+//! * peak force and the energy of the force within 0.125 s around the joint for step-up and
+//!   step-down joints (1–3 mm, 7 mm gap), dipped joints (5 and 10 mm over 0.5 m) and their
+//!   combinations, 50–200 km/h, 100 kN, rigid wheel;
+//! * a 5 mm dipped joint with a 1 mm step-up at 80 km/h: rigid-mass wheel against the 12-mode
+//!   wheel (time histories and force spectra), and the mass-wheel spectrum corrected by the hybrid
+//!   method (equivalent roughness through the modal wheel's linear model).
+//!
+//! Run: `cargo run --release --example paper_joints` (`-- --quick` for fewer speeds).
+
+mod common;
+
+use common::{plot, write_csv, Axes, Series};
+use wheelrail::defect::RailJoint;
+use wheelrail::hybrid;
+use wheelrail::integrate::Rk4;
+use wheelrail::linear::LinearCoupling;
+use wheelrail::solver::{InteractionSolver, RunSettings, Simulation};
+use wheelrail::spectrum::{BandSet, BandSpectrum};
+use wheelrail::wheel::{ModalWheel, RigidWheel, WheelModel};
+use wheelrail::{presets, Result};
+
+const W: f64 = 100e3;
+const FS: f64 = 102_400.0;
+const WINDOW_S: f64 = 0.125;
+
+/// A wheel passing `joint` at `kmh`; the record is the 0.125 s starting 25 ms before the joint.
+fn run<Wh: WheelModel>(wheel: Wh, joint: &RailJoint, kmh: f64) -> Result<Simulation> {
+    let v = kmh / 3.6;
+    let settle = (joint.dip_length_m + 0.3) / v; // start on straight rail, before the dip
+    let arrival = settle + 0.025;
+    let exc = joint.excitation(
+        presets::WHEEL_RADIUS_M,
+        v,
+        arrival,
+        arrival + WINDOW_S,
+        5e-5,
+    )?;
+    InteractionSolver::new(
+        wheel,
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+    )
+    .run(
+        &exc,
+        &RunSettings::new(W, FS, WINDOW_S).with_settling(settle),
+    )
+}
+
+fn main() -> Result<()> {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let out = common::out_dir("paper_joints");
+    let bands = BandSet::rolling_noise();
+    let speeds: Vec<f64> = if quick {
+        vec![50.0, 100.0, 200.0]
+    } else {
+        (2..=8).map(|i| 25.0 * i as f64).collect()
+    };
+    let joints: Vec<(&str, RailJoint)> = vec![
+        ("1 mm step-up", RailJoint::new(7e-3, 1e-3, 0.0, 0.5)?),
+        ("2 mm step-up", RailJoint::new(7e-3, 2e-3, 0.0, 0.5)?),
+        ("3 mm step-up", RailJoint::new(7e-3, 3e-3, 0.0, 0.5)?),
+        ("2 mm step-down", RailJoint::new(7e-3, -2e-3, 0.0, 0.5)?),
+        ("1 mm step-down", RailJoint::new(7e-3, -1e-3, 0.0, 0.5)?),
+        ("5 mm dip", RailJoint::new(7e-3, 0.0, 5e-3, 0.5)?),
+        ("10 mm dip", RailJoint::new(7e-3, 0.0, 10e-3, 0.5)?),
+        ("5 mm dip + 2 mm up", RailJoint::new(7e-3, 2e-3, 5e-3, 0.5)?),
+        (
+            "5 mm dip + 2 mm down",
+            RailJoint::new(7e-3, -2e-3, 5e-3, 0.5)?,
+        ),
+        (
+            "10 mm dip + 2 mm up",
+            RailJoint::new(7e-3, 2e-3, 10e-3, 0.5)?,
+        ),
+        (
+            "10 mm dip + 2 mm down",
+            RailJoint::new(7e-3, -2e-3, 10e-3, 0.5)?,
+        ),
+    ];
+    println!("Rail joints, 100 kN, rigid wheel: peak force / W and overall force level in 0.125 s (dB re 1 N)");
+    print!("{:<22}", "joint");
+    for v in &speeds {
+        print!("{:>14}", format!("{v} km/h"));
+    }
+    println!();
+    let mut rows = Vec::new();
+    let mut peak_series = Vec::new();
+    let mut level_series = Vec::new();
+    for (name, j) in &joints {
+        print!("{name:<22}");
+        let (mut pk, mut lv) = (Vec::new(), Vec::new());
+        for &v in &speeds {
+            let sim = run(RigidWheel::default(), j, v)?;
+            let spec = sim.force_band_spectrum(bands)?;
+            let (p, l) = (sim.peak_force_n() / W, spec.overall_db());
+            print!("{:>7.2} {:>5.1}", p, l);
+            rows.push(vec![
+                j.step_up_m * 1e3,
+                j.dip_depth_m * 1e3,
+                v,
+                p,
+                l,
+                sim.contact_loss_fraction(),
+            ]);
+            pk.push((v, p));
+            lv.push((v, l));
+        }
+        println!();
+        peak_series.push(Series::line(*name, pk));
+        level_series.push(Series::line(*name, lv));
+    }
+    write_csv(
+        &out.join("joints.csv"),
+        &[
+            "step_up_mm",
+            "dip_mm",
+            "speed_kmh",
+            "peak_over_w",
+            "force_level_db_re_1n_0125s",
+            "loss_fraction",
+        ],
+        &rows,
+    );
+    plot(
+        &out.join("joints_peak_force.svg"),
+        &Axes {
+            title: "Rail joints: peak contact force, 100 kN",
+            x_label: "Train speed (km/h)",
+            y_label: "Peak force / static load",
+            log_x: false,
+            x_range: None,
+            y_range: None,
+        },
+        &peak_series,
+    );
+    plot(
+        &out.join("joints_force_level.svg"),
+        &Axes {
+            title: "Rail joints: force level in 0.125 s (cf. Figs 12-13)",
+            x_label: "Train speed (km/h)",
+            y_label: "Overall force level 50-5000 Hz (dB re 1 N)",
+            log_x: false,
+            x_range: None,
+            y_range: None,
+        },
+        &level_series,
+    );
+
+    // §5: modal wheel against mass wheel at a 5 mm dip + 1 mm step-up joint, 80 km/h
+    let joint = RailJoint::new(7e-3, 1e-3, 5e-3, 0.5)?;
+    let modal = ModalWheel::synthetic_freight();
+    let mass = RigidWheel::new(modal.total_mass_kg())?;
+    let sm = run(modal.clone(), &joint, 80.0)?;
+    let sr = run(mass, &joint, 80.0)?;
+    let (fm, fr) = (
+        sm.force_band_spectrum(bands)?,
+        sr.force_band_spectrum(bands)?,
+    );
+    let track = presets::standard_track_fit();
+    let k_h = presets::hertz().linear_stiffness(W)?;
+    let simple = LinearCoupling::new(&mass, &track, k_h)?;
+    let detailed = LinearCoupling::new(&modal, &track, k_h)?;
+    let corrected = hybrid::predict(&fr, &simple, &detailed)?.force;
+    let mean_abs = |a: &BandSpectrum, b: &BandSpectrum| -> Result<f64> {
+        let d = a.difference_db(b)?;
+        Ok(d.iter().map(|x| x.abs()).sum::<f64>() / d.len() as f64)
+    };
+    println!("\n§5: 5 mm dip + 1 mm step-up, 80 km/h, 100 kN");
+    println!(
+        "  peak force: modal wheel {:.2} W, mass wheel {:.2} W ({:+.1} %)",
+        sm.peak_force_n() / W,
+        sr.peak_force_n() / W,
+        100.0 * (sr.peak_force_n() / sm.peak_force_n() - 1.0)
+    );
+    println!("  force spectra, mean |ΔL| 50-5000 Hz against the modal wheel: mass wheel {:.2} dB, hybrid-corrected mass wheel {:.2} dB", mean_abs(&fr, &fm)?, mean_abs(&corrected, &fm)?);
+    let t0 = sm.time_s[0];
+    let rows: Vec<Vec<f64>> = (0..sm.len())
+        .map(|i| vec![(sm.time_s[i] - t0) * 1e3, sm.force_n[i], sr.force_n[i]])
+        .collect();
+    write_csv(
+        &out.join("fig14_modal_vs_mass.csv"),
+        &["t_ms", "force_modal_n", "force_mass_n"],
+        &rows,
+    );
+    let win: Vec<usize> = (0..sm.len())
+        .filter(|&i| (sm.time_s[i] - t0) < 0.06)
+        .collect();
+    plot(
+        &out.join("fig14_force.svg"),
+        &Axes {
+            title: "Fig. 14: contact force at a dipped joint, 80 km/h",
+            x_label: "Time (ms)",
+            y_label: "Contact force (kN)",
+            log_x: false,
+            x_range: None,
+            y_range: None,
+        },
+        &[
+            Series::line(
+                "modal wheel",
+                win.iter()
+                    .map(|&i| ((sm.time_s[i] - t0) * 1e3, sm.force_n[i] / 1e3))
+                    .collect(),
+            ),
+            Series::line(
+                "mass wheel",
+                win.iter()
+                    .map(|&i| ((sr.time_s[i] - t0) * 1e3, sr.force_n[i] / 1e3))
+                    .collect(),
+            ),
+        ],
+    );
+    let spec_rows: Vec<Vec<f64>> = bands
+        .bands()
+        .zip(fm.levels_db())
+        .zip(fr.levels_db())
+        .zip(corrected.levels_db())
+        .map(|(((b, a), m), c)| vec![b.nominal_hz(), a, m, c])
+        .collect();
+    write_csv(
+        &out.join("fig15_spectra.csv"),
+        &["f_hz", "modal_db", "mass_db", "mass_hybrid_corrected_db"],
+        &spec_rows,
+    );
+    plot(
+        &out.join("fig15_spectra.svg"),
+        &Axes {
+            title: "Fig. 15: force spectra at a dipped joint, 80 km/h",
+            x_label: "Frequency (Hz)",
+            y_label: "Force level (dB re 1 N)",
+            log_x: true,
+            x_range: Some((40.0, 6000.0)),
+            y_range: None,
+        },
+        &[
+            Series::line(
+                "modal wheel",
+                spec_rows.iter().map(|r| (r[0], r[1])).collect(),
+            ),
+            Series::line(
+                "mass wheel",
+                spec_rows.iter().map(|r| (r[0], r[2])).collect(),
+            ),
+            Series::line(
+                "mass wheel, hybrid-corrected",
+                spec_rows.iter().map(|r| (r[0], r[3])).collect(),
+            ),
+        ],
+    );
+    println!("wrote CSV and SVG plots to {}", out.display());
+    Ok(())
+}

@@ -1,0 +1,198 @@
+//! Wheel flats and rail joints in the time domain: the paper's §3.1 claims (REFERENCE §13.2),
+//! sample-rate convergence of the peak force, and consistency checks.
+
+use wheelrail::defect::{RailJoint, WheelFlat};
+use wheelrail::integrate::Rk4;
+use wheelrail::presets;
+use wheelrail::solver::{InteractionSolver, RunSettings, Simulation};
+use wheelrail::wheel::{MassSpringWheel, RigidWheel};
+
+const W: f64 = 100e3;
+
+fn run_flat(flat: &WheelFlat, kmh: f64, fs: f64) -> Simulation {
+    let v = kmh / 3.6;
+    let centre = 0.02 + 0.5 * flat.length_m() / v;
+    let duration = centre + 0.03;
+    let exc = flat.excitation(v, centre, duration + 0.01, 2e-5).unwrap();
+    InteractionSolver::new(
+        MassSpringWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+    )
+    .run(&exc, &RunSettings::new(W, fs, duration))
+    .unwrap()
+}
+
+fn loses_contact(s: &Simulation) -> bool {
+    s.min_force_n() <= 0.0
+}
+
+fn episodes(s: &Simulation) -> usize {
+    s.force_n
+        .windows(2)
+        .filter(|w| w[0] > 0.0 && w[1] <= 0.0)
+        .count()
+}
+
+#[test]
+fn new_2mm_flat_claims() {
+    let f = WheelFlat::new_flat(2e-3, presets::WHEEL_RADIUS_M).unwrap();
+    // F2: full unloading first at about 30 km/h
+    assert!(!loses_contact(&run_flat(&f, 25.0, 200e3)));
+    assert!(loses_contact(&run_flat(&f, 35.0, 200e3)));
+    // F3: peak ≈ 4 W at 30 km/h
+    let p30 = run_flat(&f, 30.0, 200e3).peak_force_n() / W;
+    assert!((p30 - 4.0).abs() <= 0.5, "peak at 30 km/h: {p30} W");
+    // F4: at 80 km/h a second loss of contact, the second impact much smaller; first impact
+    // 2.5–4 ms after the flat's entry
+    let s = run_flat(&f, 80.0, 200e3);
+    assert_eq!(episodes(&s), 2);
+    let entry = 0.02;
+    let i_peak = s
+        .force_n
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .unwrap()
+        .0;
+    let t_peak = s.time_s[i_peak] - entry;
+    assert!(
+        (2.5e-3..=4e-3).contains(&t_peak),
+        "first impact at {t_peak} s"
+    );
+    // the second impact: the largest force after the second loss of contact ends
+    let zeros: Vec<usize> = (1..s.len())
+        .filter(|&i| s.force_n[i - 1] <= 0.0 && s.force_n[i] > 0.0)
+        .collect();
+    let second = s.force_n[zeros[1]..].iter().copied().fold(0.0, f64::max);
+    assert!(
+        second < 0.5 * s.peak_force_n(),
+        "second impact {second} vs {}",
+        s.peak_force_n()
+    );
+}
+
+#[test]
+fn rounded_2mm_flat_onset_and_lower_peak() {
+    let r = presets::WHEEL_RADIUS_M;
+    let rounded = WheelFlat::rounded(2e-3, 0.121, r).unwrap();
+    // F5: loss of contact first at about 50 km/h (40–55)
+    assert!(!loses_contact(&run_flat(&rounded, 40.0, 200e3)));
+    assert!(loses_contact(&run_flat(&rounded, 55.0, 200e3)));
+    // the peak falls as the flat is rounded (same depth, longer)
+    let p = |f: &WheelFlat| run_flat(f, 30.0, 200e3).peak_force_n();
+    let new = WheelFlat::new_flat(2e-3, r).unwrap();
+    let longer = WheelFlat::rounded(2e-3, 0.16, r).unwrap();
+    assert!(p(&new) > p(&rounded) && p(&rounded) > p(&longer));
+}
+
+/// The peak force settles with the sample rate (reported in the issue note).
+#[test]
+fn peak_force_converges_with_sample_rate() {
+    let f = WheelFlat::new_flat(2e-3, presets::WHEEL_RADIUS_M).unwrap();
+    let reference = run_flat(&f, 50.0, 1.6e6).peak_force_n();
+    let mut settled = None;
+    for fs in [25e3, 50e3, 100e3, 200e3, 400e3] {
+        let p = run_flat(&f, 50.0, fs).peak_force_n();
+        let err = (p / reference - 1.0).abs();
+        eprintln!(
+            "fs = {fs:>9} Hz: peak {p:.1} N, {:.3} % from the 1.6 MHz run",
+            100.0 * err
+        );
+        if err < 0.01 && settled.is_none() {
+            settled = Some(fs);
+        }
+        if fs >= 200e3 {
+            assert!(err < 0.01, "not settled at {fs} Hz: {err}");
+        }
+    }
+    eprintln!("settles to 1 % at {settled:?} Hz");
+}
+
+#[test]
+fn no_contact_loss_counted_where_the_force_stays_positive() {
+    let f = WheelFlat::new_flat(1e-3, presets::WHEEL_RADIUS_M).unwrap();
+    let s = run_flat(&f, 10.0, 100e3);
+    assert!(s.min_force_n() > 0.0);
+    assert_eq!(s.contact_loss_fraction(), 0.0);
+    let s = run_flat(&f, 80.0, 100e3);
+    assert!(s.min_force_n() == 0.0 && s.contact_loss_fraction() > 0.0);
+}
+
+fn run_joint(j: &RailJoint, kmh: f64) -> Simulation {
+    let v = kmh / 3.6;
+    let arrival = 0.6 / v;
+    let duration = arrival + 0.05;
+    let exc = j
+        .excitation(presets::WHEEL_RADIUS_M, v, arrival, duration, 5e-5)
+        .unwrap();
+    InteractionSolver::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+    )
+    .run(&exc, &RunSettings::new(W, 100e3, duration))
+    .unwrap()
+}
+
+/// J2/J3: step-up peaks grow with height and speed; step-down peaks barely change with speed.
+#[test]
+fn joint_trends() {
+    let up = |h: f64| RailJoint::new(7e-3, h, 0.0, 0.5).unwrap();
+    let p = |j: &RailJoint, v: f64| run_joint(j, v).peak_force_n();
+    assert!(p(&up(1e-3), 100.0) < p(&up(2e-3), 100.0));
+    assert!(p(&up(2e-3), 50.0) < p(&up(2e-3), 150.0));
+    let down = RailJoint::new(7e-3, -2e-3, 0.0, 0.5).unwrap();
+    let (lo, hi) = (p(&down, 50.0), p(&down, 150.0));
+    assert!((hi / lo - 1.0).abs() < 0.15, "step-down peak {lo} → {hi}");
+}
+
+/// M2 (§5): at a 5 mm dipped joint with a 1 mm step-up, 80 km/h, the 12-mode wheel and the
+/// rigid mass give nearly the same peak force, and the hybrid method corrects the mass wheel's
+/// force spectrum towards the modal wheel's.
+#[test]
+fn modal_wheel_at_a_dipped_joint_and_the_hybrid_correction() {
+    use wheelrail::hybrid;
+    use wheelrail::linear::LinearCoupling;
+    use wheelrail::spectrum::BandSet;
+    use wheelrail::wheel::{ModalWheel, WheelModel};
+    let joint = RailJoint::new(7e-3, 1e-3, 5e-3, 0.5).unwrap();
+    let v = 80.0 / 3.6;
+    let settle = 0.8 / v;
+    let arrival = settle + 0.025;
+    let exc = joint
+        .excitation(presets::WHEEL_RADIUS_M, v, arrival, arrival + 0.125, 5e-5)
+        .unwrap();
+    let settings = RunSettings::new(W, 102_400.0, 0.125).with_settling(settle);
+    let modal = ModalWheel::synthetic_freight();
+    let mass = RigidWheel::new(modal.total_mass_kg()).unwrap();
+    let track = presets::standard_track_fit();
+    let sm = InteractionSolver::new(
+        modal.clone(),
+        track.clone(),
+        presets::hertz(),
+        Rk4::default(),
+    )
+    .run(&exc, &settings)
+    .unwrap();
+    let sr = InteractionSolver::new(mass, track.clone(), presets::hertz(), Rk4::default())
+        .run(&exc, &settings)
+        .unwrap();
+    assert!((sr.peak_force_n() / sm.peak_force_n() - 1.0).abs() < 0.05);
+    let bands = BandSet::rolling_noise();
+    let (fm, fr) = (
+        sm.force_band_spectrum(bands).unwrap(),
+        sr.force_band_spectrum(bands).unwrap(),
+    );
+    let k_h = presets::hertz().linear_stiffness(W).unwrap();
+    let simple = LinearCoupling::new(&mass, &track, k_h).unwrap();
+    let detailed = LinearCoupling::new(&modal, &track, k_h).unwrap();
+    let corrected = hybrid::predict(&fr, &simple, &detailed).unwrap().force;
+    let mean = |d: Vec<f64>| d.iter().map(|x| x.abs()).sum::<f64>() / d.len() as f64;
+    let before = mean(fr.difference_db(&fm).unwrap());
+    let after = mean(corrected.difference_db(&fm).unwrap());
+    eprintln!("mean |ΔL| against the modal wheel: mass {before:.2} dB, corrected {after:.2} dB");
+    assert!(after < 1.0 && after < 0.5 * before);
+}
