@@ -16,6 +16,15 @@ fn bench(c: &mut Criterion) {
         b.iter(|| RationalTrack::fit(black_box(&t), 50.0, 5000.0, 8, &o).unwrap())
     });
     g.finish();
+    // the geometric filter: a 1 m profile at 0.1 mm (10 001 points) with a 2 mm flat and roughness
+    let p = wheelrail::defect::Profile::sample(-0.5, 0.5, 1e-4, |x| {
+        let flat = wheelrail::defect::WheelFlat::new_flat(2e-3, 0.46).unwrap();
+        flat.profile_m(x) + 1e-5 * (x * 300.0).sin()
+    })
+    .unwrap();
+    c.bench_function("geometric filter, 1 m at 0.1 mm", |b| {
+        b.iter(|| wheelrail::defect::geometric_filter(black_box(&p), 0.46).unwrap())
+    });
     c.bench_function("Timoshenko receptance", |b| {
         b.iter(|| t.receptance_hz(black_box(1000.0)))
     });

@@ -87,6 +87,8 @@ fn main() -> Result<()> {
     }
     println!();
     let mut rows = Vec::new();
+    let mut band_rows: Vec<Vec<f64>> = bands.bands().map(|b| vec![b.nominal_hz()]).collect();
+    let mut band_header = vec!["f_hz".to_string()];
     let mut peak_series = Vec::new();
     let mut level_series = Vec::new();
     for (name, j) in &joints {
@@ -96,6 +98,10 @@ fn main() -> Result<()> {
             let sim = run(RigidWheel::default(), j, v)?;
             let spec = sim.force_band_spectrum(bands)?;
             let (p, l) = (sim.peak_force_n() / W, spec.overall_db());
+            band_header.push(format!("{}_{v}kmh_db", name.replace([' ', '+'], "_")));
+            for (row, lv) in band_rows.iter_mut().zip(spec.levels_db()) {
+                row.push(lv);
+            }
             print!("{:>7.2} {:>5.1}", p, l);
             rows.push(vec![
                 j.step_up_m * 1e3,
@@ -112,6 +118,11 @@ fn main() -> Result<()> {
         peak_series.push(Series::line(*name, pk));
         level_series.push(Series::line(*name, lv));
     }
+    write_csv(
+        &out.join("joints_force_bands.csv"),
+        &band_header.iter().map(|s| s.as_str()).collect::<Vec<_>>(),
+        &band_rows,
+    );
     write_csv(
         &out.join("joints.csv"),
         &[
