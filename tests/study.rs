@@ -210,3 +210,41 @@ fn unresolvable_bands_are_refused() {
     let e = s.run_case(&c, 0).unwrap_err();
     assert!(e.to_string().contains("Nyquist"), "{e}");
 }
+
+/// R10/R11: the contact force per unit roughness `|1/S|` peaks near the track's anti-resonance
+/// (≈ 250 Hz) and again at 0.9–1.5 kHz, and above 1 kHz the contact spring dominates
+/// (`|α_c| > |α_w + α_r|`), so that the contact deflection follows the roughness.
+#[test]
+fn where_the_contact_force_peaks() {
+    use wheelrail::system::Receptance;
+    let wheel = RigidWheel::default();
+    let track = presets::standard_track_fit();
+    let k_h = presets::hertz().linear_stiffness(50e3).unwrap();
+    let c = LinearCoupling::new(&wheel, &track, k_h).unwrap();
+    let f: Vec<f64> = (0..2000)
+        .map(|i| 50.0 * 100f64.powf(i as f64 / 1999.0))
+        .collect();
+    let g: Vec<f64> = f
+        .iter()
+        .map(|f| c.transfer_hz(*f).force_n_per_m.norm())
+        .collect();
+    let peaks: Vec<f64> = (1..f.len() - 1)
+        .filter(|&i| g[i] > g[i - 1] && g[i] > g[i + 1])
+        .map(|i| f[i])
+        .collect();
+    eprintln!("peaks of |F/r| at {peaks:?} Hz");
+    assert!(
+        peaks.iter().any(|p| (180.0..=300.0).contains(p)),
+        "{peaks:?}"
+    );
+    assert!(
+        peaks.iter().any(|p| (900.0..=1500.0).contains(p)),
+        "{peaks:?}"
+    );
+    let above: Vec<&f64> = f.iter().filter(|f| **f > 1000.0).collect();
+    let dominated = above
+        .iter()
+        .filter(|f| 1.0 / k_h > (wheel.receptance_hz(***f) + track.receptance_hz(***f)).norm())
+        .count();
+    assert!(dominated as f64 > 0.9 * above.len() as f64);
+}
