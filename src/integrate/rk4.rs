@@ -158,17 +158,17 @@ impl Integrator for Rk4 {
                 *x = y + h * k;
             }
             sys.rhs(t + h, tmp, k4);
-            let mut finite = true;
             for j in 0..n {
                 y[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
-                finite &= y[j].is_finite();
             }
-            if !finite {
-                return Err(Error::Diverged {
-                    time_s: t + h,
-                    reason: "non-finite state",
-                });
-            }
+        }
+        // a NaN or infinity propagates through every later step, so one check per output
+        // interval catches it
+        if !y.iter().all(|v| v.is_finite()) {
+            return Err(Error::Diverged {
+                time_s: t1,
+                reason: "non-finite state",
+            });
         }
         ws.stats.accepted_steps += *substeps as u64;
         ws.stats.rhs_evaluations += 4 * *substeps as u64;

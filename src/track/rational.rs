@@ -184,8 +184,18 @@ impl StateSpaceModel for RationalTrack {
     }
     #[inline]
     fn derivative(&self, z: &[f64], force_n: f64, dz: &mut [f64]) {
-        let n = self.a_scaled.len();
         let w0 = self.omega0;
+        if let ([a1, a2, a3, a4], [z0, z1, z2, z3], [d0, d1, d2, d3]) =
+            (self.a_scaled.as_slice(), z, &mut *dz)
+        {
+            // the paper's fourth-order track, unrolled
+            *d0 = w0 * z1;
+            *d1 = w0 * z2;
+            *d2 = w0 * z3;
+            *d3 = w0 * (force_n - a4 * z0 - a3 * z1 - a2 * z2 - a1 * z3);
+            return;
+        }
+        let n = self.a_scaled.len();
         let acc = force_n
             - self
                 .a_scaled
@@ -201,6 +211,9 @@ impl StateSpaceModel for RationalTrack {
     }
     #[inline]
     fn output(&self, z: &[f64]) -> f64 {
+        if let ([c0, c1, c2, c3], [z0, z1, z2, z3]) = (self.c_scaled.as_slice(), z) {
+            return c0 * z0 + c1 * z1 + c2 * z2 + c3 * z3;
+        }
         self.c_scaled.iter().zip(z).map(|(c, z)| c * z).sum()
     }
 }
