@@ -418,8 +418,14 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             out.rail_displacement_m.push(x_r);
             out.excitation_m.push(r);
             if i + 1 < n_samples {
-                self.integrator
-                    .advance(&sys, &plan, ti, ti + dt, &mut y, &mut ws)?;
+                self.integrator.advance(
+                    &sys,
+                    &plan,
+                    ti,
+                    (n_settle + i + 1) as f64 * dt,
+                    &mut y,
+                    &mut ws,
+                )?;
             }
             if i % report_every == 0 && observer.observe(ti, i as f64 / n_samples as f64).is_break()
             {

@@ -144,7 +144,14 @@ impl Integrator for Rk4 {
             &mut ws_.tmp[..n],
         );
         for i in 0..*substeps {
-            let t = t0 + i as f64 * h;
+            // the end of one substep is bit-for-bit the start of the next (and the last ends
+            // exactly on t1), so that a system caching its excitation by time hits the cache
+            let t = if i == 0 { t0 } else { t0 + i as f64 * h };
+            let t_end = if i + 1 == *substeps {
+                t1
+            } else {
+                t0 + (i + 1) as f64 * h
+            };
             sys.rhs(t, y, k1);
             for ((x, y), k) in tmp.iter_mut().zip(y.iter()).zip(k1.iter()) {
                 *x = y + 0.5 * h * k;
@@ -157,7 +164,7 @@ impl Integrator for Rk4 {
             for ((x, y), k) in tmp.iter_mut().zip(y.iter()).zip(k3.iter()) {
                 *x = y + h * k;
             }
-            sys.rhs(t + h, tmp, k4);
+            sys.rhs(t_end, tmp, k4);
             for j in 0..n {
                 y[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
             }
