@@ -141,6 +141,65 @@ fn bench_hand_specialised(c: &mut Criterion) {
             black_box(peak)
         })
     });
+    // the same loop with the state and stage vectors in heap slices of runtime length and the
+    // right-hand side behind a non-inlined call: the generic solver's layout
+    #[inline(never)]
+    fn rhs(p: &[f64; 12], y: &[f64], r: f64, dy: &mut [f64]) {
+        let (w0, a1, a2, a3, a4, c1, c2, c3, c4, c_h, w, m) = (
+            p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11],
+        );
+        let xr = c1 * y[0] + c2 * y[1] + c3 * y[2] + c4 * y[3];
+        let d = y[4] - xr - r;
+        let force = if d > 0.0 { c_h * d * d.sqrt() } else { 0.0 };
+        dy[0] = w0 * y[1];
+        dy[1] = w0 * y[2];
+        dy[2] = w0 * y[3];
+        dy[3] = w0 * (force - a4 * y[0] - a3 * y[1] - a2 * y[2] - a1 * y[3]);
+        dy[4] = y[5];
+        dy[5] = (w - force) / m;
+    }
+    let params = [w0, a1, a2, a3, a4, c1, c2, c3, c4, c_h, w, m];
+    g.bench_function("heap slices, non-inlined rhs", |b| {
+        let n = black_box(6usize);
+        let (mut y, mut k1, mut k2, mut k3, mut k4, mut tmp) = (
+            y0.to_vec(),
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+        );
+        b.iter(|| {
+            y.copy_from_slice(&y0);
+            let mut peak = 0.0f64;
+            for i in 0..N {
+                let t = i as f64 * h;
+                let (r0, rm, r1) = (
+                    amp * (om * t).sin(),
+                    amp * (om * (t + 0.5 * h)).sin(),
+                    amp * (om * (t + h)).sin(),
+                );
+                rhs(&params, &y, r0, &mut k1);
+                for j in 0..n {
+                    tmp[j] = y[j] + 0.5 * h * k1[j];
+                }
+                rhs(&params, &tmp, rm, &mut k2);
+                for j in 0..n {
+                    tmp[j] = y[j] + 0.5 * h * k2[j];
+                }
+                rhs(&params, &tmp, rm, &mut k3);
+                for j in 0..n {
+                    tmp[j] = y[j] + h * k3[j];
+                }
+                rhs(&params, &tmp, r1, &mut k4);
+                for j in 0..n {
+                    y[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+                }
+                peak = peak.max(y[4]);
+            }
+            black_box(peak)
+        })
+    });
     g.finish();
 }
 
