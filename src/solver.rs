@@ -303,12 +303,12 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             .copy_from(&(&w.b * t.c.transpose() * k));
         a.view_mut((nt, nt), (nw, nw))
             .copy_from(&(&w.a - &w.b * w.c.transpose() * k));
-        let ss = crate::system::StateSpace {
-            a,
-            b: DVector::zeros(nt + nw),
-            c: DVector::zeros(nt + nw),
-        };
-        Ok(ss.max_eigen_magnitude())
+        crate::system::eigenvalues(&a)
+            .map(|ev| ev.iter().map(|l| l.norm()).fold(0.0, f64::max))
+            .ok_or_else(|| Error::InvalidInput {
+                name: "models",
+                reason: "the eigenvalues of the coupled model could not be computed".into(),
+            })
     }
 
     /// Runs the model under an excitation.

@@ -365,9 +365,8 @@ pub fn advise(
     })
 }
 
-/// Complementary error function (W. J. Cody's rational Chebyshev approximations, relative error
-/// below 1e-14 on the real line; here through the continued fraction for large x and the series
-/// for small x).
+/// Complementary error function: the Taylor series of erf below x = 2, the continued fraction
+/// of erfc above (tested to 1e-10 relative against reference values from 0 to 5).
 pub(crate) fn erfc(x: f64) -> f64 {
     if x < 0.0 {
         return 2.0 - erfc(-x);
