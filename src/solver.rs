@@ -51,11 +51,20 @@ impl RunSettings {
         validate::positive("duration_s", self.duration_s)?;
         validate::non_negative("settle_s", self.settle_s)?;
         let n = (self.duration_s * self.sample_rate_hz).round();
-        if !(1.0..=1e9).contains(&n) {
+        // six recorded channels of 8 bytes: 1e8 samples is 4.8 GB
+        if !(1.0..=1e8).contains(&n) {
             return Err(Error::InvalidParameter {
                 name: "duration_s",
                 value: self.duration_s,
-                reason: "gives fewer than 1 or more than 1e9 samples at this sample rate",
+                reason: "gives fewer than 1 or more than 1e8 samples at this sample rate",
+            });
+        }
+        let settle = (self.settle_s * self.sample_rate_hz).round();
+        if settle > 1e10 {
+            return Err(Error::InvalidParameter {
+                name: "settle_s",
+                value: self.settle_s,
+                reason: "gives more than 1e10 settling steps at this sample rate",
             });
         }
         Ok(n as usize)

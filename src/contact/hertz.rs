@@ -278,7 +278,16 @@ impl ContactLaw for Hertz {
 
     fn static_compression(&self, preload_n: f64) -> Result<f64> {
         validate::positive("preload_n", preload_n)?;
-        Ok((preload_n / self.c_h).powf(2.0 / 3.0))
+        let d0 = (preload_n / self.c_h).powf(2.0 / 3.0);
+        if !(d0.is_finite() && d0 > 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "preload_n",
+                value: preload_n,
+                reason:
+                    "gives a static compression that over- or underflows for this Hertz constant",
+            });
+        }
+        Ok(d0)
     }
 }
 

@@ -178,13 +178,16 @@ impl Integrator for DormandPrince {
         sys.rhs(t, y, &mut ws.k[0]);
         ws.stats.rhs_evaluations += 1;
         let mut g_old = sys.switching(t, y);
+        let mut trials = 0u64;
         while t1 - t > 1e-12 * (t1 - t0) {
             let clipped = ws.h >= t1 - t;
             let mut h = ws.h.min(t1 - t);
             let mut tries_at_event = 0;
             let mut shortened = false;
             loop {
-                if h < self.min_step_s {
+                trials += 1;
+                // a tolerance the model cannot meet in a reasonable number of steps
+                if h < self.min_step_s || trials > 10_000_000 {
                     return Err(Error::StepSizeTooSmall {
                         time_s: t,
                         step_s: h,

@@ -104,7 +104,20 @@ impl Integrator for Rk4 {
             f64::INFINITY
         };
         match self.substeps {
-            Substeps::Auto => Ok(((output_step_s / h_max).ceil() as usize).max(1)),
+            Substeps::Auto => {
+                let n = (output_step_s / h_max).ceil();
+                if n > 1e6 {
+                    return Err(Error::InvalidInput {
+                        name: "integrator",
+                        reason: format!(
+                            "the coupled model's fastest time scale ({:.3e} Hz) would need {n:.3e} RK4 \
+                             substeps per output sample; check the model parameters",
+                            rate / (2.0 * std::f64::consts::PI)
+                        ),
+                    });
+                }
+                Ok((n as usize).max(1))
+            }
             Substeps::Fixed(0) => Err(Error::InvalidInput {
                 name: "substeps",
                 reason: "must be at least 1".into(),

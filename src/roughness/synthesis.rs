@@ -136,10 +136,10 @@ impl RoughnessSpectrum {
     pub fn synthesize(&self, s: &Synthesis) -> Result<RoughnessHistory> {
         validate::positive("speed_m_per_s", s.speed_m_per_s)?;
         validate::positive("sample_rate_hz", s.sample_rate_hz)?;
-        if s.n_samples < 2 {
+        if !(2..=1 << 28).contains(&s.n_samples) {
             return Err(Error::InvalidInput {
                 name: "n_samples",
-                reason: format!("is {}, need at least 2", s.n_samples),
+                reason: format!("is {}, must be 2 … 2^28", s.n_samples),
             });
         }
         let n = s.n_samples;
