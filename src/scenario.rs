@@ -267,11 +267,14 @@ impl Scenario {
         let settings = RunSettings::new(self.preload_n, self.sample_rate_hz, self.duration_s)
             .with_settling(self.settle_s);
         let track = match &self.track {
+            // the preset is that very fit for order 4 (cached); other orders over its range
+            TrackConfig::StandardFit { order: 4 } => crate::presets::standard_track_fit(),
             TrackConfig::StandardFit { order } => {
+                let (lo, hi) = crate::presets::STANDARD_FIT_RANGE_HZ;
                 RationalTrack::fit(
                     &crate::presets::standard_track(),
-                    20.0,
-                    5000.0,
+                    lo,
+                    hi,
                     *order,
                     &FitOptions::default(),
                 )?

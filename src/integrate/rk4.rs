@@ -159,7 +159,7 @@ impl Integrator for Rk4 {
         for i in 0..*substeps {
             // the end of one substep is bit-for-bit the start of the next (and the last ends
             // exactly on t1), so that a system caching its excitation by time hits the cache
-            let t = if i == 0 { t0 } else { t0 + i as f64 * h };
+            let t = t0 + i as f64 * h;
             let t_end = if i + 1 == *substeps {
                 t1
             } else {
