@@ -228,27 +228,165 @@ impl WheelFlat {
             ));
         }
         let one = self.filtered_profile(dx)?;
-        let circumference = 2.0 * PI * self.p.wheel_radius_m;
-        let v = passage.speed_m_per_s();
-        let x_first = v * passage.arrival_s();
-        let n = count_usize(
-            "duration_s",
-            passage.duration_s(),
-            (passage.length_m() / dx).ceil() + 1.0,
-            MAX_PROFILE_SAMPLES,
-            "samples",
-        )?;
-        let samples = (0..n)
-            .map(|i| {
-                let x = i as f64 * dx - x_first;
-                // position relative to the nearest flat centre
-                let k = (x / circumference).round();
-                one.value_at(x - k * circumference)
-            })
-            .collect();
-        ProfileAtSpeed::new(SampledProfile::new(0.0, dx, samples)?, v, 0.0)
+        revolving(&one, self.p.wheel_radius_m, passage)
     }
 }
+
+/// The input `one` (centred on `x = 0`) repeated once per revolution of a wheel of radius
+/// `wheel_radius_m`, its centre reaching the contact at `passage.arrival_s()`.
+fn revolving(
+    one: &SampledProfile,
+    wheel_radius_m: f64,
+    passage: &Passage,
+) -> Result<ProfileAtSpeed> {
+    let dx = passage.spacing_m();
+    let circumference = 2.0 * PI * wheel_radius_m;
+    let v = passage.speed_m_per_s();
+    let x_first = v * passage.arrival_s();
+    let n = count_usize(
+        "duration_s",
+        passage.duration_s(),
+        (passage.length_m() / dx).ceil() + 1.0,
+        MAX_PROFILE_SAMPLES,
+        "samples",
+    )?;
+    let samples = (0..n)
+        .map(|i| {
+            let x = i as f64 * dx - x_first;
+            // position relative to the nearest flat centre
+            let k = (x / circumference).round();
+            one.value_at(x - k * circumference)
+        })
+        .collect();
+    ProfileAtSpeed::new(SampledProfile::new(0.0, dx, samples)?, v, 0.0)
+}
+
+/// A measured wheel flat (or any local tread defect): the tread's indentation measured along the
+/// circumference around the defect, seen by the contact through the wheel's geometric filter
+/// once per revolution.
+///
+/// The positions are measured from the point that reaches the contact at
+/// [`Passage::arrival_s`]; the record should start and end on round tread (indentation ≈ 0),
+/// because beyond its ends the filtered input keeps its end values, up to half a circumference
+/// away. Configuration form: `{"profile": {"positions_m": […], "indentation_m": […]},
+/// "wheel_radius_m": 0.46}`.
+///
+/// ```
+/// use wheelrail::defect::{MeasuredFlat, Passage, Profile, WheelFlat};
+/// use wheelrail::excitation::Excitation;
+/// // a new 1 mm flat "measured" every 0.3 mm agrees with the closed form
+/// let flat = WheelFlat::builder().depth_m(1e-3).build()?;
+/// let half = flat.length_m();
+/// let x: Vec<f64> = (0..=400).map(|i| -half + i as f64 * half / 200.0).collect();
+/// let r: Vec<f64> = x.iter().map(|x| flat.profile_m(*x)).collect();
+/// let measured = MeasuredFlat::new(Profile::new(x, r)?, 0.46)?;
+/// let pass = Passage::builder().speed_m_per_s(10.0).arrival_s(0.05).duration_s(0.2).build()?;
+/// let (a, b) = (measured.excitation(&pass)?, flat.excitation(&pass)?);
+/// for k in 0..200 {
+///     let t = 0.04 + k as f64 * 1e-4;
+///     assert!((a.displacement_m(t) - b.displacement_m(t)).abs() < 2e-5);
+/// }
+/// # Ok::<(), wheelrail::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredFlat {
+    profile: Profile,
+    wheel_radius_m: f64,
+    /// The geometric filter of the profile, at the profile's positions.
+    input: Profile,
+}
+
+impl MeasuredFlat {
+    /// From the measured indentation profile (m, positive where material is missing) and the
+    /// wheel radius (m).
+    ///
+    /// # Errors
+    /// A wheel radius outside `[1 mm, 10 m]`; a profile longer than the circumference.
+    pub fn new(profile: Profile, wheel_radius_m: f64) -> Result<Self> {
+        validate::in_range("wheel_radius_m", wheel_radius_m, 1e-3, 10.0)?;
+        let x = profile.positions_m();
+        let span = x[x.len() - 1] - x[0];
+        if span >= 2.0 * PI * wheel_radius_m {
+            return Err(Error::param(
+                "profile.positions_m",
+                span,
+                format!("spans more than the circumference of a {wheel_radius_m:e} m wheel"),
+            ));
+        }
+        let filtered = geometric_filter(&profile, wheel_radius_m)?;
+        let input = Profile::new(x.to_vec(), filtered)?;
+        Ok(Self {
+            profile,
+            wheel_radius_m,
+            input,
+        })
+    }
+
+    /// The measured profile.
+    pub fn profile(&self) -> &Profile {
+        &self.profile
+    }
+
+    /// Wheel radius, m.
+    pub fn wheel_radius_m(&self) -> f64 {
+        self.wheel_radius_m
+    }
+
+    /// The relative displacement input (the geometric filter of the profile), at the profile's
+    /// positions.
+    pub fn input(&self) -> &Profile {
+        &self.input
+    }
+
+    /// The excitation of the wheel rolling as `passage` describes: position 0 of the profile
+    /// reaches the contact at `passage.arrival_s()` and then once per revolution.
+    ///
+    /// # Errors
+    /// A passage spacing coarser than a tenth of the profile's span; too many samples.
+    pub fn excitation(&self, passage: &Passage) -> Result<ProfileAtSpeed> {
+        let x = self.input.positions_m();
+        let span = x[x.len() - 1] - x[0];
+        let dx = passage.spacing_m();
+        if dx > span / 10.0 {
+            return Err(Error::param(
+                "spacing_m",
+                dx,
+                format!(
+                    "is too coarse for a measured flat {span:e} m long (use at most a tenth of it)"
+                ),
+            ));
+        }
+        let sampled = self.input.to_sampled(dx)?;
+        revolving(&sampled, self.wheel_radius_m, passage)
+    }
+}
+
+/// The serialised form of a [`MeasuredFlat`].
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct MeasuredFlatSpec {
+    /// The measured indentation profile.
+    pub profile: Profile,
+    /// Wheel radius, m.
+    pub wheel_radius_m: f64,
+}
+
+impl TryFrom<MeasuredFlatSpec> for MeasuredFlat {
+    type Error = Error;
+    fn try_from(s: MeasuredFlatSpec) -> Result<Self> {
+        MeasuredFlat::new(s.profile, s.wheel_radius_m)
+    }
+}
+impl From<MeasuredFlat> for MeasuredFlatSpec {
+    fn from(f: MeasuredFlat) -> Self {
+        MeasuredFlatSpec {
+            profile: f.profile,
+            wheel_radius_m: f.wheel_radius_m,
+        }
+    }
+}
+serde_via!(MeasuredFlat, MeasuredFlatSpec);
 
 impl TryFrom<WheelFlatBuilder> for WheelFlat {
     type Error = Error;

@@ -14,6 +14,6 @@ mod joint;
 mod passage;
 
 pub use filter::{geometric_filter, Profile, ProfileSpec};
-pub use flat::{WheelFlat, WheelFlatBuilder};
+pub use flat::{MeasuredFlat, MeasuredFlatSpec, WheelFlat, WheelFlatBuilder};
 pub use joint::{RailJoint, RailJointBuilder};
 pub use passage::{Passage, PassageBuilder};

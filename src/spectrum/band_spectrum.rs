@@ -195,7 +195,8 @@ impl BandSpectrum {
         )
     }
 
-    /// Level difference `self − other` per band, dB.
+    /// Level difference `self − other` per band, dB; the policy [`EmptyBands::Error`] of
+    /// [`BandSpectrum::difference_db_with`].
     ///
     /// # Errors
     /// Different band sets or references, or a band that is empty in either spectrum (its
@@ -220,6 +221,39 @@ impl BandSpectrum {
                 }
             })
             .collect()
+    }
+
+    /// Level difference `self − other` per band, dB, with an explicit policy for bands that
+    /// are empty in either spectrum (a roughness table that does not reach a band leaves it
+    /// empty): [`EmptyBands::Error`] refuses them, [`EmptyBands::Skip`] gives `None` there.
+    ///
+    /// ```
+    /// use wheelrail::spectrum::{BandSet, BandSpectrum, EmptyBands, Reference};
+    /// let bands = BandSet::new(100.0, 160.0)?;
+    /// let a = BandSpectrum::from_levels_db(bands, vec![10.0, 20.0, 30.0], Reference::Force)?;
+    /// let b = BandSpectrum::from_mean_squares(bands, vec![1.0, 0.0, 1.0], Reference::Force)?;
+    /// assert!(a.difference_db_with(&b, EmptyBands::Error).is_err());
+    /// let d = a.difference_db_with(&b, EmptyBands::Skip)?;
+    /// assert_eq!(d[1], None);
+    /// assert!((d[2].unwrap() - 30.0).abs() < 1e-12);
+    /// # Ok::<(), wheelrail::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// Different band sets or references; an empty band under [`EmptyBands::Error`].
+    pub fn difference_db_with(&self, other: &Self, empty: EmptyBands) -> Result<Vec<Option<f64>>> {
+        match empty {
+            EmptyBands::Error => Ok(self.difference_db(other)?.into_iter().map(Some).collect()),
+            EmptyBands::Skip => {
+                self.check_compatible(other)?;
+                Ok(self
+                    .mean_squares
+                    .iter()
+                    .zip(&other.mean_squares)
+                    .map(|(a, b)| (*a > 0.0 && *b > 0.0).then(|| 10.0 * (a.log10() - b.log10())))
+                    .collect())
+            }
+        }
     }
 
     /// The spectrum with every mean square multiplied by `factor` (≥ 0): e.g. the ratio of the
@@ -277,6 +311,19 @@ impl From<BandSpectrum> for BandSpectrumSpec {
     }
 }
 serde_via!(BandSpectrum, BandSpectrumSpec);
+
+/// What a band-by-band comparison does with a band that has no energy in either spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
+pub enum EmptyBands {
+    /// Refuse the comparison (the default: an undefined difference is not a number).
+    #[default]
+    Error,
+    /// Leave the band out (`None`).
+    Skip,
+}
 
 #[cfg(test)]
 mod tests {

@@ -12,7 +12,7 @@ mod bands;
 mod weighting;
 
 pub use analysis::{band_sums, check_bands_resolved, lines_per_band, narrowband_mean_squares};
-pub use band_spectrum::{BandSpectrum, BandSpectrumSpec, Reference};
+pub use band_spectrum::{BandSpectrum, BandSpectrumSpec, EmptyBands, Reference};
 pub(crate) use bands::band_index_of;
 pub use bands::{BandSet, BandSetSpec, ThirdOctaveBand};
 pub use weighting::a_weighting_db;
