@@ -9,6 +9,8 @@
 //! | roughness spectrum | `wavelength_m,level_db` (or `wavelength_mm,level_db`) | m (mm), dB re 1 µm |
 //! | measured profile | `distance_m,displacement_m` (or `distance_m,displacement_um`) | m, m (µm) |
 //! | band spectrum (out) | `centre_hz,nominal_hz,level_db,mean_square` | Hz, Hz, dB re the spectrum's reference, reference units² |
+//! | sound power (out) | `centre_hz,nominal_hz,rail_db,wheel_db,sleeper_db,total_db,total_dba` | Hz, Hz, dB re 1 pW (the last A-weighted) |
+//! | time history (out) | `time_s,force_n,compression_m,wheel_displacement_m,rail_displacement_m,excitation_m` | s, N, m, m, m, m |
 //!
 //! ```
 //! use wheelrail::csv;
@@ -180,6 +182,54 @@ pub fn band_spectrum_to_csv(spectrum: &BandSpectrum) -> String {
         .zip(spectrum.mean_squares())
     {
         let _ = writeln!(s, "{:e},{},{l:e},{ms:e}", b.center_hz(), b.nominal_hz());
+    }
+    s
+}
+
+/// A sound power as CSV: `centre_hz,nominal_hz,rail_db,wheel_db,sleeper_db,total_db,total_dba`
+/// per band, dB re 1 pW (`-inf` for a silent component; `total_dba` is the A-weighted total).
+pub fn sound_power_to_csv(sound: &crate::radiation::SoundPower) -> String {
+    let mut s =
+        String::from("centre_hz,nominal_hz,rail_db,wheel_db,sleeper_db,total_db,total_dba\n");
+    let (rail, wheel, sleeper, total) = (
+        sound.rail().levels_db(),
+        sound.wheel().levels_db(),
+        sound.sleeper().levels_db(),
+        sound.total().levels_db(),
+    );
+    for (i, b) in sound.bands().bands().enumerate() {
+        let _ = writeln!(
+            s,
+            "{:e},{},{:e},{:e},{:e},{:e},{:e}",
+            b.center_hz(),
+            b.nominal_hz(),
+            rail[i],
+            wheel[i],
+            sleeper[i],
+            total[i],
+            total[i] + crate::spectrum::a_weighting_db(b.center_hz())
+        );
+    }
+    s
+}
+
+/// A recorded run as CSV: `time_s,force_n,compression_m,wheel_displacement_m,
+/// rail_displacement_m,excitation_m`, one row per sample (numbers that read back exactly).
+pub fn time_history_to_csv(simulation: &crate::solver::Simulation) -> String {
+    let mut s = String::from(
+        "time_s,force_n,compression_m,wheel_displacement_m,rail_displacement_m,excitation_m\n",
+    );
+    for i in 0..simulation.len() {
+        let _ = writeln!(
+            s,
+            "{:e},{:e},{:e},{:e},{:e},{:e}",
+            simulation.time_s(i),
+            simulation.force_n()[i],
+            simulation.compression_m()[i],
+            simulation.wheel_displacement_m()[i],
+            simulation.rail_displacement_m()[i],
+            simulation.excitation_m()[i]
+        );
     }
     s
 }

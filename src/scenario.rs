@@ -28,17 +28,24 @@
 //! ```
 
 use crate::config::{AnyContact, AnyExcitation, AnyIntegrator, AnyTrack, AnyWheel};
+use crate::contact::filter::{AnalyticalFilter, CnossosFilter, ContactFilter};
 use crate::contact::ContactLaw;
+use crate::defect::{MeasuredFlat, Passage, Profile, RailJoint, WheelFlat};
+use crate::diagnostics::{self, Diagnostic};
 use crate::error::{validate, Error, Result};
-use crate::excitation::{Sinusoid, Smooth};
-use crate::fit::FitOptions;
+use crate::excitation::{ProfileAtSpeed, Sinusoid, Smooth};
+use crate::fit::{FitOptions, FitReport};
 use crate::limits::MAX_SYNTHESIS_SAMPLES;
-use crate::observe::{Observer, Quiet};
+use crate::linear::{Advice, Advisor, LinearCoupling};
+use crate::observe::{Observer, PollSweep, Quiet, SweepObserver};
+use crate::radiation::{NoiseModel, Radiation, SleeperRadiation, SoundPower};
 use crate::roughness::{PaperRoughness, RoughnessSpectrum, Synthesis};
 use crate::solver::{FullRecorder, InteractionSolver, RunSettings, Simulation};
-use crate::spectrum::{BandSet, BandSpectrum};
+use crate::spectrum::{BandSet, BandSpectrum, Reference};
 use crate::track::{EulerBernoulliTrack, RationalTrack, TimoshenkoTrack};
+use crate::wheel::ModalWheel;
 use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
 
 /// The continuous track a scenario fits its rational track to.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -84,8 +91,23 @@ impl TrackConfig {
     /// # Errors
     /// As [`TrackConfig::build`]; [`Error::Cancelled`].
     pub fn build_observed<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<AnyTrack> {
+        Ok(self.build_with_report_observed(observer)?.0)
+    }
+
+    /// As [`TrackConfig::build_observed`], with the fit's report (`None` for a track given
+    /// directly).
+    ///
+    /// # Errors
+    /// As [`TrackConfig::build_observed`].
+    pub fn build_with_report_observed<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+    ) -> Result<(AnyTrack, Option<FitReport>)> {
         Ok(match self {
-            TrackConfig::StandardFit => crate::presets::standard_track_fit().into(),
+            TrackConfig::StandardFit => (
+                crate::presets::standard_track_fit().into(),
+                Some(crate::presets::standard_track_fit_report()),
+            ),
             TrackConfig::Fit { target, options } => {
                 let fit = match target {
                     FitTarget::Timoshenko(t) => RationalTrack::fit_observed(t, options, observer),
@@ -93,14 +115,20 @@ impl TrackConfig {
                         RationalTrack::fit_observed(t, options, observer)
                     }
                 };
-                fit.map_err(|e| e.within("track.fit"))?.0.into()
+                let (track, report) = fit.map_err(|e| e.within("track.fit"))?;
+                (track.into(), Some(report))
             }
-            TrackConfig::Model(t) => t.clone(),
+            TrackConfig::Model(t) => (t.clone(), None),
         })
     }
 }
 
 /// The excitation of a scenario.
+///
+/// Times (`arrival_s`) count from the start of the run, settling included; by default a defect
+/// reaches the contact a fifth of the way into the recorded window (`settle_s + 0.2 ·
+/// duration_s`). Files (`path`) are CSV (see [`crate::csv`]); a relative path is taken from the
+/// folder of the scenario file ([`Scenario::from_file`]), or from the working directory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 #[non_exhaustive]
@@ -110,19 +138,238 @@ pub enum ExcitationConfig {
     /// A sinusoid.
     Sinusoid(Sinusoid),
     /// One of the paper's four roughness cases, synthesised at the scenario's speed.
+    ///
+    /// Without `fixed_at_speed_m_per_s` the case is **rescaled at every speed** to the paper's
+    /// r.m.s. over 250–5000 Hz (the paper's Figs 4–5; in a speed sweep `r_rms/d₀` stays
+    /// constant, and a [`Diagnostic::RoughnessRescaledWithSpeed`] says so). With it, the surface
+    /// is the case's spectrum at that speed, fixed in wavelength: a physical rail.
     PaperRoughness {
         /// `moderate`, `intermediate`, `corrugated` or `extreme`.
         case: PaperRoughness,
         /// Seed of the random phases.
         seed: u64,
+        /// Fix the surface as the case's spectrum at this speed, m/s (default: rescale at every
+        /// speed, as the paper does).
+        #[serde(default)]
+        fixed_at_speed_m_per_s: Option<f64>,
     },
-    /// A roughness spectrum in wavelength bands, synthesised at the scenario's speed.
+    /// A roughness spectrum in wavelength bands (a physical surface: the speed only maps it to
+    /// frequency), synthesised at the scenario's speed.
     Roughness {
         /// The spectrum, dB re 1 µm.
         spectrum: RoughnessSpectrum,
         /// Seed of the random phases.
         seed: u64,
     },
+    /// As `roughness`, the spectrum read from a CSV file (`wavelength_m,level_db`).
+    RoughnessCsv {
+        /// The file.
+        path: PathBuf,
+        /// Seed of the random phases.
+        seed: u64,
+    },
+    /// A measured rail (or wheel) profile, CSV `distance_m` with `displacement_m` or
+    /// `displacement_um` (positive for an indentation), rolled over at the scenario's speed
+    /// without further processing, resampled at its mean spacing.
+    MeasuredProfile {
+        /// The file.
+        path: PathBuf,
+        /// Where on the profile the contact is at the start of the run, m (default: its first
+        /// sample).
+        #[serde(default)]
+        start_m: Option<f64>,
+    },
+    /// A wheel flat, new or rounded ([`WheelFlat`]), once per wheel revolution.
+    Flat {
+        /// The flat (`{"depth_m": 2e-3, "wheel_radius_m": 0.46, "rounded_length_m": 0.121}`;
+        /// no `rounded_length_m` for a new flat).
+        flat: WheelFlat,
+        /// When the flat's centre first reaches the contact, s.
+        #[serde(default)]
+        arrival_s: Option<f64>,
+        /// Input sample spacing along the tread, m (default 0.02 mm).
+        #[serde(default)]
+        spacing_m: Option<f64>,
+    },
+    /// A measured flat: the tread's indentation around it (CSV as `measured_profile`, positions
+    /// from the point that reaches the contact at `arrival_s`), through the wheel's geometric
+    /// filter, once per revolution ([`MeasuredFlat`]).
+    MeasuredFlat {
+        /// The file.
+        path: PathBuf,
+        /// Wheel radius, m.
+        wheel_radius_m: f64,
+        /// When position 0 of the profile first reaches the contact, s.
+        #[serde(default)]
+        arrival_s: Option<f64>,
+        /// Input sample spacing along the tread, m (default 0.02 mm).
+        #[serde(default)]
+        spacing_m: Option<f64>,
+    },
+    /// A rail joint ([`RailJoint`]) passed once.
+    Joint {
+        /// The joint (`{"gap_m": 7e-3, "step_up_m": 0.0, "dip_depth_m": 5e-3, "dip_length_m": 0.5}`).
+        joint: RailJoint,
+        /// Wheel radius for the geometric filter, m (default 0.46).
+        #[serde(default)]
+        wheel_radius_m: Option<f64>,
+        /// When the wheel reaches the joint, s.
+        #[serde(default)]
+        arrival_s: Option<f64>,
+        /// Input sample spacing along the rail, m (default 0.05 mm).
+        #[serde(default)]
+        spacing_m: Option<f64>,
+    },
+}
+
+impl ExcitationConfig {
+    /// Whether the excitation has a roughness seed.
+    fn seed_mut(&mut self) -> Option<&mut u64> {
+        match self {
+            ExcitationConfig::PaperRoughness { seed, .. }
+            | ExcitationConfig::Roughness { seed, .. }
+            | ExcitationConfig::RoughnessCsv { seed, .. } => Some(seed),
+            _ => None,
+        }
+    }
+
+    /// Whether the excitation is a roughness spectrum (for the advisor).
+    fn is_spectrum(&self) -> bool {
+        matches!(
+            self,
+            ExcitationConfig::PaperRoughness { .. }
+                | ExcitationConfig::Roughness { .. }
+                | ExcitationConfig::RoughnessCsv { .. }
+        )
+    }
+
+    /// Whether the excitation is an impact (a flat, a joint, a measured profile).
+    fn is_impact(&self) -> bool {
+        matches!(
+            self,
+            ExcitationConfig::MeasuredProfile { .. }
+                | ExcitationConfig::Flat { .. }
+                | ExcitationConfig::MeasuredFlat { .. }
+                | ExcitationConfig::Joint { .. }
+        )
+    }
+}
+
+/// The contact filter applied in the sound-power chain (at `λ = V/f`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+#[non_exhaustive]
+pub enum FilterConfig {
+    /// No filter (the default).
+    #[default]
+    None,
+    /// The CNOSSOS-EU table ([`CnossosFilter`]) for a wheel diameter and load.
+    Cnossos {
+        /// Wheel diameter, m.
+        wheel_diameter_m: f64,
+        /// Load, N (default: the scenario's preload).
+        #[serde(default)]
+        load_n: Option<f64>,
+    },
+    /// The analytical elliptical-patch filter ([`AnalyticalFilter`]).
+    Analytical {
+        /// Semi-axis along the rail, m.
+        semi_axis_rolling_m: f64,
+        /// Semi-axis across the rail, m.
+        semi_axis_lateral_m: f64,
+        /// Correlation parameter α across the patch.
+        alpha: f64,
+    },
+}
+
+impl FilterConfig {
+    fn build(&self, preload_n: f64) -> Result<Option<Box<dyn ContactFilter>>> {
+        Ok(match *self {
+            FilterConfig::None => None,
+            FilterConfig::Cnossos {
+                wheel_diameter_m,
+                load_n,
+            } => Some(Box::new(
+                CnossosFilter::new(wheel_diameter_m, load_n.unwrap_or(preload_n))
+                    .map_err(|e| e.within("outputs.sound.filter.cnossos"))?,
+            )),
+            FilterConfig::Analytical {
+                semi_axis_rolling_m,
+                semi_axis_lateral_m,
+                alpha,
+            } => Some(Box::new(
+                AnalyticalFilter::new(semi_axis_rolling_m, semi_axis_lateral_m, alpha)
+                    .map_err(|e| e.within("outputs.sound.filter.analytical"))?,
+            )),
+        })
+    }
+}
+
+/// The sound-power output: the paper's hybrid chain (§3.2). The scenario's non-linear contact
+/// force over the recorded window becomes an equivalent roughness through the linear model of
+/// the scenario's own wheel and track, which then drives a detailed model (a modal wheel on a
+/// Timoshenko track) and its radiation ([`NoiseModel::from_force_record`]); the powers are
+/// means over the recorded window.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SoundSpec {
+    /// The contact filter (default none).
+    #[serde(default)]
+    pub filter: FilterConfig,
+    /// The detailed wheel (default [`presets::modal_wheel`](crate::presets::modal_wheel)).
+    #[serde(default)]
+    pub detailed_wheel: Option<ModalWheel>,
+    /// The detailed track (default [`TimoshenkoTrack::standard`]).
+    #[serde(default)]
+    pub detailed_track: Option<TimoshenkoTrack>,
+    /// Add the sleepers' radiation (needs a two-layer foundation; default false).
+    #[serde(default)]
+    pub sleepers: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// What a scenario computes besides the time history and its force band spectrum.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Whether `wheelrail run` writes the time history (default true; the library keeps it in
+    /// any case).
+    #[serde(default = "yes")]
+    pub time_history: bool,
+    /// The linear prediction (paper eq. 3): the force spectrum of the contact law linearised at
+    /// the preload, from the roughness table (a spectrum excitation) or from the band spectrum
+    /// of the recorded input (any other).
+    #[serde(default)]
+    pub linear: bool,
+    /// The equivalent roughness of the non-linear force spectrum (band form,
+    /// [`hybrid::equivalent_roughness`](crate::hybrid::equivalent_roughness)).
+    #[serde(default)]
+    pub equivalent_roughness: bool,
+    /// The advisor's verdict on whether the linear model suffices (spectrum excitations only).
+    #[serde(default)]
+    pub advice: bool,
+    /// The report of the track's rational fit (`standard_fit` and `fit` tracks only).
+    #[serde(default)]
+    pub fit_report: bool,
+    /// Sound power (default: not computed).
+    #[serde(default)]
+    pub sound: Option<SoundSpec>,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self {
+            time_history: true,
+            linear: false,
+            equivalent_roughness: false,
+            advice: false,
+            fit_report: false,
+            sound: None,
+        }
+    }
 }
 
 /// The serialised form of a [`Scenario`].
@@ -147,9 +394,12 @@ pub struct ScenarioSpec {
     pub settings: RunSettings,
     /// Train speed, m/s (maps roughness wavelengths to frequencies).
     pub speed_m_per_s: f64,
-    /// Bands of the summary's force spectrum (default 50–5000 Hz).
+    /// Bands of the summary's force spectrum and of every band output (default 50–5000 Hz).
     #[serde(default = "BandSet::rolling_noise")]
     pub bands: BandSet,
+    /// What to compute besides the time history (default: nothing more).
+    #[serde(default)]
+    pub outputs: OutputSpec,
 }
 
 /// A complete run, validated.
@@ -157,6 +407,15 @@ pub struct ScenarioSpec {
 #[serde(try_from = "ScenarioSpec", into = "ScenarioSpec")]
 pub struct Scenario {
     s: ScenarioSpec,
+    /// The folder relative file paths are taken from.
+    base: Option<PathBuf>,
+}
+
+fn check_arrival(name: &str, arrival_s: Option<f64>) -> Result<()> {
+    match arrival_s {
+        Some(t) => validate::in_range(name, t, 0.0, 1e6).map(|_| ()),
+        None => Ok(()),
+    }
 }
 
 impl TryFrom<ScenarioSpec> for Scenario {
@@ -167,7 +426,72 @@ impl TryFrom<ScenarioSpec> for Scenario {
             s.speed_m_per_s,
             &crate::limits::SPEED_M_PER_S,
         )?;
-        Ok(Self { s })
+        match &s.excitation {
+            ExcitationConfig::PaperRoughness {
+                fixed_at_speed_m_per_s: Some(v),
+                ..
+            } => {
+                validate::in_limits(
+                    "excitation.paper_roughness.fixed_at_speed_m_per_s",
+                    *v,
+                    &crate::limits::SPEED_M_PER_S,
+                )?;
+            }
+            ExcitationConfig::Flat { arrival_s, .. } => {
+                check_arrival("excitation.flat.arrival_s", *arrival_s)?;
+            }
+            ExcitationConfig::MeasuredFlat {
+                arrival_s,
+                wheel_radius_m,
+                ..
+            } => {
+                check_arrival("excitation.measured_flat.arrival_s", *arrival_s)?;
+                validate::in_range(
+                    "excitation.measured_flat.wheel_radius_m",
+                    *wheel_radius_m,
+                    1e-3,
+                    10.0,
+                )?;
+            }
+            ExcitationConfig::Joint {
+                arrival_s,
+                wheel_radius_m,
+                ..
+            } => {
+                check_arrival("excitation.joint.arrival_s", *arrival_s)?;
+                if let Some(r) = wheel_radius_m {
+                    validate::in_range("excitation.joint.wheel_radius_m", *r, 1e-3, 10.0)?;
+                }
+            }
+            ExcitationConfig::MeasuredProfile {
+                start_m: Some(x), ..
+            } => {
+                validate::in_range(
+                    "excitation.measured_profile.start_m",
+                    *x,
+                    -crate::limits::MAX_POSITION_M,
+                    crate::limits::MAX_POSITION_M,
+                )?;
+            }
+            _ => {}
+        }
+        let o = &s.outputs;
+        if o.advice && !s.excitation.is_spectrum() {
+            return Err(Error::input(
+                "outputs.advice",
+                "needs a roughness spectrum excitation (paper_roughness, roughness, roughness_csv)",
+            ));
+        }
+        if o.fit_report && matches!(s.track, TrackConfig::Model(_)) {
+            return Err(Error::input(
+                "outputs.fit_report",
+                "needs a fitted track (standard_fit or fit)",
+            ));
+        }
+        if let Some(sound) = &o.sound {
+            sound.filter.build(s.settings.preload_n())?;
+        }
+        Ok(Self { s, base: None })
     }
 }
 
@@ -184,6 +508,8 @@ pub struct Summary {
     min_force_n: f64,
     contact_loss_fraction: f64,
     force_spectrum: BandSpectrum,
+    lwa_db: Option<f64>,
+    diagnostics: Vec<Diagnostic>,
 }
 
 impl Summary {
@@ -203,6 +529,14 @@ impl Summary {
     pub fn force_spectrum(&self) -> &BandSpectrum {
         &self.force_spectrum
     }
+    /// The A-weighted sound power level, dB(A) re 1 pW, when sound was asked for.
+    pub fn lwa_db(&self) -> Option<f64> {
+        self.lwa_db
+    }
+    /// The warnings of the run ([`crate::diagnostics`]).
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.diagnostics
+    }
 }
 
 /// The outcome of [`Scenario::run`].
@@ -210,6 +544,11 @@ impl Summary {
 pub struct ScenarioOutput {
     simulation: Simulation,
     summary: Summary,
+    linear_force_spectrum: Option<BandSpectrum>,
+    equivalent_roughness: Option<BandSpectrum>,
+    advice: Option<Advice>,
+    fit_report: Option<FitReport>,
+    sound: Option<SoundPower>,
 }
 
 impl ScenarioOutput {
@@ -220,6 +559,30 @@ impl ScenarioOutput {
     /// The summary.
     pub fn summary(&self) -> &Summary {
         &self.summary
+    }
+    /// The warnings of the run (also in the summary).
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.summary.diagnostics
+    }
+    /// The linear prediction of the force spectrum (paper eq. 3), when asked for.
+    pub fn linear_force_spectrum(&self) -> Option<&BandSpectrum> {
+        self.linear_force_spectrum.as_ref()
+    }
+    /// The equivalent roughness of the non-linear force spectrum, when asked for.
+    pub fn equivalent_roughness(&self) -> Option<&BandSpectrum> {
+        self.equivalent_roughness.as_ref()
+    }
+    /// The advisor's verdict, when asked for.
+    pub fn advice(&self) -> Option<&Advice> {
+        self.advice.as_ref()
+    }
+    /// The track fit's report, when asked for.
+    pub fn fit_report(&self) -> Option<&FitReport> {
+        self.fit_report.as_ref()
+    }
+    /// The sound power, when asked for.
+    pub fn sound(&self) -> Option<&SoundPower> {
+        self.sound.as_ref()
     }
 }
 
@@ -240,11 +603,49 @@ pub fn from_json_str<T: serde::de::DeserializeOwned>(json: &str) -> Result<T> {
     Ok(value)
 }
 
+/// Largest file a scenario reads, bytes.
+const MAX_FILE_BYTES: u64 = 1 << 29;
+
+/// Reads a text file, with the error naming `field` and the file.
+fn read_text(field: &str, path: &Path) -> Result<String> {
+    let fail = |reason: String| Error::Scenario {
+        path: field.into(),
+        reason,
+    };
+    let meta = std::fs::metadata(path)
+        .map_err(|e| fail(format!("cannot read {}: {e}", path.display())))?;
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(fail(format!(
+            "{} is {} bytes, more than {MAX_FILE_BYTES}",
+            path.display(),
+            meta.len()
+        )));
+    }
+    std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read {}: {e}", path.display())))
+}
+
+/// The band spectrum of a sampled record (e.g. the input `r(t)`), mean squares per band.
+fn record_bands(x: &[f64], sample_rate_hz: f64, bands: BandSet) -> Result<BandSpectrum> {
+    let (f, ms) = crate::spectrum::narrowband_mean_squares(x, sample_rate_hz)?;
+    let sums = crate::spectrum::band_sums(&f, &ms, bands)?;
+    BandSpectrum::from_mean_squares(bands, sums, Reference::Displacement)
+}
+
+/// The excitation of a scenario with what the outputs and the checks need to know of it.
+struct Built {
+    excitation: AnyExcitation,
+    /// The roughness table of a spectrum excitation.
+    spectrum: Option<RoughnessSpectrum>,
+    diagnostics: Vec<Diagnostic>,
+}
+
 impl Scenario {
     /// From its parts.
     ///
     /// # Errors
-    /// A speed outside `(0, 1000]` m/s.
+    /// A speed outside `(0, 1000]` m/s; an arrival time or wheel radius out of range; an output
+    /// that the excitation or the track cannot give (advice without a roughness spectrum, a fit
+    /// report without a fit); an invalid contact filter.
     pub fn new(spec: ScenarioSpec) -> Result<Self> {
         Self::try_from(spec)
     }
@@ -254,12 +655,30 @@ impl Scenario {
         &self.s
     }
 
-    /// Parses a JSON scenario.
+    /// Parses a JSON scenario (relative file paths in it are taken from the working directory).
     ///
     /// # Errors
     /// [`Error::Scenario`] naming the path of an unknown, missing, ill-typed or invalid field.
     pub fn from_json(json: &str) -> Result<Self> {
         from_json_str(json)
+    }
+
+    /// Reads a JSON scenario file; relative file paths in it are taken from its folder.
+    ///
+    /// # Errors
+    /// [`Error::Scenario`]: a file that cannot be read, or as [`Scenario::from_json`].
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref();
+        let text = read_text(".", path)?;
+        Ok(Self::from_json(&text)?.with_base_dir(path.parent().map(Path::to_path_buf)))
+    }
+
+    /// The same scenario with relative file paths taken from `dir` (`None`: the working
+    /// directory).
+    #[must_use]
+    pub fn with_base_dir(mut self, dir: Option<PathBuf>) -> Self {
+        self.base = dir.filter(|d| !d.as_os_str().is_empty());
+        self
     }
 
     /// The scenario as pretty JSON (numbers written so that they read back exactly).
@@ -273,16 +692,65 @@ impl Scenario {
         })
     }
 
-    /// The excitation as a time history (roughness is synthesised over settling and recording).
-    ///
-    /// # Errors
-    /// A synthesis longer than [`MAX_SYNTHESIS_SAMPLES`] or one that fails.
-    pub fn excitation(&self) -> Result<AnyExcitation> {
+    fn resolve(&self, path: &Path) -> PathBuf {
+        match &self.base {
+            Some(b) if path.is_relative() => b.join(path),
+            _ => path.to_path_buf(),
+        }
+    }
+
+    /// Reads a referenced CSV file and parses it with `parse`, errors naming `field`.
+    fn read_csv<T>(&self, field: &str, path: &Path, parse: fn(&str) -> Result<T>) -> Result<T> {
+        let full = self.resolve(path);
+        let text = read_text(field, &full)?;
+        parse(&text).map_err(|e| Error::Scenario {
+            path: field.into(),
+            reason: format!("{}: {e}", full.display()),
+        })
+    }
+
+    /// A measured profile from a CSV file as a [`Profile`].
+    fn read_profile(&self, field: &str, path: &Path) -> Result<Profile> {
+        let (x, r) = self.read_csv(field, path, crate::csv::profile_from_csv)?;
+        Profile::new(x, r).map_err(|e| Error::Scenario {
+            path: field.into(),
+            reason: format!("{}: {e}", self.resolve(path).display()),
+        })
+    }
+
+    /// The contact-patch length `2a` at the preload: the scenario's Hertz law if it has a
+    /// geometry, otherwise the standard wheel/rail geometry's.
+    fn patch_length_m(&self) -> Result<f64> {
+        let hertz = match &self.s.contact {
+            AnyContact::Hertz(h) if h.geometry().is_some() => *h,
+            _ => crate::presets::hertz(),
+        };
+        Ok(2.0
+            * hertz
+                .contact_patch(self.s.settings.preload_n())?
+                .semi_axis_rolling_m())
+    }
+
+    /// The passage of a defect in this scenario's run.
+    fn passage(&self, field: &str, arrival_s: Option<f64>, spacing_m: f64) -> Result<Passage> {
         let st = &self.s.settings;
+        let end = st.settle_s() + st.duration_s();
+        Passage::builder()
+            .speed_m_per_s(self.s.speed_m_per_s)
+            .arrival_s(arrival_s.unwrap_or(st.settle_s() + 0.2 * st.duration_s()))
+            .duration_s(end + 0.01)
+            .spacing_m(spacing_m)
+            .build()
+            .map_err(|e| e.within(field))
+    }
+
+    fn build(&self) -> Result<Built> {
+        let st = &self.s.settings;
+        let v = self.s.speed_m_per_s;
         let n = (st.settling_samples() + st.recorded_samples()).max(2);
-        let synth = |spec: &RoughnessSpectrum, seed: u64| -> Result<AnyExcitation> {
+        let synth = |spec: RoughnessSpectrum, seed: u64, mut diagnostics: Vec<Diagnostic>| {
             let s = Synthesis::builder()
-                .speed_m_per_s(self.s.speed_m_per_s)
+                .speed_m_per_s(v)
                 .sample_rate_hz(st.sample_rate_hz())
                 .samples(crate::limits::check(
                     "settings.duration_s",
@@ -292,16 +760,117 @@ impl Scenario {
                 )?)
                 .seed(seed)
                 .build()?;
-            Ok(AnyExcitation::History(spec.synthesize(&s)?))
+            diagnostics.extend(diagnostics::band_coverage(&spec, v, self.s.bands)?);
+            Ok(Built {
+                excitation: AnyExcitation::History(spec.synthesize(&s)?),
+                spectrum: Some(spec),
+                diagnostics,
+            })
+        };
+        let profile = |p: ProfileAtSpeed| -> Result<Built> {
+            let diagnostics = diagnostics::profile_excitation(&p, st, self.patch_length_m()?);
+            Ok(Built {
+                excitation: AnyExcitation::Profile(p),
+                spectrum: None,
+                diagnostics,
+            })
+        };
+        let plain = |excitation| Built {
+            excitation,
+            spectrum: None,
+            diagnostics: Vec::new(),
         };
         match &self.s.excitation {
-            ExcitationConfig::Smooth => Ok(AnyExcitation::Smooth(Smooth)),
-            ExcitationConfig::Sinusoid(s) => Ok(AnyExcitation::Sinusoid(*s)),
-            ExcitationConfig::PaperRoughness { case, seed } => {
-                synth(&case.spectrum(self.s.speed_m_per_s)?, *seed)
+            ExcitationConfig::Smooth => Ok(plain(AnyExcitation::Smooth(Smooth))),
+            ExcitationConfig::Sinusoid(s) => Ok(plain(AnyExcitation::Sinusoid(*s))),
+            ExcitationConfig::PaperRoughness {
+                case,
+                seed,
+                fixed_at_speed_m_per_s,
+            } => match fixed_at_speed_m_per_s {
+                Some(v0) => synth(case.fixed_at(*v0)?, *seed, Vec::new()),
+                None => synth(
+                    case.spectrum(v)?,
+                    *seed,
+                    vec![Diagnostic::RoughnessRescaledWithSpeed {
+                        case: *case,
+                        speed_m_per_s: v,
+                        r_rms_m: case.rms_m(),
+                    }],
+                ),
+            },
+            ExcitationConfig::Roughness { spectrum, seed } => {
+                synth(spectrum.clone(), *seed, Vec::new())
             }
-            ExcitationConfig::Roughness { spectrum, seed } => synth(spectrum, *seed),
+            ExcitationConfig::RoughnessCsv { path, seed } => {
+                let spectrum = self.read_csv(
+                    "excitation.roughness_csv.path",
+                    path,
+                    crate::csv::roughness_spectrum_from_csv,
+                )?;
+                synth(spectrum, *seed, Vec::new())
+            }
+            ExcitationConfig::MeasuredProfile { path, start_m } => {
+                let field = "excitation.measured_profile.path";
+                let p = self.read_profile(field, path)?;
+                let x = p.positions_m();
+                if x.len() < 2 {
+                    return Err(Error::Scenario {
+                        path: field.into(),
+                        reason: "a profile needs at least two samples".into(),
+                    });
+                }
+                let dx = (x[x.len() - 1] - x[0]) / (x.len() - 1) as f64;
+                let sampled = p.to_sampled(dx).map_err(|e| e.within(field))?;
+                profile(ProfileAtSpeed::new(sampled, v, start_m.unwrap_or(x[0]))?)
+            }
+            ExcitationConfig::Flat {
+                flat,
+                arrival_s,
+                spacing_m,
+            } => {
+                let pass =
+                    self.passage("excitation.flat", *arrival_s, spacing_m.unwrap_or(2e-5))?;
+                profile(
+                    flat.excitation(&pass)
+                        .map_err(|e| e.within("excitation.flat"))?,
+                )
+            }
+            ExcitationConfig::MeasuredFlat {
+                path,
+                wheel_radius_m,
+                arrival_s,
+                spacing_m,
+            } => {
+                let field = "excitation.measured_flat";
+                let p = self.read_profile("excitation.measured_flat.path", path)?;
+                let flat = MeasuredFlat::new(p, *wheel_radius_m).map_err(|e| e.within(field))?;
+                let pass = self.passage(field, *arrival_s, spacing_m.unwrap_or(2e-5))?;
+                profile(flat.excitation(&pass).map_err(|e| e.within(field))?)
+            }
+            ExcitationConfig::Joint {
+                joint,
+                wheel_radius_m,
+                arrival_s,
+                spacing_m,
+            } => {
+                let field = "excitation.joint";
+                let pass = self.passage(field, *arrival_s, spacing_m.unwrap_or(5e-5))?;
+                let r = wheel_radius_m.unwrap_or(crate::presets::WHEEL_RADIUS_M);
+                profile(joint.excitation(&pass, r).map_err(|e| e.within(field))?)
+            }
         }
+    }
+
+    /// The excitation as a time history (roughness is synthesised over settling and recording;
+    /// files are read).
+    ///
+    /// # Errors
+    /// A synthesis longer than [`MAX_SYNTHESIS_SAMPLES`] or one that fails; a file that cannot
+    /// be read or parsed ([`Error::Scenario`] naming the field and the file); a defect the
+    /// passage cannot sample.
+    pub fn excitation(&self) -> Result<AnyExcitation> {
+        Ok(self.build()?.excitation)
     }
 
     /// Builds the models and runs the scenario.
@@ -319,26 +888,120 @@ impl Scenario {
     /// As [`Scenario::run`]; [`Error::Cancelled`].
     pub fn run_observed<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<ScenarioOutput> {
         let s = &self.s;
-        let track = s.track.build_observed(observer)?;
-        let excitation = self.excitation()?;
+        let (w, fs, v, bands) = (
+            s.settings.preload_n(),
+            s.settings.sample_rate_hz(),
+            s.speed_m_per_s,
+            s.bands,
+        );
+        let (track, report) = s.track.build_with_report_observed(observer)?;
+        let built = self.build()?;
         let contact = if s.linearise_contact {
-            AnyContact::Linear(s.contact.linearised(s.settings.preload_n())?)
+            AnyContact::Linear(s.contact.linearised(w)?)
         } else {
             s.contact.clone()
         };
         let solver = InteractionSolver::new(&s.wheel, &track, &contact, &s.integrator);
-        let simulation =
-            solver.run_with(&excitation, &s.settings, FullRecorder::default(), observer)?;
+        let simulation = solver.run_with(
+            &built.excitation,
+            &s.settings,
+            FullRecorder::default(),
+            observer,
+        )?;
+        let force_spectrum = simulation.force_band_spectrum(bands)?;
+        let mut diagnostics = built.diagnostics;
+        if s.excitation.is_impact() {
+            diagnostics.extend(diagnostics::sampled_peak(simulation.force_n(), fs, w));
+        }
+        let o = &s.outputs;
+        let coupling = if o.linear || o.equivalent_roughness || o.sound.is_some() {
+            Some(LinearCoupling::from_contact(&s.wheel, &track, &contact, w)?)
+        } else {
+            None
+        };
+        let linear_force_spectrum = match (&coupling, o.linear) {
+            (Some(c), true) => {
+                let r = match &built.spectrum {
+                    Some(sp) => sp.to_frequency_bands(v, bands)?,
+                    None => record_bands(simulation.excitation_m(), fs, bands)?,
+                };
+                Some(c.force_spectrum(&r)?)
+            }
+            _ => None,
+        };
+        let equivalent_roughness = match (&coupling, o.equivalent_roughness) {
+            (Some(c), true) => Some(crate::hybrid::equivalent_roughness(&force_spectrum, c)?),
+            _ => None,
+        };
+        let advice = match (&built.spectrum, o.advice) {
+            (Some(sp), true) => Some(
+                Advisor::new(&s.wheel, &track, contact.clone())
+                    .bands(bands)
+                    .advise(sp, v, w)?,
+            ),
+            _ => None,
+        };
+        let sound = match (&coupling, &o.sound) {
+            (Some(c), Some(spec)) => Some(self.sound(spec, &simulation, c, &contact)?),
+            _ => None,
+        };
         let summary = Summary {
             peak_force_n: simulation.peak_force_n(),
             min_force_n: simulation.min_force_n(),
             contact_loss_fraction: simulation.contact_loss_fraction(),
-            force_spectrum: simulation.force_band_spectrum(s.bands)?,
+            force_spectrum,
+            lwa_db: sound.as_ref().map(SoundPower::lwa_db),
+            diagnostics,
         };
         Ok(ScenarioOutput {
             simulation,
             summary,
+            linear_force_spectrum,
+            equivalent_roughness,
+            advice,
+            fit_report: if o.fit_report { report } else { None },
+            sound,
         })
+    }
+
+    /// The sound power of a finished run through the hybrid chain.
+    fn sound(
+        &self,
+        spec: &SoundSpec,
+        simulation: &Simulation,
+        coupling: &LinearCoupling,
+        contact: &AnyContact,
+    ) -> Result<SoundPower> {
+        let s = &self.s;
+        let w = s.settings.preload_n();
+        let wheel = spec
+            .detailed_wheel
+            .clone()
+            .unwrap_or_else(crate::presets::modal_wheel);
+        let track = spec
+            .detailed_track
+            .unwrap_or_else(TimoshenkoTrack::standard);
+        let mut model = NoiseModel::new(&wheel, &track, contact, w, Radiation::reference())?;
+        if spec.sleepers {
+            model = model
+                .with_sleepers(&track, SleeperRadiation::reference())
+                .map_err(|e| e.within("outputs.sound.sleepers"))?;
+        }
+        let filter = spec.filter.build(w)?;
+        let run = |m: &NoiseModel| {
+            m.from_force_record(
+                simulation.force_n(),
+                s.settings.sample_rate_hz(),
+                w,
+                coupling,
+                s.speed_m_per_s,
+                s.bands,
+            )
+        };
+        match &filter {
+            Some(f) => run(&model.with_filter(f.as_ref())),
+            None => run(&model),
+        }
     }
 }
 
@@ -390,10 +1053,7 @@ impl TryFrom<SweepSpec> for Sweep {
                 .with_preload_n(*w)
                 .map_err(|e| e.within(&format!("loads_n[{i}]")))?;
         }
-        let seeded = matches!(
-            s.scenario.s.excitation,
-            ExcitationConfig::PaperRoughness { .. } | ExcitationConfig::Roughness { .. }
-        );
+        let seeded = s.scenario.s.excitation.clone().seed_mut().is_some();
         if !s.seeds.is_empty() && !seeded {
             return Err(Error::input(
                 "seeds",
@@ -439,35 +1099,43 @@ pub struct SweepRow {
     pub min_force_n: f64,
     /// Fraction of the record without contact.
     pub contact_loss_fraction: f64,
+    /// A-weighted sound power level, dB(A) re 1 pW (`None`: sound not asked for).
+    pub lwa_db: Option<f64>,
+    /// The number of warnings of the point's run (run the point's scenario alone,
+    /// [`Sweep::scenario_at`], to read them).
+    pub warnings: usize,
 }
 
 impl SweepRow {
     /// The CSV header of [`SweepRow::to_csv_line`].
     pub const CSV_HEADER: &'static str =
-        "index,speed_m_per_s,load_n,seed,peak_force_n,min_force_n,contact_loss_fraction";
+        "index,speed_m_per_s,load_n,seed,peak_force_n,min_force_n,contact_loss_fraction,lwa_db,warnings";
 
-    /// The row as a CSV line (numbers that read back exactly; an empty seed for `None`).
+    /// The row as a CSV line (numbers that read back exactly; an empty field for `None`).
     pub fn to_csv_line(&self) -> String {
         format!(
-            "{},{:e},{:e},{},{:e},{:e},{:e}",
+            "{},{:e},{:e},{},{:e},{:e},{:e},{},{}",
             self.index,
             self.speed_m_per_s,
             self.load_n,
             self.seed.map(|s| s.to_string()).unwrap_or_default(),
             self.peak_force_n,
             self.min_force_n,
-            self.contact_loss_fraction
+            self.contact_loss_fraction,
+            self.lwa_db.map(|l| format!("{l:e}")).unwrap_or_default(),
+            self.warnings
         )
     }
 
     /// A row from a line written by [`SweepRow::to_csv_line`].
     ///
     /// # Errors
-    /// A line that does not hold seven fields of the right types.
+    /// A line that does not hold nine fields of the right types.
     pub fn from_csv_line(line: &str) -> Result<Self> {
         let c: Vec<&str> = line.trim().split(',').collect();
-        let bad = || Error::input("sweep row", format!("`{line}` is not a sweep row"));
-        if c.len() != 7 {
+        let shown: String = line.chars().take(80).collect();
+        let bad = || Error::input("sweep row", format!("`{shown}` is not a sweep row"));
+        if c.len() != 9 {
             return Err(bad());
         }
         let f = |s: &str| {
@@ -475,6 +1143,13 @@ impl SweepRow {
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(bad)
+        };
+        let optional = |s: &str| {
+            if s.is_empty() {
+                Ok(None)
+            } else {
+                f(s).map(Some)
+            }
         };
         Ok(Self {
             index: c[0].parse().map_err(|_| bad())?,
@@ -488,6 +1163,8 @@ impl SweepRow {
             peak_force_n: f(c[4])?,
             min_force_n: f(c[5])?,
             contact_loss_fraction: f(c[6])?,
+            lwa_db: optional(c[7])?,
+            warnings: c[8].parse().map_err(|_| bad())?,
         })
     }
 }
@@ -546,17 +1223,14 @@ impl Sweep {
         spec.speed_m_per_s = self.s.speeds_m_per_s[iv];
         spec.settings = spec.settings.with_preload_n(self.s.loads_n[il])?;
         let mut seed = None;
-        match &mut spec.excitation {
-            ExcitationConfig::PaperRoughness { seed: s, .. }
-            | ExcitationConfig::Roughness { seed: s, .. } => {
-                if let Some(v) = self.s.seeds.get(is) {
-                    *s = *v;
-                }
-                seed = Some(*s);
+        if let Some(s) = spec.excitation.seed_mut() {
+            if let Some(v) = self.s.seeds.get(is) {
+                *s = *v;
             }
-            _ => {}
+            seed = Some(*s);
         }
-        Ok((Scenario::new(spec)?, seed))
+        let base = self.s.scenario.base.clone();
+        Ok((Scenario::new(spec)?.with_base_dir(base), seed))
     }
 
     /// Runs point `index`.
@@ -580,6 +1254,46 @@ impl Sweep {
             peak_force_n: o.summary().peak_force_n(),
             min_force_n: o.summary().min_force_n(),
             contact_loss_fraction: o.summary().contact_loss_fraction(),
+            lwa_db: o.summary().lwa_db(),
+            warnings: o.diagnostics().len(),
         })
+    }
+
+    /// Runs the points `indices` (e.g. a [`Sweep::shard`]), on a rayon pool with the
+    /// `parallel` feature (serially otherwise), reporting each finished point to `observer`
+    /// (which may stop the sweep). The rows are in the order of `indices` and equal a serial
+    /// run's bit for bit; an error is that of the first failing point in that order.
+    ///
+    /// # Errors
+    /// As [`Sweep::run_point_observed`]; [`Error::Cancelled`].
+    pub fn run_observed<S: SweepObserver + ?Sized>(
+        &self,
+        indices: &[usize],
+        observer: &S,
+    ) -> Result<Vec<SweepRow>> {
+        crate::limits::check(
+            "indices",
+            indices.len(),
+            crate::limits::MAX_SWEEP_POINTS,
+            "points",
+        )?;
+        crate::study::sweep_points(indices.len(), observer, |j| {
+            self.run_point_observed(indices[j], &mut PollSweep(observer))
+        })
+    }
+
+    /// Reads a JSON sweep file; relative file paths in its scenario are taken from its folder.
+    ///
+    /// # Errors
+    /// [`Error::Scenario`]: a file that cannot be read, or an invalid sweep.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref();
+        let text = read_text(".", path)?;
+        let mut sweep: Sweep = from_json_str(&text)?;
+        sweep.s.scenario = sweep
+            .s
+            .scenario
+            .with_base_dir(path.parent().map(Path::to_path_buf));
+        Ok(sweep)
     }
 }

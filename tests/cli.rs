@@ -269,3 +269,127 @@ fn sharded_sweep_merges_to_the_whole() {
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
 }
+
+/// `wheelrail run` of a scenario with every output and a referenced roughness file writes one
+/// file per output, equal to the library's result, prints the run's warnings, and exits 2 naming
+/// the field and the file when the referenced file is missing.
+#[test]
+fn run_writes_every_output_and_the_warnings() {
+    let dir = scratch("cli_outputs");
+    // a table that does not reach every band: warnings expected
+    std::fs::write(
+        dir.join("rail.csv"),
+        "wavelength_mm,level_db\n80,6\n40,3\n20,0\n10,-4\n",
+    )
+    .unwrap();
+    let scenario = r#"{
+  "wheel": { "rigid": { "mass_kg": 600 } },
+  "track": "standard_fit",
+  "contact": { "hertz": { "geometry": { "wheel_rolling_radius_m": 0.46, "rail_transverse_radius_m": 0.30 } } },
+  "excitation": { "roughness_csv": { "path": "rail.csv", "seed": 4 } },
+  "settings": { "preload_n": 1e5, "sample_rate_hz": 32768, "duration_s": 0.25, "settle_s": 0.05 },
+  "speed_m_per_s": 27.8,
+  "outputs": { "time_history": false, "linear": true, "equivalent_roughness": true, "advice": true,
+               "fit_report": true, "sound": { "filter": { "cnossos": { "wheel_diameter_m": 0.92 } } } }
+}"#;
+    let file = dir.join("scenario.json");
+    std::fs::write(&file, scenario).unwrap();
+    let out_dir = dir.join("out");
+    let out = bin()
+        .args(["run"])
+        .arg(&file)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("warning: the roughness table does not reach the 50 Hz band"),
+        "{stderr}"
+    );
+    let lib = Scenario::from_file(&file).unwrap().run().unwrap();
+    for (name, expected) in [
+        ("force_bands.csv", Some(lib.summary().force_spectrum())),
+        ("linear_force_bands.csv", lib.linear_force_spectrum()),
+        ("equivalent_roughness.csv", lib.equivalent_roughness()),
+    ] {
+        let text = std::fs::read_to_string(out_dir.join(name)).unwrap();
+        assert_eq!(
+            text,
+            wheelrail::csv::band_spectrum_to_csv(expected.unwrap()),
+            "{name}"
+        );
+    }
+    let sound = std::fs::read_to_string(out_dir.join("sound_power.csv")).unwrap();
+    assert_eq!(
+        sound,
+        wheelrail::csv::sound_power_to_csv(lib.sound().unwrap())
+    );
+    assert!(!out_dir.join("time_history.csv").exists());
+    let advice: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("advice.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        advice["r_rms_m"].as_f64().unwrap(),
+        lib.advice().unwrap().r_rms_m()
+    );
+    assert!(out_dir.join("fit_report.json").exists());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        summary["lwa_db"].as_f64().unwrap(),
+        lib.summary().lwa_db().unwrap()
+    );
+    assert_eq!(
+        summary["diagnostics"].as_array().unwrap().len(),
+        lib.diagnostics().len()
+    );
+
+    std::fs::remove_file(dir.join("rail.csv")).unwrap();
+    let out = bin()
+        .args(["run"])
+        .arg(&file)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("excitation.roughness_csv.path") && stderr.contains("rail.csv"),
+        "{stderr}"
+    );
+}
+
+/// `wheelrail roughness --speed-kmh` reports the r.m.s. the library computes.
+#[test]
+fn roughness_rms_at_a_speed() {
+    let dir = scratch("cli_rms");
+    let dx = 2.5e-4;
+    let r = RoughnessSpectrum::iso3095_limit()
+        .synthesize_profile(dx, 1 << 15, 9)
+        .unwrap();
+    let mut csv = String::from("distance_m,displacement_m\n");
+    for (i, b) in r.samples().iter().enumerate() {
+        csv.push_str(&format!("{:e},{b:e}\n", i as f64 * dx));
+    }
+    let record = dir.join("record.csv");
+    std::fs::write(&record, &csv).unwrap();
+    let out = bin()
+        .args(["roughness"])
+        .arg(&record)
+        .args(["--speed-kmh", "80"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let (x, y) = wheelrail::csv::profile_from_csv(&csv).unwrap();
+    let m = ProfileAnalysis::default().analyse_record(&x, &y).unwrap();
+    let rms = m.spectrum().rms_m(80.0 / 3.6, 250.0, 5000.0).unwrap();
+    assert!(
+        stderr.contains(&format!("at 80 km/h: {:.3} µm", 1e6 * rms)),
+        "{stderr}"
+    );
+}

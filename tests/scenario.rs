@@ -89,7 +89,7 @@ fn deserialising_and_constructing_give_the_same_error() {
 #[test]
 fn every_json_snippet_in_the_guide_parses() {
     use wheelrail::config::{AnyContact, AnyIntegrator, AnyWheel};
-    use wheelrail::scenario::{ExcitationConfig, TrackConfig};
+    use wheelrail::scenario::{ExcitationConfig, OutputSpec, Sweep, TrackConfig};
     let mut n = 0;
     let mut kind = "scenario";
     let mut block: Option<String> = None;
@@ -111,6 +111,8 @@ fn every_json_snippet_in_the_guide_parses() {
                 "contact" => from_json_str::<AnyContact>(&b).map(|_| ()),
                 "integrator" => from_json_str::<AnyIntegrator>(&b).map(|_| ()),
                 "excitation" => from_json_str::<ExcitationConfig>(&b).map(|_| ()),
+                "outputs" => from_json_str::<OutputSpec>(&b).map(|_| ()),
+                "sweep" => from_json_str::<Sweep>(&b).map(|_| ()),
                 other => panic!("unknown snippet type {other}"),
             };
             assert!(ok.is_ok(), "{kind} snippet does not parse:\n{b}\n{ok:?}");
@@ -120,5 +122,12 @@ fn every_json_snippet_in_the_guide_parses() {
             b.push('\n');
         }
     }
-    assert!(n >= 10, "only {n} snippets found");
+    assert!(n >= 20, "only {n} snippets found");
+    // docs/sweep.json is the sweep block
+    let sweep = include_str!("../docs/sweep.json");
+    assert!(
+        GUIDE.contains(sweep.trim()),
+        "docs/sweep.json differs from the guide's block"
+    );
+    assert_eq!(from_json_str::<Sweep>(sweep).unwrap().len(), 18);
 }

@@ -12,10 +12,12 @@
 //! ```
 
 use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use wheelrail::fit::FitOptions;
-use wheelrail::observe::Quiet;
+use wheelrail::observe::{Observer, Progress, SweepObserver};
 use wheelrail::roughness::{ProfileAnalysis, ProfileAnalysisSpec, RoughnessSpectrum};
 use wheelrail::scenario::{Scenario, Sweep, SweepRow};
 use wheelrail::track::TimoshenkoTrack;
@@ -75,6 +77,9 @@ enum Command {
         /// Spike curvature limit, 1/m (0: no spike removal).
         #[arg(long, default_value_t = 1e3)]
         spike_curvature_per_m: f64,
+        /// Also report the r.m.s. roughness over 250–5000 Hz at this train speed, km/h.
+        #[arg(long)]
+        speed_kmh: Option<f64>,
         /// Write the spectrum here (CSV `wavelength_m,level_db`); otherwise to standard output.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -114,55 +119,112 @@ fn write(path: &Path, text: &str) -> Result<(), Failure> {
     std::fs::write(path, text).map_err(|e| file_error(path, "cannot write", e))
 }
 
+/// A library error: a file that a scenario refers to is a file problem (2), anything else a
+/// failed computation (1).
 fn computation(e: wheelrail::Error) -> Failure {
-    Failure(1, format!("error: {e}"))
+    match e {
+        wheelrail::Error::Scenario { .. } => Failure(2, format!("error: {e}")),
+        e => Failure(1, format!("error: {e}")),
+    }
+}
+
+/// A progress bar on standard error (drawn only on a terminal).
+fn bar(total: u64, what: &str) -> ProgressBar {
+    let b = ProgressBar::new(total);
+    if let Ok(style) = ProgressStyle::with_template(&format!(
+        "{what} {{bar:40}} {{pos}}/{{len}} ({{eta}} left) {{msg}}"
+    )) {
+        b.set_style(style);
+    }
+    b
+}
+
+/// The progress of one run (a fit, then the time steps) on a bar.
+struct RunBar(ProgressBar);
+
+impl Observer for RunBar {
+    fn observe(&mut self, p: &Progress<'_>) -> ControlFlow<()> {
+        self.0.set_length(p.total());
+        self.0.set_position(p.done());
+        self.0.set_message(format!("{:?}", p.stage()));
+        ControlFlow::Continue(())
+    }
+}
+
+/// The points of a sweep on a bar (from any thread).
+struct SweepBar(ProgressBar);
+
+impl SweepObserver for SweepBar {
+    fn point_done(&self, _index: usize, _done: usize, _total: usize) -> ControlFlow<()> {
+        self.0.inc(1);
+        ControlFlow::Continue(())
+    }
+}
+
+fn to_json<T: serde::Serialize>(what: &str, value: &T) -> Result<String, Failure> {
+    serde_json::to_string_pretty(value).map_err(|e| Failure(1, format!("error: {what}: {e}")))
 }
 
 fn run(command: Command) -> Result<(), Failure> {
     match command {
         Command::Run { scenario, out } => {
-            let text = read(&scenario)?;
-            let s = Scenario::from_json(&text).map_err(|e| file_error(&scenario, "invalid", e))?;
-            let o = s.run().map_err(computation)?;
+            let s =
+                Scenario::from_file(&scenario).map_err(|e| file_error(&scenario, "invalid", e))?;
+            let mut progress = RunBar(bar(0, "run"));
+            let o = s.run_observed(&mut progress);
+            progress.0.finish_and_clear();
+            let o = o.map_err(computation)?;
             std::fs::create_dir_all(&out).map_err(|e| file_error(&out, "cannot create", e))?;
             let sim = o.simulation();
-            let mut csv = String::from(
-                "time_s,force_n,compression_m,wheel_displacement_m,rail_displacement_m,excitation_m\n",
-            );
-            for i in 0..sim.len() {
-                csv.push_str(&format!(
-                    "{:e},{:e},{:e},{:e},{:e},{:e}\n",
-                    sim.time_s(i),
-                    sim.force_n()[i],
-                    sim.compression_m()[i],
-                    sim.wheel_displacement_m()[i],
-                    sim.rail_displacement_m()[i],
-                    sim.excitation_m()[i]
-                ));
+            if s.spec().outputs.time_history {
+                write(
+                    &out.join("time_history.csv"),
+                    &wheelrail::csv::time_history_to_csv(sim),
+                )?;
             }
-            write(&out.join("time_history.csv"), &csv)?;
-            let summary = serde_json::to_string_pretty(o.summary())
-                .map_err(|e| Failure(1, format!("error: summary: {e}")))?;
-            write(&out.join("summary.json"), &summary)?;
-            write(
-                &out.join("force_bands.csv"),
-                &wheelrail::csv::band_spectrum_to_csv(o.summary().force_spectrum()),
-            )?;
+            write(&out.join("summary.json"), &to_json("summary", o.summary())?)?;
+            let bands = |name: &str, b: &wheelrail::spectrum::BandSpectrum| {
+                write(&out.join(name), &wheelrail::csv::band_spectrum_to_csv(b))
+            };
+            bands("force_bands.csv", o.summary().force_spectrum())?;
+            if let Some(b) = o.linear_force_spectrum() {
+                bands("linear_force_bands.csv", b)?;
+            }
+            if let Some(b) = o.equivalent_roughness() {
+                bands("equivalent_roughness.csv", b)?;
+            }
+            if let Some(a) = o.advice() {
+                write(&out.join("advice.json"), &to_json("advice", a)?)?;
+            }
+            if let Some(r) = o.fit_report() {
+                write(&out.join("fit_report.json"), &to_json("fit report", r)?)?;
+            }
+            if let Some(p) = o.sound() {
+                write(
+                    &out.join("sound_power.csv"),
+                    &wheelrail::csv::sound_power_to_csv(p),
+                )?;
+            }
+            for d in o.diagnostics() {
+                eprintln!("warning: {d}");
+            }
             println!(
-                "peak force {:.1} N ({:.3} W), minimum {:.1} N, contact lost {:.2} % of the time; \
+                "peak force {:.1} N ({:.3} W), minimum {:.1} N, contact lost {:.2} % of the time{}; \
                  written to {}",
                 o.summary().peak_force_n(),
                 o.summary().peak_force_n() / sim.preload_n(),
                 o.summary().min_force_n(),
                 100.0 * o.summary().contact_loss_fraction(),
+                o.summary()
+                    .lwa_db()
+                    .map(|l| format!(", L_WA {l:.1} dB(A)"))
+                    .unwrap_or_default(),
                 out.display()
             );
             Ok(())
         }
         Command::Sweep { sweep, out, shard } => {
-            let text = read(&sweep)?;
-            let sw: Sweep = wheelrail::scenario::from_json_str(&text)
-                .map_err(|e| file_error(&sweep, "invalid", e))?;
+            let sw = Sweep::from_file(&sweep).map_err(|e| file_error(&sweep, "invalid", e))?;
             let (k, n) = match &shard {
                 None => (0, 1),
                 Some(t) => {
@@ -174,9 +236,12 @@ fn run(command: Command) -> Result<(), Failure> {
                 }
             };
             let indices = sw.shard(k, n).map_err(computation)?;
+            let progress = SweepBar(bar(indices.len() as u64, "sweep"));
+            let rows = sw.run_observed(&indices, &progress);
+            progress.0.finish_and_clear();
+            let rows = rows.map_err(computation)?;
             let mut csv = format!("# points {}\n{}\n", sw.len(), SweepRow::CSV_HEADER);
-            for i in indices {
-                let row = sw.run_point_observed(i, &mut Quiet).map_err(computation)?;
+            for row in &rows {
                 csv.push_str(&row.to_csv_line());
                 csv.push('\n');
             }
@@ -187,9 +252,16 @@ fn run(command: Command) -> Result<(), Failure> {
                 "sweep.csv".to_string()
             };
             write(&out.join(&name), &csv)?;
+            let warned = rows.iter().filter(|r| r.warnings > 0).count();
+            if warned > 0 {
+                eprintln!(
+                    "warning: {warned} points have warnings (column `warnings`); run a point's \
+                     scenario alone to read them"
+                );
+            }
             eprintln!(
                 "{} of {} points written to {}",
-                csv.lines().count() - 2,
+                rows.len(),
                 sw.len(),
                 out.join(&name).display()
             );
@@ -281,6 +353,7 @@ fn run(command: Command) -> Result<(), Failure> {
             record,
             segment_m,
             spike_curvature_per_m,
+            speed_kmh,
             out,
         } => {
             let text = read(&record)?;
@@ -304,6 +377,15 @@ fn run(command: Command) -> Result<(), Failure> {
             match &out {
                 Some(p) => write(p, &csv)?,
                 None => print!("{csv}"),
+            }
+            if let Some(kmh) = speed_kmh {
+                let v = wheelrail::units::km_per_h(kmh);
+                let rms = m.spectrum().rms_m(v, 250.0, 5000.0).map_err(computation)?;
+                eprintln!(
+                    "r_rms over 250–5000 Hz at {kmh} km/h: {:.3} µm (the bands the record \
+                     resolves)",
+                    1e6 * rms
+                );
             }
             let worst = iso.worst();
             eprintln!(
