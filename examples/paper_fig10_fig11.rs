@@ -16,7 +16,7 @@
 mod common;
 
 use common::paper::{flat_noise, flats, rolling_noise, slope_per_decade};
-use common::{plot, write_table, Axes, Series};
+use common::{plot, write_table, Axes, Scale, Series};
 use wheelrail::radiation::SoundPower;
 use wheelrail::roughness::PaperRoughness;
 use wheelrail::Result;
@@ -98,11 +98,10 @@ fn main() -> Result<()> {
             &out.join(file),
             &Axes {
                 title,
-                x_label: "frequency (Hz)",
-                y_label: "sound power level (dB re 1 pW)",
-                log_x: true,
-                x_range: None,
-                y_range: None,
+                x_label: "Frequency, Hz",
+                y_label: "Sound power level, dB re 1 pW",
+                x_scale: Scale::LogFrequency,
+                ..Default::default()
             },
             series,
         );
@@ -149,7 +148,7 @@ fn main() -> Result<()> {
         let series: Vec<Series> = curves
             .iter()
             .filter(|c| c.1 == load)
-            .map(|c| Series::line(c.0.clone(), c.2.clone()))
+            .map(|c| Series::line_markers(c.0.clone(), c.2.clone()))
             .collect();
         plot(
             &out.join(file),
@@ -157,11 +156,10 @@ fn main() -> Result<()> {
                 title: &format!(
                     "Fig. 11: A-weighted sound power, one wheel and its track, {load:.0} kN"
                 ),
-                x_label: "train speed (km/h)",
-                y_label: "L_WA (dB(A) re 1 pW)",
-                log_x: true,
-                x_range: None,
-                y_range: None,
+                x_label: "Train speed, km/h",
+                y_label: "A-weighted sound power level L_WA, dB(A) re 1 pW",
+                x_scale: Scale::Log,
+                ..Default::default()
             },
             &series,
         );

@@ -18,7 +18,7 @@ mod common;
 use common::paper::{
     joint_noise, rolling_noise, slope_per_decade, JOINT_SPACING_M, JOINT_WINDOW_S,
 };
-use common::{plot, write_table, Axes, Series};
+use common::{plot, write_table, Axes, Scale, Series};
 use wheelrail::defect::RailJoint;
 use wheelrail::roughness::PaperRoughness;
 use wheelrail::Result;
@@ -135,17 +135,16 @@ fn main() -> Result<()> {
         let series: Vec<Series> = curves
             .iter()
             .filter(|c| keep(c.0))
-            .map(|c| Series::line(c.0.name.clone(), c.1.clone()))
+            .map(|c| Series::line_markers(c.0.name.clone(), c.1.clone()))
             .collect();
         plot(
             &out.join(file),
             &Axes {
                 title,
-                x_label: "train speed (km/h)",
-                y_label: "L_WA within 0.125 s (dB(A) re 1 pW)",
-                log_x: true,
-                x_range: None,
-                y_range: None,
+                x_label: "Train speed, km/h",
+                y_label: "L_WA within 0.125 s, dB(A) re 1 pW",
+                x_scale: Scale::Log,
+                ..Default::default()
             },
             &series,
         );

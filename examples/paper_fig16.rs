@@ -16,7 +16,7 @@
 mod common;
 
 use common::paper::{filter_bands, filter_sets, mattress_effect, mattress_filter, W};
-use common::{plot, write_csv, write_table, Axes, Series};
+use common::{plot, write_csv, write_table, Axes, Scale, Series};
 use wheelrail::contact::filter::{AnalyticalFilter, CnossosFilter, ContactFilter};
 use wheelrail::{presets, Result};
 
@@ -58,8 +58,9 @@ fn main() -> Result<()> {
     header.extend(set_names.iter().map(String::as_str));
     header.extend(["mattress_average_db", "cnossos_db"]);
     write_csv(&out.join("fig16_filters.csv"), &header, &rows);
+    // plotted against the wavelength in cm
     let curve = |f: &dyn Fn(f64) -> f64| -> Vec<(f64, f64)> {
-        lambdas.iter().map(|l| (l * 1e3, f(*l))).collect()
+        lambdas.iter().map(|l| (l * 1e2, f(*l))).collect()
     };
     let mut series = vec![
         Series::line("analytical α = 1", curve(&|l| a1.band_attenuation_db(l))),
@@ -83,11 +84,11 @@ fn main() -> Result<()> {
         &out.join("fig16.svg"),
         &Axes {
             title: "Fig. 16: contact filters, 920 mm wheel, 100 kN",
-            x_label: "wavelength (mm)",
-            y_label: "contact filter (dB)",
-            log_x: true,
-            x_range: None,
+            x_label: "Wavelength, cm",
+            y_label: "Contact filter, dB",
+            x_scale: Scale::LogWavelength,
             y_range: Some((-40.0, 2.0)),
+            ..Default::default()
         },
         &series,
     );

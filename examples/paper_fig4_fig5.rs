@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{plot, write_csv, Axes, Series};
+use common::{plot, write_csv, Axes, Scale, Series};
 use wheelrail::linear::Advisor;
 use wheelrail::roughness::PaperRoughness;
 use wheelrail::{presets, wheel::RigidWheel, Result};
@@ -137,11 +137,11 @@ fn main() -> Result<()> {
             )),
             &Axes {
                 title: &title,
-                x_label: "Frequency (Hz)",
-                y_label: "L(non-linear) - L(linear) (dB)",
-                log_x: true,
+                x_label: "Frequency, Hz",
+                y_label: "Force level difference, non-linear - linear, dB",
+                x_scale: Scale::LogFrequency,
                 x_range: Some((40.0, 6000.0)),
-                y_range: None,
+                ..Default::default()
             },
             &series,
         );
@@ -165,11 +165,9 @@ fn main() -> Result<()> {
         &out.join("fig5a_mean_difference.svg"),
         &Axes {
             title: "Fig. 5(a): mean |difference| over 50-5000 Hz",
-            x_label: "r_rms / d0",
-            y_label: "mean |L(nl) - L(lin)| (dB)",
-            log_x: false,
-            x_range: None,
-            y_range: None,
+            x_label: "Roughness over static contact deflection, r_rms / d0 (ratio)",
+            y_label: "Mean |L(non-linear) - L(linear)|, dB",
+            ..Default::default()
         },
         &by_case(&|r| r.mean_abs_difference_db()),
     );
@@ -177,11 +175,9 @@ fn main() -> Result<()> {
         &out.join("fig5b_contact_loss.svg"),
         &Axes {
             title: "Fig. 5(b): time in loss of contact",
-            x_label: "r_rms / d0",
-            y_label: "loss of contact (% of time)",
-            log_x: false,
-            x_range: None,
-            y_range: None,
+            x_label: "Roughness over static contact deflection, r_rms / d0 (ratio)",
+            y_label: "Loss of contact, % of time",
+            ..Default::default()
         },
         &by_case(&|r| 100.0 * r.contact_loss_fraction()),
     );

@@ -67,11 +67,9 @@ fn main() -> Result<()> {
             &out.join(format!("fig8_{kmh:.0}kmh_force.svg")),
             &Axes {
                 title: &format!("Fig. 8: contact force, 2 mm new flat, {kmh} km/h"),
-                x_label: "Time after flat entry (ms)",
-                y_label: "Contact force (kN)",
-                log_x: false,
-                x_range: None,
-                y_range: None,
+                x_label: "Time after flat entry, ms",
+                y_label: "Contact force, kN",
+                ..Default::default()
             },
             &[Series::line(
                 "contact force",
@@ -84,11 +82,9 @@ fn main() -> Result<()> {
             &out.join(format!("fig8_{kmh:.0}kmh_displacements.svg")),
             &Axes {
                 title: &format!("Fig. 8: displacements (from static), {kmh} km/h"),
-                x_label: "Time after flat entry (ms)",
-                y_label: "Displacement, downwards (mm)",
-                log_x: false,
-                x_range: None,
-                y_range: None,
+                x_label: "Time after flat entry, ms",
+                y_label: "Displacement from static, downwards, mm",
+                ..Default::default()
             },
             &[
                 Series::line(
@@ -138,7 +134,7 @@ fn main() -> Result<()> {
     let mut rows = Vec::new();
     let mut series: Vec<Series> = flats
         .iter()
-        .map(|(n, _)| Series::line(*n, vec![]))
+        .map(|(n, _)| Series::line_markers(*n, vec![]))
         .collect();
     let mut onset: Vec<Option<f64>> = vec![None; flats.len()];
     for &kmh in &speeds {
@@ -182,11 +178,9 @@ fn main() -> Result<()> {
         &out.join("fig9_peak_force.svg"),
         &Axes {
             title: "Fig. 9: peak contact force, 100 kN",
-            x_label: "Train speed (km/h)",
-            y_label: "Peak force / static load",
-            log_x: false,
-            x_range: None,
-            y_range: None,
+            x_label: "Train speed, km/h",
+            y_label: "Peak contact force / static load W (ratio)",
+            ..Default::default()
         },
         &series,
     );

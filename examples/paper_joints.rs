@@ -11,7 +11,7 @@
 
 mod common;
 
-use common::{plot, write_csv, Axes, Series};
+use common::{plot, write_csv, Axes, Scale, Series};
 use wheelrail::defect::RailJoint;
 use wheelrail::hybrid;
 use wheelrail::linear::LinearCoupling;
@@ -66,8 +66,8 @@ fn main() -> Result<()> {
             lv.push((v, l));
         }
         println!();
-        peak_series.push(Series::line(*name, pk));
-        level_series.push(Series::line(*name, lv));
+        peak_series.push(Series::line_markers(*name, pk));
+        level_series.push(Series::line_markers(*name, lv));
     }
     write_csv(
         &out.join("joints_force_bands.csv"),
@@ -90,11 +90,9 @@ fn main() -> Result<()> {
         &out.join("joints_peak_force.svg"),
         &Axes {
             title: "Rail joints: peak contact force, 100 kN",
-            x_label: "Train speed (km/h)",
-            y_label: "Peak force / static load",
-            log_x: false,
-            x_range: None,
-            y_range: None,
+            x_label: "Train speed, km/h",
+            y_label: "Peak contact force / static load W (ratio)",
+            ..Default::default()
         },
         &peak_series,
     );
@@ -102,11 +100,9 @@ fn main() -> Result<()> {
         &out.join("joints_force_level.svg"),
         &Axes {
             title: "Rail joints: force level in 0.125 s (cf. Figs 12-13)",
-            x_label: "Train speed (km/h)",
-            y_label: "Overall force level 50-5000 Hz (dB re 1 N)",
-            log_x: false,
-            x_range: None,
-            y_range: None,
+            x_label: "Train speed, km/h",
+            y_label: "Overall force level 50-5000 Hz, dB re 1 N",
+            ..Default::default()
         },
         &level_series,
     );
@@ -171,11 +167,9 @@ fn main() -> Result<()> {
         &out.join("fig14_force.svg"),
         &Axes {
             title: "Fig. 14: contact force at a dipped joint, 80 km/h",
-            x_label: "Time (ms)",
-            y_label: "Contact force (kN)",
-            log_x: false,
-            x_range: None,
-            y_range: None,
+            x_label: "Time, ms",
+            y_label: "Contact force, kN",
+            ..Default::default()
         },
         &[
             Series::line(
@@ -208,11 +202,11 @@ fn main() -> Result<()> {
         &out.join("fig15_spectra.svg"),
         &Axes {
             title: "Fig. 15: force spectra at a dipped joint, 80 km/h",
-            x_label: "Frequency (Hz)",
-            y_label: "Force level (dB re 1 N)",
-            log_x: true,
+            x_label: "Frequency, Hz",
+            y_label: "Force level, dB re 1 N",
+            x_scale: Scale::LogFrequency,
             x_range: Some((40.0, 6000.0)),
-            y_range: None,
+            ..Default::default()
         },
         &[
             Series::line(

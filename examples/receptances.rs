@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{plot, write_csv, Axes, Series};
+use common::{plot, write_csv, Axes, Scale, Series};
 use wheelrail::contact::ContactLaw;
 use wheelrail::fit::{FitOptions, FitReport};
 use wheelrail::system::Receptance;
@@ -158,11 +158,12 @@ fn main() -> Result<()> {
         &out.join("receptance_magnitude.svg"),
         &Axes {
             title: "Point receptances (cf. paper Fig. 3)",
-            x_label: "Frequency (Hz)",
-            y_label: "|receptance| (dB re 1 m/N)",
-            log_x: true,
+            x_label: "Frequency, Hz",
+            y_label: "Receptance magnitude, dB re 1 m/N",
+            x_scale: Scale::LogFrequency,
             x_range: Some((20.0, 6000.0)),
             y_range: Some((-230.0, -140.0)),
+            ..Default::default()
         },
         &mag_series,
     );
@@ -184,11 +185,12 @@ fn main() -> Result<()> {
         &out.join("receptance_phase.svg"),
         &Axes {
             title: "Receptance phase",
-            x_label: "Frequency (Hz)",
-            y_label: "Phase (degrees)",
-            log_x: true,
+            x_label: "Frequency, Hz",
+            y_label: "Receptance phase, degrees",
+            x_scale: Scale::LogFrequency,
             x_range: Some((20.0, 6000.0)),
             y_range: Some((-185.0, 185.0)),
+            y_step: Some(45.0),
         },
         &phase_series,
     );

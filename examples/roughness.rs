@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{plot, write_csv, Axes, Series};
+use common::{plot, write_csv, Axes, Scale, Series};
 use wheelrail::roughness::{PaperRoughness, Synthesis};
 use wheelrail::spectrum::BandSet;
 
@@ -59,10 +59,11 @@ fn main() -> Result<(), wheelrail::Error> {
         }
         series.push(Series::line(
             format!("{} ({:.1} µm)", case.name(), case.rms_m() * 1e6),
+            // at the wavelength λ = v / f of each band centre, in cm
             bands
                 .bands()
                 .zip(got.levels_db())
-                .map(|(b, l)| (b.center_hz(), l))
+                .map(|(b, l)| (100.0 * speed / b.center_hz(), l))
                 .collect(),
         ));
     }
@@ -94,12 +95,11 @@ fn main() -> Result<(), wheelrail::Error> {
     plot(
         &svg,
         &Axes {
-            title: "Paper roughness cases at 100 km/h (synthesised)",
-            x_label: "Frequency (Hz)",
-            y_label: "Roughness level (dB re 1 µm)",
-            log_x: true,
-            x_range: Some((40.0, 6000.0)),
-            y_range: None,
+            title: "Paper roughness cases (synthesised at 100 km/h, one-third octave bands)",
+            x_label: "Wavelength, cm",
+            y_label: "Roughness level, dB re 1 µm",
+            x_scale: Scale::LogWavelength,
+            ..Default::default()
         },
         &series,
     );

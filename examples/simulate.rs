@@ -1,9 +1,12 @@
-//! Runs a scenario file and writes the time history (CSV) and a summary (JSON).
+//! Runs a scenario file and writes the time history (CSV), a summary (JSON) and a plot of the
+//! contact force against time (`contact_force.svg`).
 //!
 //! Run: `cargo run --release --features serde --example simulate -- docs/scenario.json target/wheelrail-examples/simulate`
 
+mod common;
+
+use common::{plot, Axes, Series};
 use std::fs;
-use std::io::Write;
 use std::path::PathBuf;
 use wheelrail::scenario::Scenario;
 
@@ -13,11 +16,7 @@ fn main() {
         eprintln!("usage: simulate <scenario.json> <output folder>");
         std::process::exit(2);
     }
-    let text = fs::read_to_string(&args[1]).unwrap_or_else(|e| {
-        eprintln!("cannot read {}: {e}", args[1]);
-        std::process::exit(2)
-    });
-    let out = match Scenario::from_json(&text).and_then(|s| s.run()) {
+    let out = match Scenario::from_file(&args[1]).and_then(|s| s.run()) {
         Ok(o) => o,
         Err(e) => {
             eprintln!("error: {e}");
@@ -27,30 +26,32 @@ fn main() {
     let dir = PathBuf::from(&args[2]);
     fs::create_dir_all(&dir).expect("cannot create the output folder");
     let sim = out.simulation();
-    let mut f = fs::File::create(dir.join("time_history.csv")).expect("cannot write CSV");
-    writeln!(
-        f,
-        "time_s,force_n,compression_m,wheel_displacement_m,rail_displacement_m,excitation_m"
+    fs::write(
+        dir.join("time_history.csv"),
+        wheelrail::csv::time_history_to_csv(sim),
     )
-    .unwrap();
-    for i in 0..sim.len() {
-        writeln!(
-            f,
-            "{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
-            sim.time_s(i),
-            sim.force_n()[i],
-            sim.compression_m()[i],
-            sim.wheel_displacement_m()[i],
-            sim.rail_displacement_m()[i],
-            sim.excitation_m()[i]
-        )
-        .unwrap();
-    }
+    .expect("cannot write CSV");
     fs::write(
         dir.join("summary.json"),
         serde_json::to_string_pretty(out.summary()).unwrap(),
     )
     .expect("cannot write summary");
+    let t0 = if sim.is_empty() { 0.0 } else { sim.time_s(0) };
+    plot(
+        &dir.join("contact_force.svg"),
+        &Axes {
+            title: &format!("Contact force, {}", args[1]),
+            x_label: "Time from the start of the record, ms",
+            y_label: "Contact force, kN",
+            ..Default::default()
+        },
+        &[Series::line(
+            "contact force",
+            (0..sim.len())
+                .map(|i| ((sim.time_s(i) - t0) * 1e3, sim.force_n()[i] / 1e3))
+                .collect(),
+        )],
+    );
     println!(
         "peak force            {:>10.1} N ({:.2} W)",
         out.summary().peak_force_n(),
@@ -64,5 +65,11 @@ fn main() {
         "contact-loss fraction {:>10.4}",
         out.summary().contact_loss_fraction()
     );
-    println!("wrote {}/time_history.csv and summary.json", dir.display());
+    for d in out.diagnostics() {
+        println!("warning: {d}");
+    }
+    println!(
+        "wrote {}/time_history.csv, summary.json and contact_force.svg",
+        dir.display()
+    );
 }
