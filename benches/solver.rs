@@ -4,8 +4,9 @@
 //! substep count printed for the stiffer wheels.
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
+use wheelrail::defect::{Passage, WheelFlat};
 use wheelrail::excitation::Sinusoid;
-use wheelrail::integrate::Rk4;
+use wheelrail::integrate::{Exponential, Rk4};
 use wheelrail::presets;
 use wheelrail::roughness::{PaperRoughness, Synthesis};
 use wheelrail::solver::{InteractionSolver, RunSettings};
@@ -221,12 +222,93 @@ fn bench_hand_specialised(c: &mut Criterion) {
     g.finish();
 }
 
+/// The exponential integrator against RK4: the cost per output sample with every wheel at
+/// 102.4 kHz, and the 2 mm flat at 30 km/h run at the rate each needs for its peak (RK4 at
+/// 102.4 kHz, within 0.001 % of converged; the exponential at 6.4 kHz, within 0.5 %, as
+/// `tests/exponential.rs` checks).
+fn bench_exponential(c: &mut Criterion) {
+    let settings = settings();
+    let sine = Sinusoid::new(10e-6, 800.0).unwrap();
+    let mut g = c.benchmark_group("exponential vs RK4, sinusoid, 1 s at 102.4 kHz");
+    g.throughput(Throughput::Elements(N));
+    g.sample_size(10);
+    macro_rules! both {
+        ($name:expr, $wheel:expr) => {
+            let rk4 = InteractionSolver::new(
+                $wheel,
+                presets::standard_track_fit(),
+                presets::hertz(),
+                Rk4::default(),
+            );
+            let exp = InteractionSolver::new(
+                $wheel,
+                presets::standard_track_fit(),
+                presets::hertz(),
+                Exponential::default(),
+            );
+            g.bench_function(format!("{} wheel, RK4", $name), |b| {
+                b.iter(|| rk4.run(black_box(&sine), &settings).unwrap())
+            });
+            g.bench_function(format!("{} wheel, exponential", $name), |b| {
+                b.iter(|| exp.run(black_box(&sine), &settings).unwrap())
+            });
+        };
+    }
+    both!("rigid", RigidWheel::default());
+    both!("mass-spring", MassSpringWheel::default());
+    both!("12-mode", ModalWheel::synthetic_freight());
+    g.finish();
+
+    let v = 30.0 / 3.6;
+    let flat = WheelFlat::builder().depth_m(2e-3).build().unwrap();
+    let pass = Passage::builder()
+        .speed_m_per_s(v)
+        .arrival_s(0.035)
+        .duration_s(0.14)
+        .spacing_m(2e-5)
+        .build()
+        .unwrap();
+    let exc = flat.excitation(&pass).unwrap();
+    let run_settings = |fs: f64| {
+        RunSettings::builder()
+            .preload_n(100e3)
+            .sample_rate_hz(fs)
+            .duration_s(0.1)
+            .settle_s(0.02)
+            .build()
+            .unwrap()
+    };
+    let mut g = c.benchmark_group("2 mm flat at 30 km/h, 0.12 s");
+    g.sample_size(10);
+    let rk4 = InteractionSolver::new(
+        MassSpringWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+    );
+    let exp = InteractionSolver::new(
+        MassSpringWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Exponential::default(),
+    );
+    let (s_rk4, s_exp) = (run_settings(102_400.0), run_settings(6_400.0));
+    g.bench_function("RK4 at 102.4 kHz", |b| {
+        b.iter(|| rk4.run(black_box(&exc), &s_rk4).unwrap())
+    });
+    g.bench_function("exponential at 6.4 kHz", |b| {
+        b.iter(|| exp.run(black_box(&exc), &s_exp).unwrap())
+    });
+    g.finish();
+}
+
 fn bench(c: &mut Criterion) {
     bench_wheel(c, "rigid", RigidWheel::default());
     bench_wheel(c, "mass-spring", MassSpringWheel::default());
     bench_wheel(c, "12-mode", ModalWheel::synthetic_freight());
     bench_step(c);
     bench_hand_specialised(c);
+    bench_exponential(c);
 }
 
 criterion_group!(benches, bench);

@@ -29,8 +29,8 @@ use crate::contact::{ContactLaw, Hertz, LinearContact};
 use crate::error::{Error, Result};
 use crate::excitation::{Excitation, ProfileAtSpeed, Sinusoid, Smooth};
 use crate::integrate::{
-    DopriPlan, DopriWorkspace, DormandPrince, Integrator, OdeSystem, Rk4, Rk4Plan, Rk4Workspace,
-    StepStats,
+    DopriPlan, DopriWorkspace, DormandPrince, Exponential, ExponentialPlan, ExponentialWorkspace,
+    Integrator, OdeSystem, Rk4, Rk4Plan, Rk4Workspace, StepStats,
 };
 use crate::roughness::RoughnessHistory;
 use crate::system::{Receptance, StateSpace, StateSpaceModel};
@@ -187,6 +187,8 @@ pub enum AnyIntegrator {
     Rk4(Rk4),
     /// [`DormandPrince`].
     DormandPrince(DormandPrince),
+    /// [`Exponential`].
+    Exponential(Exponential),
 }
 
 impl Default for AnyIntegrator {
@@ -205,6 +207,11 @@ impl From<DormandPrince> for AnyIntegrator {
         AnyIntegrator::DormandPrince(i)
     }
 }
+impl From<Exponential> for AnyIntegrator {
+    fn from(i: Exponential) -> Self {
+        AnyIntegrator::Exponential(i)
+    }
+}
 
 /// The workspace of an [`AnyIntegrator`].
 #[derive(Debug, Clone)]
@@ -214,16 +221,20 @@ pub enum AnyWorkspace {
     Rk4(Rk4Workspace),
     /// Of [`DormandPrince`].
     DormandPrince(DopriWorkspace),
+    /// Of [`Exponential`].
+    Exponential(ExponentialWorkspace),
 }
 
 /// The plan of an [`AnyIntegrator`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum AnyPlan {
     /// The plan of [`Rk4`].
     Rk4(Rk4Plan),
     /// The plan of [`DormandPrince`].
     DormandPrince(DopriPlan),
+    /// The plan of [`Exponential`].
+    Exponential(ExponentialPlan),
 }
 
 fn mismatch() -> Error {
@@ -238,6 +249,7 @@ impl Integrator for AnyIntegrator {
         match self {
             AnyIntegrator::Rk4(i) => AnyWorkspace::Rk4(i.workspace(dim)),
             AnyIntegrator::DormandPrince(i) => AnyWorkspace::DormandPrince(i.workspace(dim)),
+            AnyIntegrator::Exponential(i) => AnyWorkspace::Exponential(i.workspace(dim)),
         }
     }
     fn plan<S: OdeSystem>(&self, system: &S, output_step_s: f64) -> Result<AnyPlan> {
@@ -246,11 +258,13 @@ impl Integrator for AnyIntegrator {
             AnyIntegrator::DormandPrince(i) => {
                 AnyPlan::DormandPrince(i.plan(system, output_step_s)?)
             }
+            AnyIntegrator::Exponential(i) => AnyPlan::Exponential(i.plan(system, output_step_s)?),
         })
     }
     fn steps_per_output(&self, plan: &AnyPlan) -> Option<u64> {
         match (self, plan) {
             (AnyIntegrator::Rk4(i), AnyPlan::Rk4(p)) => i.steps_per_output(p),
+            (AnyIntegrator::Exponential(i), AnyPlan::Exponential(p)) => i.steps_per_output(p),
             _ => None,
         }
     }
@@ -272,6 +286,11 @@ impl Integrator for AnyIntegrator {
                 AnyPlan::DormandPrince(p),
                 AnyWorkspace::DormandPrince(w),
             ) => i.advance(system, p, t0, t1, y, w),
+            (
+                AnyIntegrator::Exponential(i),
+                AnyPlan::Exponential(p),
+                AnyWorkspace::Exponential(w),
+            ) => i.advance(system, p, t0, t1, y, w),
             _ => Err(mismatch()),
         }
     }
@@ -279,6 +298,7 @@ impl Integrator for AnyIntegrator {
         match (self, ws) {
             (AnyIntegrator::Rk4(i), AnyWorkspace::Rk4(w)) => i.stats(w),
             (AnyIntegrator::DormandPrince(i), AnyWorkspace::DormandPrince(w)) => i.stats(w),
+            (AnyIntegrator::Exponential(i), AnyWorkspace::Exponential(w)) => i.stats(w),
             _ => StepStats::default(),
         }
     }
@@ -286,6 +306,7 @@ impl Integrator for AnyIntegrator {
         match (self, ws) {
             (AnyIntegrator::Rk4(i), AnyWorkspace::Rk4(w)) => i.reset(w),
             (AnyIntegrator::DormandPrince(i), AnyWorkspace::DormandPrince(w)) => i.reset(w),
+            (AnyIntegrator::Exponential(i), AnyWorkspace::Exponential(w)) => i.reset(w),
             _ => {}
         }
     }

@@ -68,6 +68,13 @@ fn the_crate_integrators_conform() {
     check_integrator(&Rk4::default(), 1e-4).unwrap();
     check_integrator(&Rk4::with_substeps(4).unwrap(), 1e-6).unwrap();
     check_integrator(&DormandPrince::default(), 1e-6).unwrap();
+    // second order in the held contact force: 1.1e-4 of the range at 20 kHz
+    check_integrator(&wheelrail::integrate::Exponential::default(), 3e-4).unwrap();
+    check_integrator(
+        &AnyIntegrator::from(wheelrail::integrate::Exponential::default()),
+        3e-4,
+    )
+    .unwrap();
     check_integrator(&AnyIntegrator::default(), 1e-4).unwrap();
     check_integrator(&AnyIntegrator::from(DormandPrince::default()), 1e-6).unwrap();
     // and it refuses an integrator that is not good enough for the tolerance

@@ -10,7 +10,7 @@ use wheelrail::defect::{geometric_filter, Passage, Profile, RailJoint, WheelFlat
 use wheelrail::excitation::{Excitation, ProfileAtSpeed, SampledProfile, Sinusoid, Smooth};
 use wheelrail::fit::{fit_rational_observed, FitOptions, FitReport};
 use wheelrail::hybrid;
-use wheelrail::integrate::{DormandPrince, Rk4};
+use wheelrail::integrate::{DormandPrince, Exponential, Rk4};
 use wheelrail::integrate::{Integrator, StepStats};
 use wheelrail::linear::{Advisor, LinearCoupling, MatrixCoupling};
 use wheelrail::nalgebra::{DMatrix, DVector};
@@ -214,8 +214,15 @@ pub fn any_contact(cx: &mut Cx) -> Option<AnyContact> {
 }
 
 pub fn integrator(cx: &mut Cx) -> Option<AnyIntegrator> {
-    Some(match cx.pick(&[0, 1, 2, 3, 4]) {
+    Some(match cx.pick(&[0, 1, 2, 3, 4, 5, 6]) {
         0 => AnyIntegrator::Rk4(Rk4::default()),
+        5 => AnyIntegrator::Exponential(Exponential::default()),
+        6 => {
+            let n = cx.count(16);
+            AnyIntegrator::Exponential(cx.call("Exponential::with_event_substeps", || {
+                Exponential::with_event_substeps(n)
+            })?)
+        }
         1 => {
             let x = cx.num(0.5);
             AnyIntegrator::Rk4(cx.call("Rk4::auto", || Rk4::auto(x))?)

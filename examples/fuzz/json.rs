@@ -152,6 +152,8 @@ fn mutate(cx: &mut Cx, doc: &mut Value, numbers_only: bool) {
         "linear".into(),
         "rk4".into(),
         "dormand_prince".into(),
+        "exponential".into(),
+        "event_substeps".into(),
         "smooth".into(),
         "sinusoid".into(),
         "standard_fit".into(),

@@ -9,7 +9,10 @@
 //!   fastest eigenvalue or fixed by the user (and refused when too coarse);
 //! * [`DormandPrince`] — adaptive embedded Runge–Kutta 5(4) with error control, landing on every
 //!   output sample and locating the loss and regain of contact (sign changes of the system's
-//!   switching function) instead of stepping over them.
+//!   switching function) instead of stepping over them;
+//! * [`Exponential`] — exact discretisation of the linear part (wheel and track coupled through
+//!   the contact's tangent stiffness), the non-linear remainder of the scalar contact force held
+//!   over the step and solved for at its end; stable at any step for a passive model.
 //!
 //! Both keep their stage vectors in a workspace allocated once per run, so the step loop does not
 //! allocate; a workspace may be reused for another run of the same size (the conformance kit
@@ -18,9 +21,11 @@
 //! the contact coupling.
 
 mod dopri;
+mod exponential;
 mod rk4;
 
 pub use dopri::{DopriPlan, DopriWorkspace, DormandPrince, DormandPrinceBuilder};
+pub use exponential::{Exponential, ExponentialPlan, ExponentialSpec, ExponentialWorkspace};
 pub use rk4::{Rk4, Rk4Plan, Rk4Spec, Rk4Workspace, Substeps};
 
 /// The checks every built-in integrator makes before stepping: a state of the system's size that
@@ -73,6 +78,17 @@ pub trait OdeSystem {
     fn linear_structure(&self) -> Option<LinearStructure> {
         None
     }
+
+    /// For a system with a [`LinearStructure`]: the excitation `r(t)` in `d = c·y − r(t)`, m.
+    fn excitation_m(&self, _t: f64) -> f64 {
+        0.0
+    }
+
+    /// For a system with a [`LinearStructure`]: the scalar force `F` for the compression `d` at
+    /// time `t`, and its slope `dF/dd` (N, N/m).
+    fn contact_force(&self, _t: f64, _compression_m: f64) -> (f64, f64) {
+        (0.0, 0.0)
+    }
 }
 
 /// The linear part of a system whose only non-linearity is a scalar force
@@ -83,6 +99,7 @@ pub struct LinearStructure {
     force_input: DVector<f64>,
     constant_input: DVector<f64>,
     compression_output: DVector<f64>,
+    operating_point: (f64, f64, f64),
 }
 
 impl LinearStructure {
@@ -97,7 +114,22 @@ impl LinearStructure {
             force_input,
             constant_input,
             compression_output,
+            operating_point: (0.0, 0.0, 0.0),
         }
+    }
+
+    /// The same structure with the operating point of its force: the tangent stiffness `k₀`
+    /// (N/m) at the compression `d₀` (m) where the force is `F₀` (N).
+    #[must_use]
+    pub(crate) fn with_operating_point(mut self, k0: f64, d0: f64, f0: f64) -> Self {
+        self.operating_point = (k0, d0, f0);
+        self
+    }
+
+    /// The operating point `(k₀, d₀, F₀)`: the force's tangent stiffness (N/m) at the compression
+    /// `d₀` (m) where it carries `F₀` (N); zeros when the system has none.
+    pub fn operating_point(&self) -> (f64, f64, f64) {
+        self.operating_point
     }
     /// State matrix of the uncoupled linear parts.
     pub fn a(&self) -> &DMatrix<f64> {

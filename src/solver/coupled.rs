@@ -134,11 +134,36 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> OdeSys
         let mut compression_output = DVector::zeros(nt + nw);
         compression_output.rows_mut(0, nt).copy_from(&(-t.c()));
         compression_output.rows_mut(nt, nw).copy_from(w.c());
-        Some(LinearStructure::new(
-            a,
-            force_input,
-            constant_input,
-            compression_output,
-        ))
+        let ls = LinearStructure::new(a, force_input, constant_input, compression_output);
+        // the tangent at the preload, where the run starts (a law that cannot be linearised
+        // leaves the whole force to the held remainder)
+        let w = self.preload_n;
+        Some(
+            match (
+                self.contact.linearised(w),
+                self.contact.static_compression(w),
+            ) {
+                (Ok(lin), Ok(d0)) if lin.stiffness_n_per_m().is_finite() && d0.is_finite() => {
+                    ls.with_operating_point(lin.stiffness_n_per_m(), d0, w)
+                }
+                _ => ls,
+            },
+        )
+    }
+
+    #[inline]
+    fn excitation_m(&self, t: f64) -> f64 {
+        self.excitation_at(t)
+    }
+
+    #[inline]
+    fn contact_force(&self, t: f64, compression_m: f64) -> (f64, f64) {
+        if compression_m.is_nan() {
+            return (f64::NAN, f64::NAN);
+        }
+        (
+            self.contact.force_at(compression_m, t),
+            self.contact.stiffness(compression_m),
+        )
     }
 }

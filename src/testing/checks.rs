@@ -247,6 +247,21 @@ impl OdeSystem for Oscillator {
     fn max_rate_rad_per_s(&self) -> f64 {
         self.w
     }
+    fn linear_structure(&self) -> Option<crate::integrate::LinearStructure> {
+        // linear, with no force: an exponential integrator advances it exactly
+        let a = nalgebra::DMatrix::from_row_slice(
+            2,
+            2,
+            &[0.0, 1.0, -self.w * self.w, -2.0 * self.z * self.w],
+        );
+        let zero = nalgebra::DVector::zeros(2);
+        Some(crate::integrate::LinearStructure::new(
+            a,
+            zero.clone(),
+            zero.clone(),
+            zero,
+        ))
+    }
 }
 
 impl Oscillator {

@@ -1,0 +1,201 @@
+//! The exponential integrator against its oracles: exact for a linear contact and an input that
+//! is linear between samples (refining the step changes nothing), the tiny-step RK4 on the
+//! non-linear problem with second-order convergence, the converged flat peak at a low sample
+//! rate, and stability at steps that RK4 refuses.
+
+use wheelrail::contact::ContactLaw;
+use wheelrail::defect::{Passage, WheelFlat};
+use wheelrail::excitation::Sinusoid;
+use wheelrail::integrate::{Exponential, Rk4};
+use wheelrail::roughness::{PaperRoughness, Synthesis};
+use wheelrail::solver::{InteractionSolver, RunSettings};
+use wheelrail::wheel::{MassSpringWheel, RigidWheel};
+use wheelrail::{presets, Error};
+
+fn settings(fs: f64, duration: f64, settle: f64) -> RunSettings {
+    RunSettings::builder()
+        .preload_n(1e5)
+        .sample_rate_hz(fs)
+        .duration_s(duration)
+        .settle_s(settle)
+        .build()
+        .unwrap()
+}
+
+/// With the contact linearised and a roughness history sampled at the output rate (linear
+/// between its samples), the exponential integrator is exact: four times finer steps give the
+/// same forces to round-off, and a 64-substep RK4 agrees to its own error.
+#[test]
+fn exact_for_a_linear_contact_and_a_piecewise_linear_input() {
+    let (fs, v) = (20_480.0, 100.0 / 3.6);
+    let spec = PaperRoughness::Moderate.spectrum(v).unwrap();
+    let syn = Synthesis::builder()
+        .speed_m_per_s(v)
+        .sample_rate_hz(fs)
+        .samples(8192)
+        .seed(3)
+        .build()
+        .unwrap();
+    let history = spec.synthesize(&syn).unwrap();
+    let lin = presets::hertz().linearised(1e5).unwrap();
+    let track = presets::standard_track_fit();
+    let run = |fs: f64, exp: bool| {
+        let st = settings(fs, 0.3, 0.1);
+        if exp {
+            InteractionSolver::new(
+                MassSpringWheel::default(),
+                &track,
+                lin,
+                Exponential::default(),
+            )
+            .run(&history, &st)
+            .unwrap()
+        } else {
+            InteractionSolver::new(
+                MassSpringWheel::default(),
+                &track,
+                lin,
+                Rk4::with_substeps(64).unwrap(),
+            )
+            .run(&history, &st)
+            .unwrap()
+        }
+    };
+    let (coarse, fine, rk4) = (run(fs, true), run(4.0 * fs, true), run(fs, false));
+    let range = rk4.peak_force_n() - rk4.min_force_n();
+    for i in 0..coarse.len() {
+        let f = coarse.force_n()[i];
+        assert!(
+            (f - fine.force_n()[4 * i]).abs() < 1e-10 * range,
+            "sample {i}"
+        );
+        assert!((f - rk4.force_n()[i]).abs() < 1e-7 * range, "sample {i}");
+    }
+}
+
+/// On the conformance kit's non-linear problem (rigid wheel, Hertz, 20 µm at 700 Hz) the error
+/// against a 64-substep RK4 at 160 kHz falls by 4 per halving of the step: second order.
+#[test]
+fn second_order_for_the_hertz_law() {
+    let exc = Sinusoid::new(20e-6, 700.0).unwrap();
+    let track = presets::standard_track_fit();
+    let run = |fs: f64, exp: bool| {
+        let st = RunSettings::builder()
+            .preload_n(50e3)
+            .sample_rate_hz(fs)
+            .duration_s(0.05)
+            .build()
+            .unwrap();
+        if exp {
+            InteractionSolver::new(
+                RigidWheel::default(),
+                &track,
+                presets::hertz(),
+                Exponential::default(),
+            )
+            .run(&exc, &st)
+            .unwrap()
+        } else {
+            InteractionSolver::new(
+                RigidWheel::default(),
+                &track,
+                presets::hertz(),
+                Rk4::with_substeps(64).unwrap(),
+            )
+            .run(&exc, &st)
+            .unwrap()
+        }
+    };
+    let reference = run(160_000.0, false);
+    let range = reference.peak_force_n() - reference.min_force_n();
+    let error = |fs: f64| {
+        let e = run(fs, true);
+        let k = (160_000.0 / fs) as usize;
+        (0..e.len())
+            .map(|i| (e.force_n()[i] - reference.force_n()[k * i]).abs())
+            .fold(0.0, f64::max)
+            / range
+    };
+    let (e20, e40, e80) = (error(20_000.0), error(40_000.0), error(80_000.0));
+    assert!(e20 < 2e-4, "{e20}");
+    for (a, b) in [(e20, e40), (e40, e80)] {
+        let order = (a / b).log2();
+        assert!(
+            order > 1.8 && order < 2.2,
+            "observed order {order} ({a:e} → {b:e})"
+        );
+    }
+}
+
+/// The 2 mm flat at 30 km/h: at 6.4 kHz the exponential integrator's peak is within 0.5 % of the
+/// converged one (RK4 at 409.6 kHz), where RK4 at the same rate is further off.
+#[test]
+fn flat_peak_at_a_low_sample_rate() {
+    let v = 30.0 / 3.6;
+    let flat = WheelFlat::builder().depth_m(2e-3).build().unwrap();
+    let pass = Passage::builder()
+        .speed_m_per_s(v)
+        .arrival_s(0.035)
+        .duration_s(0.14)
+        .spacing_m(2e-5)
+        .build()
+        .unwrap();
+    let exc = flat.excitation(&pass).unwrap();
+    let solver = |exp: bool, fs: f64| {
+        let st = settings(fs, 0.1, 0.02);
+        let (w, t, c) = (
+            MassSpringWheel::default(),
+            presets::standard_track_fit(),
+            presets::hertz(),
+        );
+        if exp {
+            InteractionSolver::new(w, t, c, Exponential::default()).run(&exc, &st)
+        } else {
+            InteractionSolver::new(w, t, c, Rk4::default()).run(&exc, &st)
+        }
+        .unwrap()
+    };
+    let converged = solver(false, 409_600.0).peak_force_n();
+    let exp = solver(true, 6_400.0);
+    let rk4 = solver(false, 6_400.0).peak_force_n();
+    let e = (exp.peak_force_n() / converged - 1.0).abs();
+    assert!(e < 5e-3, "exponential at 6.4 kHz: {e}");
+    assert!(
+        e < (rk4 / converged - 1.0).abs(),
+        "RK4 at 6.4 kHz is closer"
+    );
+    assert!(exp.stats().events_located >= 2, "{:?}", exp.stats());
+}
+
+/// At steps that one-substep RK4 refuses, the exponential integrator runs and stays bounded.
+#[test]
+fn stable_where_rk4_refuses_the_step() {
+    let exc = Sinusoid::new(10e-6, 100.0).unwrap();
+    for fs in [500.0, 2000.0] {
+        let st = settings(fs, 0.5, 0.1);
+        let rk4 = InteractionSolver::new(
+            MassSpringWheel::default(),
+            presets::standard_track_fit(),
+            presets::hertz(),
+            Rk4::one_step_per_sample(),
+        )
+        .run(&exc, &st);
+        assert!(
+            matches!(rk4, Err(Error::SampleRateTooLow { .. })),
+            "{rk4:?}"
+        );
+        let sim = InteractionSolver::new(
+            MassSpringWheel::default(),
+            presets::standard_track_fit(),
+            presets::hertz(),
+            Exponential::default(),
+        )
+        .run(&exc, &st)
+        .unwrap();
+        assert!(sim.force_n().iter().all(|f| f.is_finite() && *f < 3e5));
+        // one substep at 2 kHz, two at 500 Hz (the documented plan)
+        let outputs = (0.6 * fs) as u64;
+        let expected = if fs < 1000.0 { 2 * outputs } else { outputs };
+        assert!(sim.stats().accepted_steps <= expected, "{:?}", sim.stats());
+    }
+}
