@@ -7,9 +7,11 @@ use std::hint::black_box;
 use wheelrail::defect::{Passage, WheelFlat};
 use wheelrail::excitation::Sinusoid;
 use wheelrail::integrate::{Exponential, Rk4};
+use wheelrail::observe::Quiet;
 use wheelrail::presets;
 use wheelrail::roughness::{PaperRoughness, Synthesis};
-use wheelrail::solver::{InteractionSolver, RunSettings};
+use wheelrail::solver::{BandRecorder, InteractionSolver, RunSettings};
+use wheelrail::spectrum::BandSet;
 
 fn settings() -> RunSettings {
     RunSettings::builder()
@@ -302,6 +304,48 @@ fn bench_exponential(c: &mut Criterion) {
     g.finish();
 }
 
+/// A 60 s run at 102.4 kHz whose band spectrum is accumulated on the fly (memory independent of
+/// the length: `tests/allocation.rs`), with RK4 and the exponential integrator.
+fn bench_streaming(c: &mut Criterion) {
+    let fs = 102_400.0;
+    let settings = RunSettings::builder()
+        .preload_n(100e3)
+        .sample_rate_hz(fs)
+        .duration_s(60.0)
+        .build()
+        .unwrap();
+    let sine = Sinusoid::new(10e-6, 800.0).unwrap();
+    let mut g = c.benchmark_group("streaming band spectrum, 60 s at 102.4 kHz, rigid wheel");
+    g.throughput(Throughput::Elements((60.0 * fs) as u64));
+    g.sample_size(10);
+    let rk4 = InteractionSolver::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+    );
+    let exp = InteractionSolver::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Exponential::default(),
+    );
+    let recorder = || BandRecorder::new(BandSet::rolling_noise(), 1 << 16).unwrap();
+    g.bench_function("RK4", |b| {
+        b.iter(|| {
+            rk4.run_with(black_box(&sine), &settings, recorder(), &mut Quiet)
+                .unwrap()
+        })
+    });
+    g.bench_function("exponential", |b| {
+        b.iter(|| {
+            exp.run_with(black_box(&sine), &settings, recorder(), &mut Quiet)
+                .unwrap()
+        })
+    });
+    g.finish();
+}
+
 fn bench(c: &mut Criterion) {
     bench_wheel(c, "rigid", RigidWheel::default());
     bench_wheel(c, "mass-spring", MassSpringWheel::default());
@@ -309,6 +353,7 @@ fn bench(c: &mut Criterion) {
     bench_step(c);
     bench_hand_specialised(c);
     bench_exponential(c);
+    bench_streaming(c);
 }
 
 criterion_group!(benches, bench);

@@ -172,7 +172,8 @@ pub fn profile_from_csv(text: &str) -> Result<(Vec<f64>, Vec<f64>)> {
 }
 
 /// A band spectrum as CSV: `centre_hz,nominal_hz,level_db,mean_square` per band (levels in dB
-/// re the spectrum's reference; an empty band is written with level `-inf`).
+/// re the spectrum's reference; an empty band has an empty level and mean square 0, so that
+/// the file holds no infinity).
 pub fn band_spectrum_to_csv(spectrum: &BandSpectrum) -> String {
     let mut s = String::from("centre_hz,nominal_hz,level_db,mean_square\n");
     for ((b, l), ms) in spectrum
@@ -181,13 +182,30 @@ pub fn band_spectrum_to_csv(spectrum: &BandSpectrum) -> String {
         .zip(spectrum.levels_db())
         .zip(spectrum.mean_squares())
     {
-        let _ = writeln!(s, "{:e},{},{l:e},{ms:e}", b.center_hz(), b.nominal_hz());
+        let _ = writeln!(
+            s,
+            "{:e},{},{},{ms:e}",
+            b.center_hz(),
+            b.nominal_hz(),
+            level(l)
+        );
     }
     s
 }
 
+/// A level as a CSV field: empty for a band without energy (−∞ dB), so that no file holds an
+/// infinity.
+fn level(l: f64) -> String {
+    if l.is_finite() {
+        format!("{l:e}")
+    } else {
+        String::new()
+    }
+}
+
 /// A sound power as CSV: `centre_hz,nominal_hz,rail_db,wheel_db,sleeper_db,total_db,total_dba`
-/// per band, dB re 1 pW (`-inf` for a silent component; `total_dba` is the A-weighted total).
+/// per band, dB re 1 pW (an empty field for a silent component, e.g. the sleepers when not
+/// asked for; `total_dba` is the A-weighted total).
 pub fn sound_power_to_csv(sound: &crate::radiation::SoundPower) -> String {
     let mut s =
         String::from("centre_hz,nominal_hz,rail_db,wheel_db,sleeper_db,total_db,total_dba\n");
@@ -200,14 +218,14 @@ pub fn sound_power_to_csv(sound: &crate::radiation::SoundPower) -> String {
     for (i, b) in sound.bands().bands().enumerate() {
         let _ = writeln!(
             s,
-            "{:e},{},{:e},{:e},{:e},{:e},{:e}",
+            "{:e},{},{},{},{},{},{}",
             b.center_hz(),
             b.nominal_hz(),
-            rail[i],
-            wheel[i],
-            sleeper[i],
-            total[i],
-            total[i] + crate::spectrum::a_weighting_db(b.center_hz())
+            level(rail[i]),
+            level(wheel[i]),
+            level(sleeper[i]),
+            level(total[i]),
+            level(total[i] + crate::spectrum::a_weighting_db(b.center_hz()))
         );
     }
     s

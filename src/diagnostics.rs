@@ -222,7 +222,8 @@ pub fn history_excitation(history: &RoughnessHistory, settings: &RunSettings) ->
 /// sample away peaks `−κ/8` above the samples. Warns when that exceeds [`PEAK_SHORTFALL_LIMIT`]
 /// of `F_max − W`. For a sinusoid of frequency `f` this is `sin²(πf/f_s)/2` of its amplitude
 /// (the true worst case is `1 − cos(πf/f_s)`; the two agree to a factor `cos²(πf/2f_s)`), so
-/// the warning comes below about `f_s ≈ 50 f`.
+/// the warning comes below about `f_s ≈ 50 f`. A swing below 10⁻⁶ of the force (rounding noise
+/// about a constant force) is not checked.
 pub fn sampled_peak(force_n: &[f64], sample_rate_hz: f64, preload_n: f64) -> Option<Diagnostic> {
     let (i, &peak) = force_n
         .iter()
@@ -235,7 +236,9 @@ pub fn sampled_peak(force_n: &[f64], sample_rate_hz: f64, preload_n: f64) -> Opt
     let curvature = force_n[i - 1] - 2.0 * peak + force_n[i + 1];
     let shortfall = -curvature / 8.0;
     let swing = peak - preload_n;
-    (swing > 0.0 && shortfall > PEAK_SHORTFALL_LIMIT * swing && shortfall.is_finite()).then_some(
+    // a swing of rounding noise about a constant force is no impact
+    let floor = 1e-6 * preload_n.abs().max(peak.abs());
+    (swing > floor && shortfall > PEAK_SHORTFALL_LIMIT * swing && shortfall.is_finite()).then_some(
         Diagnostic::SampledPeakLow {
             sample_rate_hz,
             peak_force_n: peak,

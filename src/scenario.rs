@@ -184,7 +184,8 @@ pub enum ExcitationConfig {
         /// The flat (`{"depth_m": 2e-3, "wheel_radius_m": 0.46, "rounded_length_m": 0.121}`;
         /// no `rounded_length_m` for a new flat).
         flat: WheelFlat,
-        /// When the flat's centre first reaches the contact, s.
+        /// A time at which the flat's centre reaches the contact, s; the flat passes once per
+        /// revolution before and after it too (the wheel turns from the start of the run).
         #[serde(default)]
         arrival_s: Option<f64>,
         /// Input sample spacing along the tread, m (default 0.02 mm).
@@ -199,7 +200,8 @@ pub enum ExcitationConfig {
         path: PathBuf,
         /// Wheel radius, m.
         wheel_radius_m: f64,
-        /// When position 0 of the profile first reaches the contact, s.
+        /// A time at which position 0 of the profile reaches the contact, s (and once per
+        /// revolution before and after).
         #[serde(default)]
         arrival_s: Option<f64>,
         /// Input sample spacing along the tread, m (default 0.02 mm).
@@ -529,7 +531,8 @@ impl Summary {
     pub fn force_spectrum(&self) -> &BandSpectrum {
         &self.force_spectrum
     }
-    /// The A-weighted sound power level, dB(A) re 1 pW, when sound was asked for.
+    /// The A-weighted sound power level, dB(A) re 1 pW, when sound was asked for (and is not
+    /// silence).
     pub fn lwa_db(&self) -> Option<f64> {
         self.lwa_db
     }
@@ -606,22 +609,41 @@ pub fn from_json_str<T: serde::de::DeserializeOwned>(json: &str) -> Result<T> {
 /// Largest file a scenario reads, bytes.
 const MAX_FILE_BYTES: u64 = 1 << 29;
 
-/// Reads a text file, with the error naming `field` and the file.
+/// Reads a text file, with the error naming `field` and the file: a regular file only (not a
+/// device or a pipe, which could block or never end), at most [`MAX_FILE_BYTES`] read.
 fn read_text(field: &str, path: &Path) -> Result<String> {
+    use std::io::Read;
     let fail = |reason: String| Error::Scenario {
         path: field.into(),
         reason,
     };
     let meta = std::fs::metadata(path)
         .map_err(|e| fail(format!("cannot read {}: {e}", path.display())))?;
-    if meta.len() > MAX_FILE_BYTES {
+    if !meta.is_file() {
+        return Err(fail(format!("{} is not a regular file", path.display())));
+    }
+    let file = std::fs::File::open(path)
+        .map_err(|e| fail(format!("cannot read {}: {e}", path.display())))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| fail(format!("cannot read {}: {e}", path.display())))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(fail(format!(
-            "{} is {} bytes, more than {MAX_FILE_BYTES}",
-            path.display(),
-            meta.len()
+            "{} holds more than {MAX_FILE_BYTES} bytes",
+            path.display()
         )));
     }
-    std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read {}: {e}", path.display())))
+    String::from_utf8(bytes).map_err(|e| fail(format!("{} is not UTF-8 text: {e}", path.display())))
+}
+
+/// Reads a text file as a scenario does (a regular file of at most 512 MiB), for a program that
+/// reads the files a user names.
+///
+/// # Errors
+/// [`Error::Scenario`] naming `field` and the file.
+pub fn read_text_file(field: &str, path: impl AsRef<Path>) -> Result<String> {
+    read_text(field, path.as_ref())
 }
 
 /// The band spectrum of a sampled record (e.g. the input `r(t)`), mean squares per band.
@@ -731,14 +753,28 @@ impl Scenario {
                 .semi_axis_rolling_m())
     }
 
-    /// The passage of a defect in this scenario's run.
+    /// The passage of a defect in this scenario's run (the input is built from the start of
+    /// the run to its end: `V (settle_s + duration_s)` at the spacing).
     fn passage(&self, field: &str, arrival_s: Option<f64>, spacing_m: f64) -> Result<Passage> {
         let st = &self.s.settings;
-        let end = st.settle_s() + st.duration_s();
+        let end = st.settle_s() + st.duration_s() + 0.01;
+        let v = self.s.speed_m_per_s;
+        let samples = v * end / spacing_m;
+        if spacing_m > 0.0 && samples > crate::limits::MAX_PROFILE_SAMPLES as f64 {
+            return Err(Error::param(
+                &format!("{field}.spacing_m"),
+                spacing_m,
+                format!(
+                    "the run covers {:.4e} m of track at {v:e} m/s, {samples:.3e} input samples at this spacing, more than {}: use a coarser spacing or a shorter run",
+                    v * end,
+                    crate::limits::MAX_PROFILE_SAMPLES
+                ),
+            ));
+        }
         Passage::builder()
-            .speed_m_per_s(self.s.speed_m_per_s)
+            .speed_m_per_s(v)
             .arrival_s(arrival_s.unwrap_or(st.settle_s() + 0.2 * st.duration_s()))
-            .duration_s(end + 0.01)
+            .duration_s(end)
             .spacing_m(spacing_m)
             .build()
             .map_err(|e| e.within(field))
@@ -855,6 +891,14 @@ impl Scenario {
                 spacing_m,
             } => {
                 let field = "excitation.joint";
+                let end = st.settle_s() + st.duration_s();
+                if let Some(t) = arrival_s.filter(|t| *t > end) {
+                    return Err(Error::param(
+                        "excitation.joint.arrival_s",
+                        t,
+                        format!("is after the run ends ({end:e} s): the wheel would never reach the joint"),
+                    ));
+                }
                 let pass = self.passage(field, *arrival_s, spacing_m.unwrap_or(5e-5))?;
                 let r = wheel_radius_m.unwrap_or(crate::presets::WHEEL_RADIUS_M);
                 profile(joint.excitation(&pass, r).map_err(|e| e.within(field))?)
@@ -950,7 +994,11 @@ impl Scenario {
             min_force_n: simulation.min_force_n(),
             contact_loss_fraction: simulation.contact_loss_fraction(),
             force_spectrum,
-            lwa_db: sound.as_ref().map(SoundPower::lwa_db),
+            // silence (−∞) is no level: the summary and the sweep rows stay finite
+            lwa_db: sound
+                .as_ref()
+                .map(SoundPower::lwa_db)
+                .filter(|l| l.is_finite()),
             diagnostics,
         };
         Ok(ScenarioOutput {
@@ -1052,6 +1100,12 @@ impl TryFrom<SweepSpec> for Sweep {
                 .settings
                 .with_preload_n(*w)
                 .map_err(|e| e.within(&format!("loads_n[{i}]")))?;
+            if let Some(sound) = &s.scenario.s.outputs.sound {
+                sound
+                    .filter
+                    .build(*w)
+                    .map_err(|e| e.within(&format!("loads_n[{i}]")))?;
+            }
         }
         let seeded = s.scenario.s.excitation.clone().seed_mut().is_some();
         if !s.seeds.is_empty() && !seeded {
@@ -1177,6 +1231,18 @@ impl Sweep {
     /// without one, more than [`MAX_SWEEP_POINTS`](crate::limits::MAX_SWEEP_POINTS) points.
     pub fn new(spec: SweepSpec) -> Result<Self> {
         Self::try_from(spec)
+    }
+
+    /// A fingerprint of the sweep (16 hex digits, FNV-1a of its JSON form): shard files carry
+    /// it, so that shards of different sweeps are not merged.
+    pub fn fingerprint(&self) -> String {
+        let text = serde_json::to_string(self).unwrap_or_default();
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in text.bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        format!("{h:016x}")
     }
 
     /// The number of points.

@@ -267,7 +267,8 @@ fn sharded_sweep_merges_to_the_whole() {
         .args(["--shard", "3/3"])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1));
+    // a bad argument, like one that does not parse
+    assert_eq!(out.status.code(), Some(2));
 }
 
 /// `wheelrail run` of a scenario with every output and a referenced roughness file writes one
@@ -392,4 +393,107 @@ fn roughness_rms_at_a_speed() {
         stderr.contains(&format!("at 80 km/h: {:.3} µm", 1e6 * rms)),
         "{stderr}"
     );
+}
+
+/// Hostile files and closed pipes: a device or a pipe is not read (exit 2), a shard claiming
+/// absurd point counts or from another sweep is refused (exit 2), and a closed standard output
+/// ends the program quietly instead of a panic.
+#[test]
+fn hostile_files_and_closed_pipes() {
+    let dir = scratch("cli_hostile");
+    for args in [
+        vec!["run", "/dev/zero", "--out"],
+        vec!["sweep", "/dev/zero", "--out"],
+    ] {
+        let out = bin().args(&args).arg(&dir).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("not a regular file"), "{stderr}");
+    }
+    let out = bin().args(["roughness", "/dev/zero"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+
+    // merge: an absurd count, and shards of two different sweeps
+    let bad = dir.join("bad");
+    std::fs::create_dir_all(&bad).unwrap();
+    std::fs::write(
+        bad.join("sweep-0-of-1.csv"),
+        format!(
+            "# points 18446744073709551615 sweep 0123456789abcdef\n{}\n",
+            wheelrail::scenario::SweepRow::CSV_HEADER
+        ),
+    )
+    .unwrap();
+    let out = bin()
+        .arg("merge")
+        .arg(&bad)
+        .arg("--out")
+        .arg(dir.join("m.csv"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("more than a sweep can have"), "{stderr}");
+
+    let sweep = |speeds: &str| {
+        format!(
+            r#"{{"scenario": {}, "speeds_m_per_s": {speeds}}}"#,
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scenario.json"))
+                .unwrap()
+                .replace("\"duration_s\": 0.5", "\"duration_s\": 0.1")
+        )
+    };
+    let (a, b) = (dir.join("a.json"), dir.join("b.json"));
+    std::fs::write(&a, sweep("[10, 20]")).unwrap();
+    std::fs::write(&b, sweep("[11, 21]")).unwrap();
+    let mixed = dir.join("mixed");
+    for (file, k) in [(&a, 0), (&b, 1)] {
+        let out = bin()
+            .arg("sweep")
+            .arg(file)
+            .arg("--out")
+            .arg(&mixed)
+            .args(["--shard", &format!("{k}/2")])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let out = bin()
+        .arg("merge")
+        .arg(&mixed)
+        .arg("--out")
+        .arg(dir.join("m.csv"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("another sweep"), "{stderr}");
+
+    // a closed standard output: the spectrum is written to a pipe nobody reads
+    let dx = 2.5e-4;
+    let r = wheelrail::roughness::RoughnessSpectrum::iso3095_limit()
+        .synthesize_profile(dx, 1 << 14, 2)
+        .unwrap();
+    let mut csv = String::from("distance_m,displacement_m\n");
+    for (i, v) in r.samples().iter().enumerate() {
+        csv.push_str(&format!("{:e},{v:e}\n", i as f64 * dx));
+    }
+    let record = dir.join("record.csv");
+    std::fs::write(&record, csv).unwrap();
+    let mut child = bin()
+        .arg("roughness")
+        .arg(&record)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before the program writes
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
 }

@@ -199,3 +199,70 @@ fn stable_where_rk4_refuses_the_step() {
         assert!(sim.stats().accepted_steps <= expected, "{:?}", sim.stats());
     }
 }
+
+/// The Fig. 4 study's quantity at half its sample rate: with the same roughness (one period
+/// synthesised at 16.384 kHz, linear between its samples), the exponential integrator at
+/// 32.768 kHz gives the force band levels of RK4 at 65.536 kHz (the study's rate; both sampled
+/// at the same instants) within 0.05 dB in every band 50–5000 Hz, for a mild and a
+/// contact-losing case. (At 16.384 kHz the exponential integrator's worst band is 0.08 dB off:
+/// its second-order hold of the contact force is the limit, not the step's stability.)
+#[test]
+fn fig4_bands_at_half_the_sample_rate() {
+    use wheelrail::spectrum::{BandSet, BandSpectrum, Reference};
+    let v = 100.0 / 3.6;
+    let fs = 16_384.0;
+    let bands = BandSet::rolling_noise();
+    for (case, load) in [
+        (PaperRoughness::Moderate, 100e3),
+        (PaperRoughness::Extreme, 25e3),
+    ] {
+        let history = case
+            .spectrum(v)
+            .unwrap()
+            .synthesize(
+                &Synthesis::builder()
+                    .speed_m_per_s(v)
+                    .sample_rate_hz(fs)
+                    .samples(16_384)
+                    .seed(11)
+                    .build()
+                    .unwrap(),
+            )
+            .unwrap();
+        let st = |rate: f64| {
+            RunSettings::builder()
+                .preload_n(load)
+                .sample_rate_hz(rate)
+                .duration_s(1.0)
+                .settle_s(0.25)
+                .build()
+                .unwrap()
+        };
+        let (w, t, c) = (
+            MassSpringWheel::default(),
+            presets::standard_track_fit(),
+            presets::hertz(),
+        );
+        let exp = InteractionSolver::new(w, t.clone(), c, Exponential::default())
+            .run(&history, &st(2.0 * fs))
+            .unwrap();
+        let rk4 = InteractionSolver::new(w, t, c, Rk4::default())
+            .run(&history, &st(4.0 * fs))
+            .unwrap();
+        let spectrum = |f: Vec<f64>| {
+            let fluct: Vec<f64> = f.iter().map(|x| x - load).collect();
+            BandSpectrum::from_signal(&fluct, fs, bands, Reference::Force).unwrap()
+        };
+        let a = spectrum(exp.force_n().iter().step_by(2).copied().collect());
+        let b = spectrum(rk4.force_n().iter().step_by(4).copied().collect());
+        let worst = a
+            .difference_db(&b)
+            .unwrap()
+            .iter()
+            .fold(0.0f64, |m, d| m.max(d.abs()));
+        assert!(worst < 0.05, "{case:?} at {load} N: {worst} dB");
+        if case == PaperRoughness::Extreme {
+            assert!(exp.contact_loss_fraction() > 0.0, "the case loses contact");
+        }
+    }
+}

@@ -438,6 +438,36 @@ fn measured_profile_from_csv_and_its_warnings() {
     assert!((s - 5e-3).abs() < 1e-12 && (patch - 2.0 * a).abs() < 1e-12);
 }
 
+/// A profile the contact never reaches gives a constant force and no impact warning.
+#[test]
+fn no_peak_warning_without_an_impact() {
+    let dir = scratch("far");
+    std::fs::write(
+        dir.join("p.csv"),
+        "distance_m,displacement_m\n0,0\n1,1e-6\n2,0\n",
+    )
+    .unwrap();
+    let json = scenario_json(
+        r#"{ "measured_profile": { "path": "p.csv", "start_m": 1e6 } }"#,
+        r#"{ "preload_n": 1e5, "sample_rate_hz": 16384, "duration_s": 0.1 }"#,
+        30.0,
+        "{}",
+    );
+    let out = Scenario::from_json(&json)
+        .unwrap()
+        .with_base_dir(Some(dir))
+        .run()
+        .unwrap();
+    assert!(
+        !has(out.diagnostics(), |d| matches!(
+            d,
+            Diagnostic::SampledPeakLow { .. }
+        )),
+        "{:?}",
+        out.diagnostics()
+    );
+}
+
 /// A paper case rescaled at the run's speed says so; fixed at a speed it does not.
 #[test]
 fn rescaled_paper_roughness_is_flagged_fixed_is_not() {

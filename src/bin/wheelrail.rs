@@ -1,6 +1,7 @@
 //! The `wheelrail` command line (feature `cli`): run a scenario, analyse a measured roughness
 //! record, fit a track. Exit codes: 0 success, 1 the computation failed (the message names the
-//! parameter), 2 a file could not be read, parsed or written (the message names the file).
+//! parameter), 2 a file could not be read, parsed or written (the message names the file) or an
+//! argument is invalid. A closed standard output (`| head`) ends the program quietly.
 //!
 //! ```text
 //! cargo install wheelrail --features cli
@@ -104,15 +105,46 @@ enum Command {
     },
 }
 
-/// A failure and its exit code.
+/// A failure and its exit code (code 0 with no message: standard output was closed early, e.g.
+/// by `| head`, which ends the program quietly).
 struct Failure(u8, String);
+
+/// Writes to standard output: a closed pipe ends the program quietly, any other error is a
+/// file problem (exit 2). Never panics, unlike `print!`.
+fn out_text(text: &str) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut o = std::io::stdout().lock();
+    match o.write_all(text.as_bytes()).and_then(|()| o.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(Failure(0, String::new())),
+        Err(e) => Err(Failure(2, format!("cannot write standard output: {e}"))),
+    }
+}
+
+/// Writes a line to standard error, ignoring failure (there is nowhere left to report it).
+fn err_line(text: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "{text}");
+}
+
+macro_rules! say {
+    ($($t:tt)*) => { out_text(&format!("{}\n", format!($($t)*)))? };
+}
+macro_rules! note {
+    ($($t:tt)*) => { err_line(&format!($($t)*)) };
+}
 
 fn file_error(path: &Path, what: &str, e: impl std::fmt::Display) -> Failure {
     Failure(2, format!("{}: {what}: {e}", path.display()))
 }
 
+/// Reads a regular file of at most 512 MiB (a device or a pipe is refused: it could block or
+/// never end).
 fn read(path: &Path) -> Result<String, Failure> {
-    std::fs::read_to_string(path).map_err(|e| file_error(path, "cannot read", e))
+    wheelrail::scenario::read_text_file(".", path).map_err(|e| match e {
+        wheelrail::Error::Scenario { reason, .. } => Failure(2, reason),
+        e => file_error(path, "cannot read", e),
+    })
 }
 
 fn write(path: &Path, text: &str) -> Result<(), Failure> {
@@ -170,6 +202,8 @@ fn run(command: Command) -> Result<(), Failure> {
         Command::Run { scenario, out } => {
             let s =
                 Scenario::from_file(&scenario).map_err(|e| file_error(&scenario, "invalid", e))?;
+            // an output folder that cannot be made is found before the computation
+            std::fs::create_dir_all(&out).map_err(|e| file_error(&out, "cannot create", e))?;
             let mut progress = RunBar(bar(0, "run"));
             let o = s.run_observed(&mut progress);
             progress.0.finish_and_clear();
@@ -206,9 +240,9 @@ fn run(command: Command) -> Result<(), Failure> {
                 )?;
             }
             for d in o.diagnostics() {
-                eprintln!("warning: {d}");
+                note!("warning: {d}");
             }
-            println!(
+            say!(
                 "peak force {:.1} N ({:.3} W), minimum {:.1} N, contact lost {:.2} % of the time{}; \
                  written to {}",
                 o.summary().peak_force_n(),
@@ -235,12 +269,20 @@ fn run(command: Command) -> Result<(), Failure> {
                         .ok_or_else(|| Failure(2, format!("--shard {t}: expected K/N, e.g. 0/4")))?
                 }
             };
-            let indices = sw.shard(k, n).map_err(computation)?;
+            // a bad shard is a bad argument, like one that does not parse
+            let indices = sw
+                .shard(k, n)
+                .map_err(|e| Failure(2, format!("--shard: {e}")))?;
             let progress = SweepBar(bar(indices.len() as u64, "sweep"));
             let rows = sw.run_observed(&indices, &progress);
             progress.0.finish_and_clear();
             let rows = rows.map_err(computation)?;
-            let mut csv = format!("# points {}\n{}\n", sw.len(), SweepRow::CSV_HEADER);
+            let mut csv = format!(
+                "# points {} sweep {}\n{}\n",
+                sw.len(),
+                sw.fingerprint(),
+                SweepRow::CSV_HEADER
+            );
             for row in &rows {
                 csv.push_str(&row.to_csv_line());
                 csv.push('\n');
@@ -254,12 +296,12 @@ fn run(command: Command) -> Result<(), Failure> {
             write(&out.join(&name), &csv)?;
             let warned = rows.iter().filter(|r| r.warnings > 0).count();
             if warned > 0 {
-                eprintln!(
+                note!(
                     "warning: {warned} points have warnings (column `warnings`); run a point's \
                      scenario alone to read them"
                 );
             }
-            eprintln!(
+            note!(
                 "{} of {} points written to {}",
                 rows.len(),
                 sw.len(),
@@ -268,7 +310,7 @@ fn run(command: Command) -> Result<(), Failure> {
             Ok(())
         }
         Command::Merge { dirs, out } => {
-            let mut total: Option<usize> = None;
+            let mut total: Option<(usize, String)> = None;
             let mut rows: Vec<Option<String>> = Vec::new();
             for dir in &dirs {
                 let entries =
@@ -285,16 +327,41 @@ fn run(command: Command) -> Result<(), Failure> {
                 for path in names {
                     let text = read(&path)?;
                     let mut lines = text.lines();
-                    let points = lines
-                        .next()
-                        .and_then(|l| l.strip_prefix("# points "))
-                        .and_then(|v| v.trim().parse::<usize>().ok())
-                        .ok_or_else(|| file_error(&path, "invalid", "no `# points N` line"))?;
-                    if *total.get_or_insert(points) != points {
+                    // `# points N sweep FINGERPRINT`
+                    let head: Vec<&str> = lines.next().unwrap_or("").split_whitespace().collect();
+                    let (points, print) = match head.as_slice() {
+                        ["#", "points", n, "sweep", f] => (
+                            n.parse::<usize>().map_err(|_| {
+                                file_error(
+                                    &path,
+                                    "invalid",
+                                    "the `# points N` count is not a number",
+                                )
+                            })?,
+                            f.to_string(),
+                        ),
+                        _ => return Err(file_error(
+                            &path,
+                            "invalid",
+                            "no `# points N sweep FINGERPRINT` line (a shard of wheelrail sweep?)",
+                        )),
+                    };
+                    if points > wheelrail::limits::MAX_SWEEP_POINTS {
                         return Err(file_error(
                             &path,
                             "invalid",
-                            "belongs to another sweep (its point count differs)",
+                            format!(
+                                "claims {points} points, more than a sweep can have ({})",
+                                wheelrail::limits::MAX_SWEEP_POINTS
+                            ),
+                        ));
+                    }
+                    let expected = total.get_or_insert((points, print.clone()));
+                    if expected.0 != points || expected.1 != print {
+                        return Err(file_error(
+                            &path,
+                            "invalid",
+                            "belongs to another sweep (its point count or fingerprint differs)",
                         ));
                     }
                     rows.resize(points, None);
@@ -328,7 +395,7 @@ fn run(command: Command) -> Result<(), Failure> {
                     }
                 }
             }
-            let Some(points) = total else {
+            let Some((points, print)) = total else {
                 return Err(Failure(
                     2,
                     "merge: no sweep-K-of-N.csv files in the folders given".into(),
@@ -340,13 +407,16 @@ fn run(command: Command) -> Result<(), Failure> {
                     format!("merge: point {i} of {points} is missing"),
                 ));
             }
-            let mut csv = format!("# points {points}\n{}\n", SweepRow::CSV_HEADER);
+            let mut csv = format!(
+                "# points {points} sweep {print}\n{}\n",
+                SweepRow::CSV_HEADER
+            );
             for r in rows.into_iter().flatten() {
                 csv.push_str(&r);
                 csv.push('\n');
             }
             write(&out, &csv)?;
-            eprintln!("{points} points merged into {}", out.display());
+            note!("{points} points merged into {}", out.display());
             Ok(())
         }
         Command::Roughness {
@@ -376,19 +446,25 @@ fn run(command: Command) -> Result<(), Failure> {
             let csv = wheelrail::csv::roughness_spectrum_to_csv(m.spectrum());
             match &out {
                 Some(p) => write(p, &csv)?,
-                None => print!("{csv}"),
+                None => out_text(&csv)?,
             }
             if let Some(kmh) = speed_kmh {
+                if !(kmh > 0.0 && kmh <= 3600.0) {
+                    return Err(Failure(
+                        2,
+                        format!("--speed-kmh {kmh}: must lie in (0, 3600] km/h"),
+                    ));
+                }
                 let v = wheelrail::units::km_per_h(kmh);
                 let rms = m.spectrum().rms_m(v, 250.0, 5000.0).map_err(computation)?;
-                eprintln!(
+                note!(
                     "r_rms over 250–5000 Hz at {kmh} km/h: {:.3} µm (the bands the record \
                      resolves)",
                     1e6 * rms
                 );
             }
             let worst = iso.worst();
-            eprintln!(
+            note!(
                 "{} segments of {} m, {} spikes removed, longest resolved wavelength {:.1} mm; \
                  ISO 3095:2013 limit {} (worst band {:.1} mm: {:+.1} dB)",
                 m.segments(),
@@ -426,9 +502,9 @@ fn run(command: Command) -> Result<(), Failure> {
             .map_err(|e| Failure(1, format!("error: fit: {e}")))?;
             match &out {
                 Some(p) => write(p, &json)?,
-                None => println!("{json}"),
+                None => out_text(&format!("{json}\n"))?,
             }
-            eprintln!(
+            note!(
                 "order {order} over {low_hz}–{high_hz} Hz: {:.2} dB rms, {:.2} dB max, static \
                  error {:+.2} %",
                 report.rms_error_db(),
@@ -443,8 +519,9 @@ fn run(command: Command) -> Result<(), Failure> {
 fn main() -> ExitCode {
     match run(Cli::parse().command) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(Failure(0, _)) => ExitCode::SUCCESS,
         Err(Failure(code, message)) => {
-            eprintln!("{message}");
+            note!("{message}");
             ExitCode::from(code)
         }
     }

@@ -196,8 +196,8 @@ impl WheelFlat {
     }
 
     /// The excitation of a wheel with this flat rolling as `passage` describes: the flat's
-    /// centre passes the contact at `passage.arrival_s()` and then once per revolution
-    /// (`2πR / v`).
+    /// centre passes the contact at `passage.arrival_s()` and once per revolution (`2πR / v`)
+    /// before and after it, over the whole passage.
     ///
     /// ```
     /// use wheelrail::defect::{Passage, WheelFlat};
@@ -305,6 +305,12 @@ impl MeasuredFlat {
     pub fn new(profile: Profile, wheel_radius_m: f64) -> Result<Self> {
         validate::in_range("wheel_radius_m", wheel_radius_m, 1e-3, 10.0)?;
         let x = profile.positions_m();
+        if x.len() < 2 {
+            return Err(Error::input(
+                "profile.positions_m",
+                "a measured flat needs at least two samples",
+            ));
+        }
         let span = x[x.len() - 1] - x[0];
         if span >= 2.0 * PI * wheel_radius_m {
             return Err(Error::param(
@@ -339,7 +345,8 @@ impl MeasuredFlat {
     }
 
     /// The excitation of the wheel rolling as `passage` describes: position 0 of the profile
-    /// reaches the contact at `passage.arrival_s()` and then once per revolution.
+    /// reaches the contact at `passage.arrival_s()` and once per revolution before and after
+    /// it, over the whole passage.
     ///
     /// # Errors
     /// A passage spacing coarser than a tenth of the profile's span; too many samples.
