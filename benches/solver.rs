@@ -3,6 +3,9 @@
 //! with the rigid, mass–spring and 12-mode wheels. Reported per output sample: divide by the
 //! substep count printed for the stiffer wheels.
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+
+#[path = "common/hand_loop.rs"]
+mod hand_loop;
 use std::hint::black_box;
 use wheelrail::defect::{Passage, WheelFlat};
 use wheelrail::excitation::Sinusoid;
@@ -89,79 +92,14 @@ fn bench_step(c: &mut Criterion) {
 /// A hand-specialised loop of the same model (fixed arrays, the track in the same scaled
 /// companion form, three sin() per step), to see what the generic solver costs over it.
 fn bench_hand_specialised(c: &mut Criterion) {
-    let track = presets::standard_track_fit();
-    let c_h = presets::hertz().hertz_constant();
-    let w = 100e3;
-    let m = 600.0;
-    let w0 = track.rational().time_scale_rad_per_s();
-    let n = track.order();
-    let a: Vec<f64> = track
-        .rational()
-        .denominator()
-        .iter()
-        .enumerate()
-        .map(|(i, ai)| ai / w0.powi(i as i32 + 1))
-        .collect();
-    let cc: Vec<f64> = (0..n)
-        .map(|j| track.rational().numerator()[n - 1 - j] / w0.powi((n - j) as i32))
-        .collect();
-    let (a1, a2, a3, a4) = (a[0], a[1], a[2], a[3]);
-    let (c1, c2, c3, c4) = (cc[0], cc[1], cc[2], cc[3]);
-    let amp = 10e-6;
-    let om = 2.0 * std::f64::consts::PI * 800.0;
-    let h = 1.0 / FS;
-    let f = |y: &[f64; 6], r: f64| -> [f64; 6] {
-        let xr = c1 * y[0] + c2 * y[1] + c3 * y[2] + c4 * y[3];
-        let d = y[4] - xr - r;
-        let force = if d > 0.0 { c_h * d * d.sqrt() } else { 0.0 };
-        [
-            w0 * y[1],
-            w0 * y[2],
-            w0 * y[3],
-            w0 * (force - a4 * y[0] - a3 * y[1] - a2 * y[2] - a1 * y[3]),
-            y[5],
-            (w - force) / m,
-        ]
-    };
-    let d0 = (w / c_h).powf(2.0 / 3.0);
-    let z0 = w / a4;
-    let y0 = [z0, 0.0, 0.0, 0.0, c4 * z0 + d0, 0.0];
+    let p = hand_loop::HandModel::standard(100e3);
+    let (w0, a1, a2, a3, a4, c1, c2, c3, c4, c_h, w, m) = p.parameters();
+    let (amp, om, h) = (p.amplitude_m, p.omega_rad_per_s, 1.0 / FS);
+    let y0 = p.initial_state();
     let mut g = c.benchmark_group("hand-specialised RK4, rigid wheel, sinusoid, 1 s at 102.4 kHz");
     g.throughput(Throughput::Elements(N));
     g.sample_size(20);
-    g.bench_function("fixed arrays", |b| {
-        b.iter(|| {
-            let mut y = y0;
-            let mut peak = 0.0f64;
-            for i in 0..N {
-                let t = i as f64 * h;
-                let (r0, rm, r1) = (
-                    amp * (om * t).sin(),
-                    amp * (om * (t + 0.5 * h)).sin(),
-                    amp * (om * (t + h)).sin(),
-                );
-                let k1 = f(&y, r0);
-                let mut tmp = [0.0; 6];
-                for j in 0..6 {
-                    tmp[j] = y[j] + 0.5 * h * k1[j];
-                }
-                let k2 = f(&tmp, rm);
-                for j in 0..6 {
-                    tmp[j] = y[j] + 0.5 * h * k2[j];
-                }
-                let k3 = f(&tmp, rm);
-                for j in 0..6 {
-                    tmp[j] = y[j] + h * k3[j];
-                }
-                let k4 = f(&tmp, r1);
-                for j in 0..6 {
-                    y[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
-                }
-                peak = peak.max(y[4]);
-            }
-            black_box(peak)
-        })
-    });
+    g.bench_function("fixed arrays", |b| b.iter(|| black_box(p.run(N, FS))));
     // the same loop with the state and stage vectors in heap slices of runtime length and the
     // right-hand side behind a non-inlined call: the generic solver's layout
     #[inline(never)]

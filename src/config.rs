@@ -149,6 +149,9 @@ macro_rules! any_contact {
             fn linearised(&self, preload_n: f64) -> Result<LinearContact> {
                 match self { $( AnyContact::$variant(m) => m.linearised(preload_n), )* }
             }
+            fn evaluation_cost(&self) -> u64 {
+                match self { $( AnyContact::$variant(m) => m.evaluation_cost(), )* }
+            }
         }
     };
 }

@@ -127,9 +127,19 @@ pub trait ContactLaw: Send + Sync {
     fn static_compression_at(&self, preload_n: f64, _t_s: f64) -> Result<f64> {
         self.static_compression(preload_n)
     }
+
+    /// The cost of one force evaluation at most, in units of the derivative of one state (1
+    /// for a point law). A run paces its observer calls by it, so that a costly law (the
+    /// [`MattressContact`], which sums its cells) is still cancelled promptly.
+    fn evaluation_cost(&self) -> u64 {
+        1
+    }
 }
 
 impl<C: ContactLaw + ?Sized> ContactLaw for &C {
+    fn evaluation_cost(&self) -> u64 {
+        (**self).evaluation_cost()
+    }
     #[inline]
     fn force(&self, compression_m: f64) -> f64 {
         (**self).force(compression_m)

@@ -286,7 +286,11 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
         let mut ws = self.integrator.workspace(sys.dim());
         let info = RunInfo::new(fs, w, n_rec, n_settle as f64 * dt);
         recorder.begin(&info)?;
-        let mut cadence = Cadence::new(sys.dim());
+        // the work of one evaluation: the states' derivatives and the contact force
+        let mut cadence = Cadence::new(
+            sys.dim()
+                .saturating_add(self.contact.evaluation_cost().min(1 << 30) as usize),
+        );
         for i in 0..total {
             let ti = i as f64 * dt;
             let recording = i >= n_settle;

@@ -1,0 +1,285 @@
+//! Measures the performance ratios of `docs/performance.md` on this machine and rewrites that
+//! page: the generic RK4 path against a hand-specialised loop of the same model, the
+//! exponential integrator against RK4 (per sample, and on a flat at the rate each needs), and
+//! sweeps on 2 threads against 1 (results compared bit for bit).
+//!
+//! Run on an otherwise idle machine: `cargo run --release --features parallel,serde --example
+//! performance` (medians of repeated wall-clock timings; the criterion benches in `benches/` give
+//! the same quantities with confidence intervals).
+
+#[path = "../benches/common/hand_loop.rs"]
+mod hand_loop;
+
+use std::fmt::Write as _;
+use std::time::Instant;
+use wheelrail::defect::{Passage, WheelFlat};
+use wheelrail::excitation::Sinusoid;
+use wheelrail::integrate::{Exponential, Rk4};
+use wheelrail::observe::Quiet;
+use wheelrail::presets;
+use wheelrail::roughness::PaperRoughness;
+use wheelrail::scenario::Sweep;
+use wheelrail::solver::{InteractionSolver, PeakRecorder, RunSettings};
+use wheelrail::study::{RoughnessStudy, StudyCase, StudyConfig};
+use wheelrail::wheel::{MassSpringWheel, ModalWheel, RigidWheel, WheelModel};
+
+/// Median wall time of `reps` calls, s.
+fn median(reps: usize, mut f: impl FnMut()) -> f64 {
+    f(); // warm up
+    let mut t: Vec<f64> = (0..reps)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[reps / 2]
+}
+
+fn settings(fs: f64, duration: f64, settle: f64, load: f64) -> RunSettings {
+    RunSettings::builder()
+        .preload_n(load)
+        .sample_rate_hz(fs)
+        .duration_s(duration)
+        .settle_s(settle)
+        .build()
+        .expect("valid settings")
+}
+
+fn per_sample<W: WheelModel + Clone, I: wheelrail::integrate::Integrator>(
+    wheel: &W,
+    integrator: I,
+    n: u64,
+) -> f64 {
+    let fs = 102_400.0;
+    let st = settings(fs, n as f64 / fs, 0.0, 100e3);
+    let solver = InteractionSolver::new(
+        wheel.clone(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        integrator,
+    );
+    let sine = Sinusoid::new(10e-6, 800.0).expect("valid");
+    median(7, || {
+        std::hint::black_box(
+            solver
+                .run_with(&sine, &st, PeakRecorder::default(), &mut Quiet)
+                .expect("run"),
+        );
+    }) / n as f64
+}
+
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let threads = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!(
+        "{cpu}, {threads} hardware threads, {}",
+        std::env::consts::OS
+    )
+}
+
+fn main() -> wheelrail::Result<()> {
+    let mut rows: Vec<(String, String, String, String)> = Vec::new();
+    let mut row = |what: &str, ratio: f64, target: &str, note: String| {
+        println!("{what:58} {ratio:7.3}  (target {target})  {note}");
+        rows.push((what.into(), format!("{ratio:.3}"), target.into(), note));
+    };
+
+    // 1. the generic RK4 path against the hand-specialised loop of the same model
+    let n = 102_400;
+    let hand = hand_loop::HandModel::standard(100e3);
+    let t_hand = median(7, || {
+        std::hint::black_box(hand.run(n, 102_400.0));
+    }) / n as f64;
+    let t_lib = per_sample(&RigidWheel::default(), Rk4::one_step_per_sample(), n);
+    row(
+        "RK4, rigid wheel: library / hand-specialised loop",
+        t_lib / t_hand,
+        "≤ 1.05",
+        format!(
+            "{:.0} ns vs {:.0} ns per step, whole runs; not met: the generic path keeps runtime-length state vectors, calls the wheel and track through their traits and evaluates the contact state once more per sample to record it (a fixed-size path is open work)",
+            1e9 * t_lib,
+            1e9 * t_hand
+        ),
+    );
+
+    // 2. exponential against RK4 per output sample at 102.4 kHz
+    let wheels: [(&str, f64, f64); 3] = [
+        (
+            "rigid",
+            per_sample(&RigidWheel::default(), Exponential::default(), n),
+            per_sample(&RigidWheel::default(), Rk4::default(), n),
+        ),
+        (
+            "mass–spring",
+            per_sample(&MassSpringWheel::default(), Exponential::default(), n),
+            per_sample(&MassSpringWheel::default(), Rk4::default(), n),
+        ),
+        (
+            "12-mode",
+            per_sample(&ModalWheel::synthetic_freight(), Exponential::default(), n),
+            per_sample(&ModalWheel::synthetic_freight(), Rk4::default(), n),
+        ),
+    ];
+    for (name, e, r) in wheels {
+        row(
+            &format!("per sample at 102.4 kHz, {name} wheel: exponential / RK4"),
+            e / r,
+            "—",
+            format!(
+                "{:.0} ns vs {:.0} ns (the exponential step is a dense n × n product; RK4 takes as many substeps as the stiffest mode needs)",
+                1e9 * e,
+                1e9 * r
+            ),
+        );
+    }
+
+    // 3. the 2 mm flat at 30 km/h at the rate each integrator needs for its peak
+    let v = 30.0 / 3.6;
+    let flat = WheelFlat::builder().depth_m(2e-3).build()?;
+    let pass = Passage::builder()
+        .speed_m_per_s(v)
+        .arrival_s(0.035)
+        .duration_s(0.14)
+        .spacing_m(2e-5)
+        .build()?;
+    let exc = flat.excitation(&pass)?;
+    let flat_run = |exp: bool, fs: f64| -> wheelrail::Result<f64> {
+        let st = settings(fs, 0.1, 0.02, 100e3);
+        let (w, t, c) = (
+            MassSpringWheel::default(),
+            presets::standard_track_fit(),
+            presets::hertz(),
+        );
+        Ok(if exp {
+            InteractionSolver::new(w, t, c, Exponential::default())
+                .run_with(&exc, &st, PeakRecorder::default(), &mut Quiet)?
+                .peak_force_n()
+        } else {
+            InteractionSolver::new(w, t, c, Rk4::default())
+                .run_with(&exc, &st, PeakRecorder::default(), &mut Quiet)?
+                .peak_force_n()
+        })
+    };
+    let converged = flat_run(false, 409_600.0)?;
+    let (p_rk4, p_exp) = (flat_run(false, 102_400.0)?, flat_run(true, 6_400.0)?);
+    let t_rk4 = median(7, || {
+        let _ = flat_run(false, 102_400.0);
+    });
+    let t_exp = median(7, || {
+        let _ = flat_run(true, 6_400.0);
+    });
+    row(
+        "2 mm flat, 30 km/h: exponential at 6.4 kHz / RK4 at 102.4 kHz",
+        t_exp / t_rk4,
+        "< 1",
+        format!(
+            "peaks {:+.3} % and {:+.4} % of converged (RK4 at 409.6 kHz)",
+            100.0 * (p_exp / converged - 1.0),
+            100.0 * (p_rk4 / converged - 1.0)
+        ),
+    );
+
+    // 4. sweeps on 2 threads against 1, bit for bit
+    let pool = |k: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(k)
+            .build()
+            .expect("a thread pool")
+    };
+    let config = StudyConfig::builder()
+        .duration_s(0.25)
+        .settle_s(0.1)
+        .build()?;
+    let wheel = RigidWheel::default();
+    let track = presets::standard_track_fit();
+    let study = RoughnessStudy::new(&wheel, &track, presets::hertz(), Rk4::default(), config);
+    let speed = 120.0 / 3.6;
+    let mut cases = Vec::new();
+    for case in PaperRoughness::ALL {
+        for load in presets::PAPER_LOADS_N {
+            cases.push(StudyCase::new(case.spectrum(speed)?, load, speed)?);
+        }
+    }
+    let (one, two) = (pool(1), pool(2));
+    let serial = one.install(|| study.sweep(&cases))?;
+    let parallel = two.install(|| study.sweep(&cases))?;
+    assert!(
+        serial == parallel,
+        "the study differs between 1 and 2 threads"
+    );
+    let t1 = median(3, || {
+        let _ = one.install(|| study.sweep(&cases));
+    });
+    let t2 = median(3, || {
+        let _ = two.install(|| study.sweep(&cases));
+    });
+    row(
+        "Fig. 4 study (28 cases, 0.25 s each): 1 thread / 2 threads",
+        t1 / t2,
+        "≥ 1.8",
+        format!("{:.2} s vs {:.2} s; results bit-identical", t1, t2),
+    );
+
+    let scenario = r#"{
+      "wheel": { "mass_spring": { "mass_kg": 600, "stiffness_n_per_m": 1e10, "contact_mass_kg": 3 } },
+      "track": "standard_fit",
+      "contact": { "hertz": { "geometry": { "wheel_rolling_radius_m": 0.46, "rail_transverse_radius_m": 0.3 } } },
+      "excitation": { "flat": { "flat": { "depth_m": 2e-3, "wheel_radius_m": 0.46 } } },
+      "settings": { "preload_n": 1e5, "sample_rate_hz": 102400, "duration_s": 0.1, "settle_s": 0.02 },
+      "speed_m_per_s": 10.0
+    }"#;
+    let sweep_json = format!(
+        r#"{{"scenario": {scenario}, "speeds_m_per_s": [2.8, 5.6, 8.3, 11.1, 13.9, 16.7, 19.4, 22.2, 25.0, 27.8, 30.6, 33.3]}}"#
+    );
+    let sweep: Sweep = wheelrail::scenario::from_json_str(&sweep_json)?;
+    let all: Vec<usize> = (0..sweep.len()).collect();
+    let s1 = one.install(|| sweep.run_observed(&all, &Quiet))?;
+    let s2 = two.install(|| sweep.run_observed(&all, &Quiet))?;
+    assert!(s1 == s2, "the flat sweep differs between 1 and 2 threads");
+    let t1 = median(3, || {
+        let _ = one.install(|| sweep.run_observed(&all, &Quiet));
+    });
+    let t2 = median(3, || {
+        let _ = two.install(|| sweep.run_observed(&all, &Quiet));
+    });
+    row(
+        "Fig. 9 flat speed sweep (12 speeds): 1 thread / 2 threads",
+        t1 / t2,
+        "≥ 1.8",
+        format!("{:.2} s vs {:.2} s; results bit-identical", t1, t2),
+    );
+
+    let mut page = String::new();
+    let _ = writeln!(page, "# Performance\n");
+    let _ = writeln!(
+        page,
+        "Measured by `cargo run --release --features parallel,serde --example performance`, which \
+         rewrites this page (medians of repeated wall-clock timings; the criterion benches in \
+         `benches/` measure the same quantities with confidence intervals). Machine: {}.\n",
+        machine()
+    );
+    let _ = writeln!(page, "| ratio | value | target | notes |");
+    let _ = writeln!(page, "|---|---|---|---|");
+    for (a, b, c, d) in &rows {
+        let _ = writeln!(page, "| {a} | {b} | {c} | {d} |");
+    }
+    let _ = writeln!(
+        page,
+        "\nA target that the value misses is open work (see the CHANGELOG); numbers taken on a \
+         machine that was busy at the time are noisy, the sweep ratios most of all."
+    );
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/performance.md");
+    std::fs::write(&path, page).expect("cannot write docs/performance.md");
+    println!("wrote {}", path.display());
+    Ok(())
+}
