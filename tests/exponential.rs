@@ -193,10 +193,13 @@ fn stable_where_rk4_refuses_the_step() {
         .run(&exc, &st)
         .unwrap();
         assert!(sim.force_n().iter().all(|f| f.is_finite() && *f < 3e5));
-        // one substep at 2 kHz, two at 500 Hz (the documented plan)
+        // the documented plan: ω_max h ≤ 10 per substep
         let outputs = (0.6 * fs) as u64;
-        let expected = if fs < 1000.0 { 2 * outputs } else { outputs };
-        assert!(sim.stats().accepted_steps <= expected, "{:?}", sim.stats());
+        assert!(
+            sim.stats().accepted_steps <= 64 * outputs,
+            "{:?}",
+            sim.stats()
+        );
     }
 }
 
@@ -264,5 +267,81 @@ fn fig4_bands_at_half_the_sample_rate() {
         if case == PaperRoughness::Extreme {
             assert!(exp.contact_loss_fraction() > 0.0, "the case loses contact");
         }
+    }
+}
+
+/// A very stiff, undamped wheel spring (10¹⁶ N/m on a 1 g contact mass, inside the model
+/// limits): the plan refines the step or refuses; it never returns forces that no model could
+/// produce (an outside attack saw 10⁴⁴ N before the plan checked its own exponential).
+#[test]
+fn a_stiff_undamped_wheel_is_refined_or_refused() {
+    let wheel = MassSpringWheel::builder()
+        .stiffness_n_per_m(1e16)
+        .contact_mass_kg(1e-3)
+        .build()
+        .unwrap();
+    let exc = Sinusoid::new(10e-6, 10.0).unwrap();
+    for fs in [100.0, 1000.0, 10_000.0] {
+        let st = settings(fs, 0.5, 0.0);
+        let r = InteractionSolver::new(
+            wheel,
+            presets::standard_track_fit(),
+            presets::hertz(),
+            Exponential::default(),
+        )
+        .run(&exc, &st);
+        if let Ok(sim) = r {
+            // a 10 µm, 10 Hz input on a near-rigid wheel: the force stays near the load
+            assert!(
+                sim.peak_force_n() < 1.1e5 && sim.min_force_n() > 0.9e5,
+                "fs {fs}: {} … {} N",
+                sim.min_force_n(),
+                sim.peak_force_n()
+            );
+        }
+    }
+}
+
+/// Output times `i·dt` carry rounding: a run long enough that `t1 − t0` differs from the step
+/// by more than 10⁻⁹ of it (here 4600 s at 1 kHz) still runs.
+#[test]
+fn long_runs_tolerate_the_rounding_of_time() {
+    let st = RunSettings::builder()
+        .preload_n(1e5)
+        .sample_rate_hz(1000.0)
+        .duration_s(0.1)
+        .settle_s(4600.0)
+        .build()
+        .unwrap();
+    let exc = Sinusoid::new(1e-6, 50.0).unwrap();
+    for exp in [true, false] {
+        let r = if exp {
+            InteractionSolver::new(
+                RigidWheel::default(),
+                presets::standard_track_fit(),
+                presets::hertz(),
+                Exponential::default(),
+            )
+            .run_with(
+                &exc,
+                &st,
+                wheelrail::solver::PeakRecorder::default(),
+                &mut wheelrail::observe::Quiet,
+            )
+        } else {
+            InteractionSolver::new(
+                RigidWheel::default(),
+                presets::standard_track_fit(),
+                presets::hertz(),
+                Rk4::default(),
+            )
+            .run_with(
+                &exc,
+                &st,
+                wheelrail::solver::PeakRecorder::default(),
+                &mut wheelrail::observe::Quiet,
+            )
+        };
+        assert!(r.is_ok(), "{r:?}");
     }
 }

@@ -462,6 +462,21 @@ fn run(command: Command) -> Result<(), Failure> {
                      resolves)",
                     1e6 * rms
                 );
+                let bands =
+                    wheelrail::spectrum::BandSet::new(250.0, 5000.0).map_err(computation)?;
+                let kept = m
+                    .spectrum()
+                    .to_frequency_bands_conserving(v, bands)
+                    .map_err(computation)?
+                    .rms();
+                if (20.0 * (kept / rms).log10()).abs() > 1.0 || (rms == 0.0 && kept > 0.0) {
+                    note!(
+                        "note: with the energy of each wavelength band conserved it is {:.3} µm \
+                         (a narrow-band roughness between band centres; see \
+                         RoughnessSpectrum::to_frequency_bands_conserving)",
+                        1e6 * kept
+                    );
+                }
             }
             let worst = iso.worst();
             note!(

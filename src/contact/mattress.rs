@@ -159,7 +159,8 @@ impl Mattress {
         // a patch of more than MAX_CELLS per side (an approach far beyond any load) is integrated
         // on a coarser grid: still exact on smooth surfaces, and the work stays bounded
         let h = self.cell_m.max(extent / MAX_CELLS as f64);
-        let cells = (extent / h).ceil() as i64;
+        // at least one cell: a reach so small that its extent underflows still has a top
+        let cells = ((extent / h).ceil() as i64).max(1);
         let (mut area, mut length, mut sep) = (0.0, 0.0, f64::NEG_INFINITY);
         let mut r_u = r(-(cells as f64) * h);
         for j in -cells..cells {

@@ -14,6 +14,12 @@ use std::sync::Arc;
 const MAX_COUPLING: f64 = 0.9;
 /// Substeps per output step at most (the plan halves the step until the coupling bound holds).
 const MAX_EXP_SUBSTEPS: usize = 1 << 10;
+/// Largest `ω_max h` of one substep: beyond it the exponential of a stiff, lightly damped mode
+/// loses accuracy to round-off in the squarings (a 10¹⁶ N/m wheel spring gave 10⁴⁴ N).
+const MAX_RATE_STEP: f64 = 10.0;
+/// Largest discrepancy of `Φ(h)` against `Φ(h/2)²`, relative to `max(1, ‖Φ‖)`, that a plan
+/// accepts.
+const MAX_SELF_CHECK: f64 = 1e-9;
 
 /// The exponential integrator: the linear part of the system — wheel and track, coupled through
 /// the contact's tangent stiffness `k₀` at the preload — is advanced *exactly* by its matrix
@@ -25,18 +31,29 @@ const MAX_EXP_SUBSTEPS: usize = 1 << 10;
 /// * **Exact for a linear contact** (`N ≡ 0`) and an excitation that is linear between the
 ///   points it is held at: e.g. a synthesised roughness history sampled at the output rate;
 ///   otherwise the excitation's hold errs by `O(h³)` per step.
-/// * **Stable at any step** for a stable linear part (a passive wheel and track): the
-///   propagator is `e^{A h}`; the plan subdivides the output step only as far as the scalar
-///   equation needs a unique root (`κ ≤ 0` and `|κ| k₀ ≤ 0.9`, where `κ` is the compression's
-///   response to the held force over one step): for the preset mass–spring wheel on the
-///   standard track one substep at 2 kHz and above, two at 500 Hz.
+/// * **Stable at any sample rate** for a stable linear part (a passive wheel and track): the
+///   propagator is `e^{A h}`, not a polynomial in `A h`. The plan subdivides the output step
+///   only as far as accuracy needs: a unique root of the scalar equation (`κ ≤ 0` and
+///   `|κ| k₀ ≤ 0.9`, where `κ` is the compression's response to the held force over one step),
+///   and `ω_max h ≤ 10` for the fastest mode; for the preset mass–spring wheel that is one
+///   substep down to 6.4 kHz. More than 1024 substeps per sample is refused.
 /// * **Second order** in the step for a non-linear law (the hold of `N`).
 /// * **Loss and regain of contact** are located inside the step: a step over which the force
 ///   switches on or off is redone as `event_substeps` equal substeps (default 16), so the kink
 ///   of `F` at `d = 0` is resolved to a sixteenth of a step.
 ///
+/// * **The excitation is read at the start, middle and end of each substep** (like any
+///   integrator, it sees nothing between the points it evaluates): roughness above about a
+///   quarter of the sample rate is not resolved; choose the sample rate for the excitation, not
+///   only for the structure.
+/// * **Substeps**: besides the contact equation, the plan keeps `ω_max h ≤ 10` for the fastest
+///   mode and checks `Φ(h) = Φ(h/2)²` to 10⁻⁹, refining the step (at most 1024 substeps) or
+///   refusing a structure it cannot discretise accurately (a very stiff, lightly damped mode).
+///
 /// Systems must expose [`OdeSystem::linear_structure`] (the crate's
-/// [`InteractionSolver`](crate::solver::InteractionSolver) does); `plan` refuses others.
+/// [`InteractionSolver`](crate::solver::InteractionSolver) does); `plan` refuses others. A
+/// contact law whose [`linearised`](crate::contact::ContactLaw::linearised) fails leaves `k₀ = 0`:
+/// the whole force is then held over the step, which is stable but less accurate.
 ///
 /// Configuration form: `{"event_substeps": 16}` (optional).
 ///
@@ -299,37 +316,59 @@ impl Integrator for Exponential {
         let (k0, d0, f0) = ls.operating_point();
         // the linear part coupled through the tangent stiffness: A + k₀ b cᵀ
         let a = ls.a() + ls.force_input() * ls.compression_output().transpose() * k0;
-        // κ grows like h² for short steps: guess the substeps from the full step's coupling,
-        // then halve further only if the guess falls short (each try is one exponential)
-        let mut substeps = 1usize;
+        // the step must not span more than MAX_RATE_STEP radians of the fastest mode
+        let rate = system.max_rate_rad_per_s();
+        if !(rate.is_finite() && rate >= 0.0) {
+            return Err(Error::input(
+                "system",
+                "its fastest time scale could not be determined",
+            ));
+        }
+        let too_many = |substeps: f64| Error::TooLarge {
+            name: "output_step_s".into(),
+            value: output_step_s,
+            what: "exponential substeps per sample",
+            requested: substeps,
+            limit: MAX_EXP_SUBSTEPS as f64,
+        };
+        let by_rate = (rate * output_step_s / MAX_RATE_STEP).ceil().max(1.0);
+        if by_rate > MAX_EXP_SUBSTEPS as f64 {
+            return Err(too_many(by_rate));
+        }
+        let mut substeps = (by_rate as usize).next_power_of_two();
+        // κ grows like h² for short steps: guess the substeps from the step's coupling, then
+        // double only if the guess falls short (each try is one exponential); the step must
+        // also pass the self-check Φ(h) = Φ(h/2)²
         let mut tries = 0;
         let regular = loop {
-            let step = discretise(&ls, &a, output_step_s / substeps as f64)?;
+            let h = output_step_s / substeps as f64;
+            let step = discretise(&ls, &a, h)?;
             let coupling = step.kappa.abs() * k0;
-            if step.kappa <= 0.0 && coupling <= MAX_COUPLING {
+            let coupled_ok = step.kappa <= 0.0 && coupling <= MAX_COUPLING;
+            let accurate = coupled_ok && {
+                let half = discretise(&ls, &a, 0.5 * h)?;
+                let twice = &half.phi * &half.phi;
+                let scale = step.phi.amax().max(1.0);
+                (&twice - &step.phi).amax() <= MAX_SELF_CHECK * scale
+            };
+            if accurate {
                 break step;
             }
             tries += 1;
-            let factor = if tries == 1 {
+            let factor = if tries == 1 && !coupled_ok {
                 ((coupling / MAX_COUPLING).sqrt().ceil() as usize).next_power_of_two()
             } else {
                 2
             };
             substeps = substeps.saturating_mul(factor.max(2));
-            if tries > 8 && substeps <= MAX_EXP_SUBSTEPS {
+            if substeps > MAX_EXP_SUBSTEPS {
+                return Err(too_many(substeps as f64));
+            }
+            if tries > 10 {
                 return Err(Error::input(
                     "system",
-                    "the contact equation of the exponential integrator stays ill-conditioned at every substep tried (a non-passive structure?)",
+                    "the exponential integrator cannot discretise it accurately at any substep tried (a non-passive or ill-conditioned structure?)",
                 ));
-            }
-            if substeps > MAX_EXP_SUBSTEPS {
-                return Err(Error::TooLarge {
-                    name: "output_step_s".into(),
-                    value: output_step_s,
-                    what: "exponential substeps per sample",
-                    requested: substeps as f64,
-                    limit: MAX_EXP_SUBSTEPS as f64,
-                });
             }
         };
         let event = discretise(&ls, &a, regular.h / self.event_substeps as f64)?;
@@ -365,7 +404,10 @@ impl Integrator for Exponential {
         super::check_advance(sys, t0, t1, n, ws.p.len())?;
         let pi = &*plan.inner;
         let h_out = t1 - t0;
-        if (h_out - pi.output_step_s).abs() > 1e-9 * pi.output_step_s {
+        // times are i·dt: their difference carries the rounding of t1 (a run of 10⁷ samples
+        // loses ~1e-9 of a step)
+        let slack = 1e-9 * pi.output_step_s + 4.0 * f64::EPSILON * t1.abs();
+        if (h_out - pi.output_step_s).abs() > slack {
             return Err(Error::param(
                 "t1",
                 t1,

@@ -103,27 +103,54 @@ pub struct LinearStructure {
 }
 
 impl LinearStructure {
-    pub(crate) fn new(
+    /// The structure `ẏ = A y + b_F F + e` with the compression `d = c·y − r(t)`: `a` is `A`
+    /// (n × n), `force_input` is `b_F`, `constant_input` is `e`, `compression_output` is `c`
+    /// (each of length n). A user's [`OdeSystem`] that returns it from
+    /// [`OdeSystem::linear_structure`] should also implement [`OdeSystem::excitation_m`] and
+    /// [`OdeSystem::contact_force`].
+    ///
+    /// # Errors
+    /// A matrix that is not square, vectors of another length, non-finite entries.
+    pub fn new(
         a: DMatrix<f64>,
         force_input: DVector<f64>,
         constant_input: DVector<f64>,
         compression_output: DVector<f64>,
-    ) -> Self {
-        Self {
+    ) -> Result<Self> {
+        let n = a.nrows();
+        if a.ncols() != n {
+            return Err(Error::input(
+                "a",
+                format!("is {} × {}, not square", n, a.ncols()),
+            ));
+        }
+        crate::error::validate::same_len("force_input", force_input.len(), n)?;
+        crate::error::validate::same_len("constant_input", constant_input.len(), n)?;
+        crate::error::validate::same_len("compression_output", compression_output.len(), n)?;
+        crate::error::validate::finite_slice("a", a.as_slice())?;
+        crate::error::validate::finite_slice("force_input", force_input.as_slice())?;
+        crate::error::validate::finite_slice("constant_input", constant_input.as_slice())?;
+        crate::error::validate::finite_slice("compression_output", compression_output.as_slice())?;
+        Ok(Self {
             a,
             force_input,
             constant_input,
             compression_output,
             operating_point: (0.0, 0.0, 0.0),
-        }
+        })
     }
 
     /// The same structure with the operating point of its force: the tangent stiffness `k₀`
-    /// (N/m) at the compression `d₀` (m) where the force is `F₀` (N).
-    #[must_use]
-    pub(crate) fn with_operating_point(mut self, k0: f64, d0: f64, f0: f64) -> Self {
+    /// (N/m, ≥ 0) at the compression `d₀` (m) where the force is `F₀` (N).
+    ///
+    /// # Errors
+    /// Non-finite values or a negative stiffness.
+    pub fn with_operating_point(mut self, k0: f64, d0: f64, f0: f64) -> Result<Self> {
+        crate::error::validate::non_negative("k0", k0)?;
+        crate::error::validate::finite("d0", d0)?;
+        crate::error::validate::finite("f0", f0)?;
         self.operating_point = (k0, d0, f0);
-        self
+        Ok(self)
     }
 
     /// The operating point `(k₀, d₀, F₀)`: the force's tangent stiffness (N/m) at the compression

@@ -244,7 +244,8 @@ impl Integrator for Rk4 {
         let substeps = &plan.0;
         let n = y.len();
         super::check_advance(sys, t0, t1, n, ws.k1.len())?;
-        if t1 - t0 > plan.1 * (1.0 + 1e-9) {
+        // times are i·dt: their difference carries the rounding of t1
+        if t1 - t0 > plan.1 * (1.0 + 1e-9) + 4.0 * f64::EPSILON * t1.abs() {
             return Err(Error::param(
                 "t1",
                 t1,

@@ -6,8 +6,16 @@
 //! TWINS, ISO 3095 and EN 15610 state them. At speed `v` a wavelength `λ` excites frequency
 //! `f = v / λ`. Constant-percentage bands map onto constant-percentage bands, so a band level is
 //! preserved and only its centre moves; to evaluate the spectrum on the standard frequency bands the
-//! levels are interpolated linearly in `log λ` (no bandwidth correction). Outside the tabulated
-//! wavelengths the roughness is taken to be zero (no energy is invented).
+//! levels are interpolated linearly in `log λ` (no bandwidth correction), the convention of
+//! TWINS-type tools and of the crate's reference values. Outside the tabulated wavelengths the
+//! roughness is taken to be zero (no energy is invented).
+//!
+//! Interpolating levels does not conserve the mean square of a *narrow-band* roughness
+//! (corrugation, a tone) when the speed puts its band between two frequency-band centres: a
+//! 63 mm tone read at 80 km/h loses nearly all its energy in the interpolation.
+//! [`RoughnessSpectrum::to_frequency_bands_conserving`] maps energy instead (the table as a
+//! level per third octave, constant in `log λ` around each entry, each frequency band receiving
+//! the energy of the wavelengths it covers); the two agree exactly when the band centres align.
 //!
 //! The time history is synthesised as in the paper (§2.2): an equivalent narrow-band spectrum with
 //! random phase on every FFT line, inverse real FFT. Each band's mean square is shared equally
@@ -25,6 +33,9 @@ pub use synthesis::{RoughnessHistory, RoughnessHistorySpec, Synthesis, Synthesis
 use crate::error::{validate, Error, Result};
 use crate::limits::MAX_SPECTRUM_ENTRIES;
 use crate::spectrum::{BandSet, BandSpectrum, Reference};
+
+/// A one-third octave in decades (base-10 bands).
+const THIRD_OCTAVE_DECADES: f64 = 0.1;
 
 /// Admissible roughness levels, dB re 1 µm (−300 dB to 130 dB ≈ 3 m).
 const LEVEL_RANGE_DB: (f64, f64) = (-300.0, 130.0);
@@ -146,7 +157,10 @@ impl RoughnessSpectrum {
     }
 
     /// The spectrum on one-third-octave *frequency* bands at `speed_m_per_s` (dB re 1 µm); bands
-    /// whose wavelength `v/f_m` lies outside the table carry no energy.
+    /// whose wavelength `v/f_m` lies outside the table carry no energy. Levels are interpolated
+    /// at the band centres (the [module](self)'s convention), which loses the energy of a
+    /// narrow-band roughness between band centres: see
+    /// [`RoughnessSpectrum::to_frequency_bands_conserving`].
     ///
     /// # Errors
     /// A speed outside [`SPEED_M_PER_S`](crate::limits::SPEED_M_PER_S).
@@ -164,6 +178,96 @@ impl RoughnessSpectrum {
             })
             .collect();
         BandSpectrum::from_mean_squares(bands, ms, Reference::Displacement)
+    }
+
+    /// The spectrum on one-third-octave *frequency* bands at `speed_m_per_s` (dB re 1 µm) with
+    /// the mean square conserved: each frequency band holds the energy of the table over the
+    /// wavelengths `v/f` it covers (the table a level per third octave, constant in `log λ`
+    /// from each entry to the geometric midpoints to its neighbours, and half a third octave
+    /// beyond the first and last). Equal to [`RoughnessSpectrum::to_frequency_bands`] when the
+    /// band centres align; for a narrow-band roughness between band centres, the energy it
+    /// keeps is shared between the two bands it straddles.
+    ///
+    /// ```
+    /// use wheelrail::roughness::RoughnessSpectrum;
+    /// use wheelrail::spectrum::BandSet;
+    /// // a single 63 mm tone of 0.707 µm r.m.s. (−3 dB): its r.m.s. over 250–5000 Hz is the same
+    /// // at any speed that puts it inside the range, on a band centre or between two
+    /// let tone = RoughnessSpectrum::from_nominal_mm(&[80.0, 63.0, 50.0], &[-200.0, -3.0103, -200.0])?;
+    /// let bands = BandSet::new(250.0, 5000.0)?;
+    /// for kmh in [80.0, 85.0, 90.0, 95.0, 100.0] {
+    ///     let r = tone.to_frequency_bands_conserving(kmh / 3.6, bands)?.rms();
+    ///     assert!((r / 0.7071e-6 - 1.0).abs() < 1e-3, "{kmh} km/h: {r}");
+    /// }
+    /// // interpolating the levels loses it between band centres
+    /// assert!(tone.rms_m(80.0 / 3.6, 250.0, 5000.0)? < 0.1e-6);
+    /// # Ok::<(), wheelrail::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// A speed outside [`SPEED_M_PER_S`](crate::limits::SPEED_M_PER_S).
+    pub fn to_frequency_bands_conserving(
+        &self,
+        speed_m_per_s: f64,
+        bands: BandSet,
+    ) -> Result<BandSpectrum> {
+        validate::in_limits(
+            "speed_m_per_s",
+            speed_m_per_s,
+            &crate::limits::SPEED_M_PER_S,
+        )?;
+        let cells = self.cells();
+        let log_v = speed_m_per_s.log10();
+        let ms = bands
+            .bands()
+            .map(|b| {
+                // the band's wavelengths in log10: [log v − log f_upper, log v − log f_lower]
+                let (lo, hi) = (log_v - b.upper_hz().log10(), log_v - b.lower_hz().log10());
+                cells
+                    .iter()
+                    .map(|&(c_lo, c_hi, e)| {
+                        let overlap = hi.min(c_hi) - lo.max(c_lo);
+                        if overlap > 0.0 {
+                            e * overlap / THIRD_OCTAVE_DECADES
+                        } else {
+                            0.0
+                        }
+                    })
+                    .sum::<f64>()
+            })
+            .collect();
+        BandSpectrum::from_mean_squares(bands, ms, Reference::Displacement)
+    }
+
+    /// The table as cells of constant level per one-third octave in `log10 λ`: `(lower, upper,
+    /// mean square per third octave in m²)`, shortest wavelength last.
+    fn cells(&self) -> Vec<(f64, f64, f64)> {
+        let u: Vec<f64> = self.wavelengths_m.iter().map(|w| w.log10()).collect();
+        let n = u.len();
+        (0..n)
+            .map(|i| {
+                let upper = if i == 0 {
+                    u[0] + 0.5 * THIRD_OCTAVE_DECADES
+                } else {
+                    0.5 * (u[i - 1] + u[i])
+                };
+                let lower = if i + 1 == n {
+                    u[n - 1] - 0.5 * THIRD_OCTAVE_DECADES
+                } else {
+                    0.5 * (u[i] + u[i + 1])
+                };
+                (lower, upper, 1e-12 * 10f64.powf(self.levels_db[i] / 10.0))
+            })
+            .collect()
+    }
+
+    /// The wavelengths the table covers, m: from half a third octave below its shortest entry to
+    /// half a third octave above its longest (where
+    /// [`RoughnessSpectrum::to_frequency_bands_conserving`] finds energy).
+    pub fn wavelength_range_m(&self) -> (f64, f64) {
+        let w = &self.wavelengths_m;
+        let half = 10f64.powf(0.5 * THIRD_OCTAVE_DECADES);
+        (w[w.len() - 1] / half, w[0] * half)
     }
 
     /// Root-mean-square roughness over the frequency bands `low_hz..=high_hz` at
@@ -312,6 +416,71 @@ mod tests {
                 let expect = s.level_at_wavelength_db(v / b.center_hz()).unwrap();
                 assert!((l - expect).abs() < 1e-9);
             }
+        }
+        // at speeds that put the band centres on the table's, both mappings agree
+        let bands = BandSet::new(100.0, 2000.0).unwrap();
+        for k in [10i32, 13, 15, 17] {
+            let v = 10f64.powf(k as f64 / 10.0);
+            let a = s.to_frequency_bands(v, bands).unwrap();
+            let b = s.to_frequency_bands_conserving(v, bands).unwrap();
+            for (x, y) in a.levels_db().iter().zip(b.levels_db()) {
+                assert!((x - y).abs() < 1e-9, "{v}: {x} vs {y}");
+            }
+        }
+    }
+
+    /// Slow oracle: the energy of the table between two wavelengths by sampling the cells'
+    /// density on a fine grid in log λ.
+    fn energy_between(s: &RoughnessSpectrum, lam_lo: f64, lam_hi: f64) -> f64 {
+        let (a, b) = (lam_lo.log10(), lam_hi.log10());
+        let n = 200_000;
+        let du = (b - a) / n as f64;
+        let u: Vec<f64> = s.wavelengths_m.iter().map(|w| w.log10()).collect();
+        (0..n)
+            .map(|k| {
+                let x = a + (k as f64 + 0.5) * du;
+                // the entry nearest in log λ, within half a third octave of the ends
+                let (i, d) = u
+                    .iter()
+                    .enumerate()
+                    .map(|(i, ui)| (i, (ui - x).abs()))
+                    .min_by(|p, q| p.1.total_cmp(&q.1))
+                    .unwrap();
+                let inside = x <= u[0] + 0.05 && x >= u[u.len() - 1] - 0.05;
+                if inside && d.is_finite() {
+                    1e-12 * 10f64.powf(s.levels_db[i] / 10.0) * du / 0.1
+                } else {
+                    0.0
+                }
+            })
+            .sum()
+    }
+
+    #[test]
+    fn energy_is_conserved_at_any_speed() {
+        let s = RoughnessSpectrum::cnossos_wheel(BrakeType::CastIronBlock);
+        let bands = BandSet::new(50.0, 5000.0).unwrap();
+        for v in [9.7, 13.3, 27.0, 33.333, 41.0] {
+            let fb = s.to_frequency_bands_conserving(v, bands).unwrap();
+            for (b, ms) in bands.bands().zip(fb.mean_squares()) {
+                let oracle = energy_between(&s, v / b.upper_hz(), v / b.lower_hz());
+                assert!(
+                    (ms - oracle).abs() <= 1e-4 * oracle.max(1e-30),
+                    "{v} m/s, {} Hz: {ms} vs {oracle}",
+                    b.nominal_hz()
+                );
+            }
+        }
+        // a tone keeps its energy over the bands that cover it, whatever the speed
+        let tone = RoughnessSpectrum::new(vec![0.05], vec![0.0]).unwrap();
+        for v in [10.0, 11.0, 12.3, 14.9] {
+            let total: f64 = tone
+                .to_frequency_bands_conserving(v, BandSet::new(20.0, 2000.0).unwrap())
+                .unwrap()
+                .mean_squares()
+                .iter()
+                .sum();
+            assert!((total / 1e-12 - 1.0).abs() < 1e-12, "{v}: {total}");
         }
     }
 

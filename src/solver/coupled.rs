@@ -134,21 +134,22 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> OdeSys
         let mut compression_output = DVector::zeros(nt + nw);
         compression_output.rows_mut(0, nt).copy_from(&(-t.c()));
         compression_output.rows_mut(nt, nw).copy_from(w.c());
-        let ls = LinearStructure::new(a, force_input, constant_input, compression_output);
+        // the parts are the validated realisations of the models: finite and of matching sizes
+        let ls = LinearStructure::new(a, force_input, constant_input, compression_output).ok()?;
         // the tangent at the preload, where the run starts (a law that cannot be linearised
         // leaves the whole force to the held remainder)
         let w = self.preload_n;
-        Some(
-            match (
-                self.contact.linearised(w),
-                self.contact.static_compression(w),
-            ) {
-                (Ok(lin), Ok(d0)) if lin.stiffness_n_per_m().is_finite() && d0.is_finite() => {
-                    ls.with_operating_point(lin.stiffness_n_per_m(), d0, w)
-                }
-                _ => ls,
-            },
-        )
+        let point = match (
+            self.contact.linearised(w),
+            self.contact.static_compression(w),
+        ) {
+            (Ok(lin), Ok(d0)) => Some((lin.stiffness_n_per_m(), d0)),
+            _ => None,
+        };
+        Some(match point {
+            Some((k0, d0)) => ls.clone().with_operating_point(k0, d0, w).unwrap_or(ls),
+            None => ls,
+        })
     }
 
     #[inline]

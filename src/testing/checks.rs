@@ -255,12 +255,7 @@ impl OdeSystem for Oscillator {
             &[0.0, 1.0, -self.w * self.w, -2.0 * self.z * self.w],
         );
         let zero = nalgebra::DVector::zeros(2);
-        Some(crate::integrate::LinearStructure::new(
-            a,
-            zero.clone(),
-            zero.clone(),
-            zero,
-        ))
+        crate::integrate::LinearStructure::new(a, zero.clone(), zero.clone(), zero).ok()
     }
 }
 
