@@ -345,3 +345,47 @@ fn long_runs_tolerate_the_rounding_of_time() {
         assert!(r.is_ok(), "{r:?}");
     }
 }
+
+/// On smooth surfaces the static state stays at rest: the steps are taken in the deviation
+/// from the linear part's rest, so the force keeps the load to round-off (an outside check saw
+/// 1e-8 … 9e-8 of W before).
+#[test]
+fn smooth_surfaces_keep_the_load() {
+    use wheelrail::excitation::Smooth;
+    use wheelrail::wheel::ModalWheel;
+    for fs in [1000.0, 20_480.0] {
+        let st = settings(fs, 0.2, 0.0);
+        let check = |sim: wheelrail::solver::Simulation, name: &str| {
+            let worst = sim
+                .force_n()
+                .iter()
+                .map(|f| (f / 1e5 - 1.0).abs())
+                .fold(0.0, f64::max);
+            assert!(worst < 1e-12, "{name} at {fs} Hz: {worst:e} of W");
+        };
+        let (t, c) = (presets::standard_track_fit(), presets::hertz());
+        check(
+            InteractionSolver::new(RigidWheel::default(), &t, c, Exponential::default())
+                .run(&Smooth, &st)
+                .unwrap(),
+            "rigid",
+        );
+        check(
+            InteractionSolver::new(MassSpringWheel::default(), &t, c, Exponential::default())
+                .run(&Smooth, &st)
+                .unwrap(),
+            "mass–spring",
+        );
+        check(
+            InteractionSolver::new(
+                ModalWheel::synthetic_freight(),
+                &t,
+                c,
+                Exponential::default(),
+            )
+            .run(&Smooth, &st)
+            .unwrap(),
+            "12-mode",
+        );
+    }
+}

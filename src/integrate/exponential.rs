@@ -158,6 +158,10 @@ struct PlanInner {
     k0: f64,
     d0: f64,
     f0: f64,
+    /// The static state of the coupled linear part, `A_c y* + b (F₀ − k₀ d₀) + e = 0`, if it
+    /// has one: the steps are taken in the deviation `y − y*`, so that a state at rest stays
+    /// at rest to round-off of the deviation, not of the state.
+    rest: Option<DVector<f64>>,
 }
 
 impl ExponentialPlan {
@@ -372,6 +376,12 @@ impl Integrator for Exponential {
             }
         };
         let event = discretise(&ls, &a, regular.h / self.event_substeps as f64)?;
+        let rhs = -(ls.force_input() * (f0 - k0 * d0) + ls.constant_input());
+        let rest = a
+            .clone()
+            .lu()
+            .solve(&rhs)
+            .filter(|y| y.iter().all(|v| v.is_finite()));
         Ok(ExponentialPlan {
             inner: Arc::new(PlanInner {
                 output_step_s,
@@ -383,6 +393,7 @@ impl Integrator for Exponential {
                 k0,
                 d0,
                 f0,
+                rest,
             }),
         })
     }
@@ -506,13 +517,30 @@ fn step<S: OdeSystem>(
     let phi = &st.phi;
     let ge = st.ge.as_slice();
     let n = y.len();
-    for (i, pv) in p.iter_mut().enumerate().take(n) {
-        let mut acc = 0.0;
-        for (j, yj) in y.iter().enumerate() {
-            acc += phi[(i, j)] * yj;
+    match pi.rest.as_ref().map(|r| r.as_slice()) {
+        // in the deviation from rest: δ⁺ = Φ δ + the held inputs less their resting value
+        Some(rest) => {
+            for (i, pv) in p.iter_mut().enumerate().take(n) {
+                let mut acc = 0.0;
+                for (j, (yj, sj)) in y.iter().zip(rest).enumerate() {
+                    acc += phi[(i, j)] * (yj - sj);
+                }
+                *pv = rest[i] + acc + g0[i] * (n_start - k0 * r0)
+                    - g1[i] * (n_start + k0 * r_lin)
+                    - g2[i] * k0 * r_quad;
+            }
         }
-        // N held linearly from n_start to the unknown n_end: g1 carries (n_end − n_start)
-        *pv = acc + g0[i] * u0 + ge[i] - g1[i] * (n_start + k0 * r_lin) - g2[i] * k0 * r_quad;
+        None => {
+            for (i, pv) in p.iter_mut().enumerate().take(n) {
+                let mut acc = 0.0;
+                for (j, yj) in y.iter().enumerate() {
+                    acc += phi[(i, j)] * yj;
+                }
+                // N held linearly from n_start to the unknown n_end: g1 carries n_end − n_start
+                *pv =
+                    acc + g0[i] * u0 + ge[i] - g1[i] * (n_start + k0 * r_lin) - g2[i] * k0 * r_quad;
+            }
+        }
     }
     // d⁺ = c·p − r₁ + κ n_end; solve d = d_p + κ N(d) with N(d) = F(d) − W − k₀(d − d₀)
     let d_p = dot(c, p) - r1;
