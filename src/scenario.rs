@@ -235,7 +235,8 @@ impl ExcitationConfig {
         }
     }
 
-    /// Whether the excitation is a roughness spectrum (for the advisor).
+    /// Whether the excitation is a roughness spectrum (for the advisor; exactly the excitations
+    /// with a seed).
     fn is_spectrum(&self) -> bool {
         matches!(
             self,
@@ -310,7 +311,7 @@ impl FilterConfig {
 /// The sound-power output: the paper's hybrid chain (§3.2). The scenario's non-linear contact
 /// force over the recorded window becomes an equivalent roughness through the linear model of
 /// the scenario's own wheel and track, which then drives a detailed model (a modal wheel on a
-/// Timoshenko track) and its radiation ([`NoiseModel::from_force_record`]); the powers are
+/// Timoshenko track) and its radiation (as [`NoiseModel::from_force_record`]); the powers are
 /// means over the recorded window.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -646,13 +647,6 @@ pub fn read_text_file(field: &str, path: impl AsRef<Path>) -> Result<String> {
     read_text(field, path.as_ref())
 }
 
-/// The band spectrum of a sampled record (e.g. the input `r(t)`), mean squares per band.
-fn record_bands(x: &[f64], sample_rate_hz: f64, bands: BandSet) -> Result<BandSpectrum> {
-    let (f, ms) = crate::spectrum::narrowband_mean_squares(x, sample_rate_hz)?;
-    let sums = crate::spectrum::band_sums(&f, &ms, bands)?;
-    BandSpectrum::from_mean_squares(bands, sums, Reference::Displacement)
-}
-
 /// The excitation of a scenario with what the outputs and the checks need to know of it.
 struct Built {
     excitation: AnyExcitation,
@@ -952,7 +946,8 @@ impl Scenario {
             FullRecorder::default(),
             observer,
         )?;
-        let force_spectrum = simulation.force_band_spectrum(bands)?;
+        // one transform of the force record serves its band spectrum and the sound
+        let lines = crate::hybrid::ForceLines::of(simulation.force_n(), fs, w, bands)?;
         let mut diagnostics = built.diagnostics;
         if s.excitation.is_impact() {
             diagnostics.extend(diagnostics::sampled_peak(simulation.force_n(), fs, w));
@@ -967,14 +962,19 @@ impl Scenario {
             (Some(c), true) => {
                 let r = match &built.spectrum {
                     Some(sp) => sp.to_frequency_bands(v, bands)?,
-                    None => record_bands(simulation.excitation_m(), fs, bands)?,
+                    None => BandSpectrum::from_signal(
+                        simulation.excitation_m(),
+                        fs,
+                        bands,
+                        Reference::Displacement,
+                    )?,
                 };
                 Some(c.force_spectrum(&r)?)
             }
             _ => None,
         };
         let equivalent_roughness = match (&coupling, o.equivalent_roughness) {
-            (Some(c), true) => Some(crate::hybrid::equivalent_roughness(&force_spectrum, c)?),
+            (Some(c), true) => Some(crate::hybrid::equivalent_roughness(&lines.spectrum, c)?),
             _ => None,
         };
         let advice = match (&built.spectrum, o.advice) {
@@ -986,14 +986,14 @@ impl Scenario {
             _ => None,
         };
         let sound = match (&coupling, &o.sound) {
-            (Some(c), Some(spec)) => Some(self.sound(spec, &simulation, c, &contact)?),
+            (Some(c), Some(spec)) => Some(self.sound(spec, &lines, c, &contact)?),
             _ => None,
         };
         let summary = Summary {
             peak_force_n: simulation.peak_force_n(),
             min_force_n: simulation.min_force_n(),
             contact_loss_fraction: simulation.contact_loss_fraction(),
-            force_spectrum,
+            force_spectrum: lines.spectrum,
             // silence (−∞) is no level: the summary and the sweep rows stay finite
             lwa_db: sound
                 .as_ref()
@@ -1016,7 +1016,7 @@ impl Scenario {
     fn sound(
         &self,
         spec: &SoundSpec,
-        simulation: &Simulation,
+        lines: &crate::hybrid::ForceLines,
         coupling: &LinearCoupling,
         contact: &AnyContact,
     ) -> Result<SoundPower> {
@@ -1037,10 +1037,9 @@ impl Scenario {
         }
         let filter = spec.filter.build(w)?;
         let run = |m: &NoiseModel| {
-            m.from_force_record(
-                simulation.force_n(),
-                s.settings.sample_rate_hz(),
-                w,
+            m.from_force_lines(
+                &lines.frequencies_hz,
+                &lines.mean_squares_n2,
                 coupling,
                 s.speed_m_per_s,
                 s.bands,
@@ -1107,7 +1106,7 @@ impl TryFrom<SweepSpec> for Sweep {
                     .map_err(|e| e.within(&format!("loads_n[{i}]")))?;
             }
         }
-        let seeded = s.scenario.s.excitation.clone().seed_mut().is_some();
+        let seeded = s.scenario.s.excitation.is_spectrum();
         if !s.seeds.is_empty() && !seeded {
             return Err(Error::input(
                 "seeds",

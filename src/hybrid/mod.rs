@@ -159,6 +159,38 @@ pub fn predict(
     })
 }
 
+/// The narrow-band lines of the fluctuating force `F − W` of a record and their band spectrum
+/// (dB re 1 N), from one transform: the same spectrum as
+/// [`Simulation::force_band_spectrum`](crate::solver::Simulation::force_band_spectrum), and the
+/// lines [`NoiseModel::from_force_lines`] takes (what
+/// [`NoiseModel::from_force_record`] would transform again).
+pub(crate) struct ForceLines {
+    pub frequencies_hz: Vec<f64>,
+    pub mean_squares_n2: Vec<f64>,
+    pub spectrum: BandSpectrum,
+}
+
+impl ForceLines {
+    pub(crate) fn of(
+        force_n: &[f64],
+        sample_rate_hz: f64,
+        preload_n: f64,
+        bands: BandSet,
+    ) -> Result<Self> {
+        let fluct: Vec<f64> = force_n.iter().map(|f| f - preload_n).collect();
+        crate::spectrum::check_bands_resolved(fluct.len(), sample_rate_hz, bands)?;
+        let (frequencies_hz, mean_squares_n2) =
+            crate::spectrum::narrowband_mean_squares(&fluct, sample_rate_hz)?;
+        let spectrum =
+            BandSpectrum::from_lines(&frequencies_hz, &mean_squares_n2, bands, Reference::Force)?;
+        Ok(Self {
+            frequencies_hz,
+            mean_squares_n2,
+            spectrum,
+        })
+    }
+}
+
 /// The outcome of [`impact_noise`].
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -206,7 +238,7 @@ impl ImpactNoise {
 ///
 /// # Errors
 /// As [`InteractionSolver::run_with`] (including [`Error::Cancelled`] from `observer`),
-/// [`LinearCoupling::from_contact`] and [`NoiseModel::from_force_record`].
+/// [`LinearCoupling::from_contact`] and [`NoiseModel::from_force_lines`].
 pub fn impact_noise<W, T, C, I, E, O>(
     simple: &InteractionSolver<W, T, C, I>,
     excitation: &E,
@@ -235,10 +267,17 @@ where
         LinearCoupling::from_contact(simple.wheel(), simple.track(), simple.contact(), w)?;
     let history = simple.run_with(excitation, settings, ForceRecorder::default(), observer)?;
     let fs = settings.sample_rate_hz();
-    let force = history.force_band_spectrum(bands)?;
-    let equivalent = equivalent_roughness(&force, &coupling)?;
-    let sound =
-        detailed.from_force_record(history.force_n(), fs, w, &coupling, speed_m_per_s, bands)?;
+    // one transform of the record serves the force spectrum and the sound
+    let lines = ForceLines::of(history.force_n(), fs, w, bands)?;
+    let equivalent = equivalent_roughness(&lines.spectrum, &coupling)?;
+    let sound = detailed.from_force_lines(
+        &lines.frequencies_hz,
+        &lines.mean_squares_n2,
+        &coupling,
+        speed_m_per_s,
+        bands,
+    )?;
+    let force = lines.spectrum;
     Ok(ImpactNoise {
         summary: *history.summary(),
         force,
