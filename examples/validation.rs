@@ -51,6 +51,7 @@ fn main() -> Result<()> {
     sound(&mut md)?;
     discrete_supports(&mut md)?;
     several_wheels(&mut md)?;
+    lateral(&mut md)?;
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/validation.md");
     if check {
         let on_disk = std::fs::read_to_string(path).unwrap_or_default();
@@ -1509,6 +1510,218 @@ fn several_wheels(md: &mut Md) -> Result<()> {
         fluct(10.0)?,
         fluct(40.0)?,
         tiny(e_eb),
+    );
+    Ok(())
+}
+
+fn lateral(md: &mut Md) -> Result<()> {
+    use wheelrail::lateral::{
+        CoupledMode, CoupledWheel, KalkerCreep, LateralCoupling, LateralSolver, LateralTrack,
+        TorsionTrack,
+    };
+    let hertz = presets::hertz();
+    let creep = KalkerCreep::new(&hertz, W, 8.1e10)?;
+    // a centred contact on a wheel without cross terms against eq. 3
+    let rigid = CoupledWheel::rigid(600.0, 600.0)?;
+    let centred = LateralTrack::standard();
+    let c = LateralCoupling::new(&rigid, &centred, &hertz, &creep, 30.0)?;
+    let rigid_vertical = RigidWheel::default();
+    let eq3 = LinearCoupling::new(
+        &rigid_vertical,
+        centred.vertical(),
+        hertz.linear_stiffness(W)?,
+    )?;
+    let mut e_eq3 = 0.0f64;
+    for f in [20.0, 100.0, 500.0, 1000.0, 3000.0, 5000.0] {
+        let e = eq3.transfer(2.0 * PI * f)?.force_n_per_m;
+        e_eq3 = e_eq3.max((c.transfer(2.0 * PI * f)?.vertical_n_per_m - e).norm() / e.norm());
+    }
+    // the roll receptance against its wavenumber integral, by the trapezoid rule on ξ = s tan u
+    let torsion = TorsionTrack::builder().build()?;
+    let mut e_roll = 0.0f64;
+    for f in [10.0, 281.0, 1000.0, 4000.0] {
+        let w = 2.0 * PI * f;
+        let gj = torsion.torsional_stiffness_n_m2();
+        let b = torsion.support_roll_stiffness_per_m() - torsion.roll_inertia_kg_m() * w * w;
+        let s = (b.norm() / gj.norm()).sqrt();
+        let n = 200_000;
+        let h = std::f64::consts::FRAC_PI_2 / n as f64;
+        let integral: num_complex::Complex64 = (0..n)
+            .map(|i| {
+                let u = (i as f64 + 0.5) * h;
+                let xi = s * u.tan();
+                s / u.cos().powi(2) / (gj * xi * xi + b) * h
+            })
+            .sum::<num_complex::Complex64>()
+            / PI;
+        let r = torsion.receptance(w);
+        e_roll = e_roll.max((integral - r).norm() / r.norm());
+    }
+    // the time domain, linear contact, against the 2 × 2 coupling of the same fitted receptances
+    let track10 = LateralTrack::standard().with_contact_offset_m(0.01)?;
+    let o = FitOptions::default();
+    let (fitted, reports) = track10.fit(&o, &FitOptions::builder().order(6).build()?, &o)?;
+    let v = 100.0 / 3.6;
+    let modes = [
+        CoupledMode::new(600.0, 2e-2, 0.02, 0.08)?,
+        CoupledMode::new(1500.0, 1e-2, 0.06, 0.02)?,
+    ];
+    let mut e_td = 0.0f64;
+    for wheel in [
+        rigid.clone(),
+        CoupledWheel::rigid(600.0, 900.0)?.with_modes(&modes)?,
+    ] {
+        let solver = LateralSolver::new(
+            wheel.clone(),
+            fitted.clone(),
+            hertz.linearised(W)?,
+            creep.without_saturation(),
+            v,
+        )?;
+        let lin = LateralCoupling::new(&wheel, &fitted, &hertz, &creep, v)?;
+        for f in [160.0, 1000.0, 2500.0] {
+            let fs = 51_200.0;
+            let run = solver.run(&Sinusoid::new(1e-7, f)?, &settings(W, fs, 0.1, 0.4)?)?;
+            let t = lin.transfer(2.0 * PI * f)?;
+            let amp = |x: &[f64]| -> num_complex::Complex64 {
+                let mean = x.iter().sum::<f64>() / x.len() as f64;
+                x.iter()
+                    .enumerate()
+                    .map(|(i, y)| {
+                        (y - mean)
+                            * num_complex::Complex64::cis(
+                                -2.0 * PI * f * (run.start_time_s() + i as f64 / fs),
+                            )
+                    })
+                    .sum::<num_complex::Complex64>()
+                    * (2.0 / x.len() as f64)
+            };
+            let r = num_complex::Complex64::new(0.0, -1e-7);
+            for (got, want) in [
+                (amp(run.vertical_force_n()), t.vertical_n_per_m * r),
+                (amp(run.lateral_force_n()), t.lateral_n_per_m * r),
+            ] {
+                e_td = e_td.max((got - want).norm() / want.norm());
+            }
+        }
+    }
+    // the paper's claim: the vertical force with and without the lateral coupling
+    let bands = BandSet::new(50.0, 5000.0)?;
+    let roughness = PaperRoughness::Moderate
+        .spectrum(v)?
+        .to_frequency_bands(v, bands)?;
+    let mut rows = String::new();
+    for (name, wheel) in [
+        ("rigid", rigid.clone()),
+        ("synthetic flexible", CoupledWheel::synthetic_freight()),
+    ] {
+        for e_mm in [0.0, 10.0, 20.0] {
+            let track = LateralTrack::standard().with_contact_offset_m(e_mm * 1e-3)?;
+            let s = LateralCoupling::new(&wheel, &track, &hertz, &creep, v)?
+                .force_spectra(&roughness)?;
+            let (at, d) = s.largest_vertical_change();
+            let lat = s.lateral.overall_db() - s.vertical.overall_db();
+            let rail_lat = s.rail_lateral.overall_db() - s.uncoupled_rail_lateral.overall_db();
+            let show = |x: f64| {
+                if x.is_finite() {
+                    format!("{x:+.1} dB")
+                } else {
+                    "none".into()
+                }
+            };
+            let _ = writeln!(
+                rows,
+                "| {name} | {e_mm:.0} mm | {d:+.2} dB ({at:.0} Hz band) | {:+.2} dB | {} | {} |",
+                s.overall_vertical_change_db(),
+                show(lat),
+                show(rail_lat)
+            );
+        }
+    }
+    // the time domain over a 2 mm flat at 50 km/h
+    let v50 = 50.0 / 3.6;
+    let flat = wheelrail::defect::WheelFlat::builder()
+        .depth_m(2e-3)
+        .wheel_radius_m(0.46)
+        .build()?;
+    let pass = wheelrail::defect::Passage::builder()
+        .speed_m_per_s(v50)
+        .arrival_s(0.03)
+        .duration_s(0.07)
+        .spacing_m(2e-5)
+        .build()?;
+    let exc = flat.excitation(&pass)?;
+    let fs = 102_400.0;
+    let coupled = LateralSolver::new(rigid.clone(), fitted.clone(), hertz, creep, v50)?;
+    let unsaturated = LateralSolver::new(rigid, fitted, hertz, creep.without_saturation(), v50)?;
+    let mut flat_rows = String::new();
+    for (name, s) in [
+        (
+            "with lateral coupling (creep saturating at μ = 0.3)",
+            coupled.clone(),
+        ),
+        ("vertical only", coupled.without_lateral_coupling()),
+        (
+            "with lateral coupling, linear creep at any creepage",
+            unsaturated,
+        ),
+    ] {
+        let run = s.run(&exc, &settings(W, fs, 0.06, 0.0)?)?;
+        let peak = run.vertical_force_n().iter().fold(0.0f64, |a, &b| a.max(b));
+        let off = run.vertical_force_n().iter().filter(|&&f| f <= 0.0).count();
+        let fy = run
+            .lateral_force_n()
+            .iter()
+            .fold(0.0f64, |a, &b| a.max(b.abs()));
+        let fy_off = run
+            .vertical_force_n()
+            .iter()
+            .zip(run.lateral_force_n())
+            .filter(|(f, _)| **f <= 0.0)
+            .fold(0.0f64, |a, (_, y)| a.max(y.abs()));
+        let _ = writeln!(
+            flat_rows,
+            "| {name} | {:.1} kN | {:.2} ms | {:.2} kN | {:.3} | {fy_off:.1} N |",
+            peak / 1e3,
+            off as f64 / fs * 1e3,
+            fy / 1e3,
+            run.max_lateral_to_normal_ratio()
+        );
+    }
+    let _ = write!(
+        md,
+        "## Vertical–lateral coupling (`lateral`, `examples/lateral_coupling`)
+
+| model | checked against | result |
+|---|---|---|
+| centred contact, wheel without cross terms, 20 Hz – 5 kHz | eq. 3 with the vertical track (`LinearCoupling`) | {} relative |
+| rail roll receptance (`TorsionTrack`), 10 Hz – 4 kHz | its wavenumber integral (midpoint rule, 2e5 points) | {e_roll:.1e} relative |
+| creep coefficient at 100 kN | `G a b C₂₂` of the Hertz patch (a = {:.2} mm, b = {:.2} mm, Kalker's C₂₂ = {:.3} at ν = 0.25) | f₂₂ = {:.3e} N; the tests rebuild the patch at 10, 50, 200 kN against the N^(2/3) law |
+| time domain (`LateralSolver`), linear contact, rigid and two-mode wheel, contact 10 mm off centre, 160 Hz – 2.5 kHz | the 2 × 2 matrix coupling of the same fitted receptances (fits: vertical {:.2} dB, lateral {:.2} dB, roll {:.2} dB max error) | vertical and lateral force amplitudes within {e_td:.1e} (complex) |
+
+The paper's statement (§5, after ref. [19]) that the vertical interaction is largely unaffected
+by lateral coupling — the vertical contact force with the creep coupling against the same model
+without it, the paper's moderate roughness at 100 km/h, 100 kN, one-third-octave bands
+50–5000 Hz. The lateral track and roll parameters and the synthetic wheel's mode shapes are
+typical values, not data:
+
+| wheel | contact offset | vertical force: largest band change | vertical force: overall change | lateral force overall, re vertical | rail lateral displacement: coupled re vertical-only model, overall |
+|---|---|---|---|---|---|
+{rows}
+A 2 mm flat at 50 km/h (rigid wheel, Hertz contact, contact 10 mm off centre, 102.4 kHz):
+
+| model | peak vertical force | no contact | peak lateral force | largest \\|F_y\\|/F_z in contact | lateral force while out of contact |
+|---|---|---|---|---|---|
+{flat_rows}
+",
+        tiny(e_eq3),
+        creep.patch().semi_axis_rolling_m() * 1e3,
+        creep.patch().semi_axis_lateral_m() * 1e3,
+        creep.coefficients().c22,
+        creep.creep_coefficient_n(W),
+        reports[0].max_error_db(),
+        reports[1].max_error_db(),
+        reports[2].max_error_db(),
     );
     Ok(())
 }

@@ -97,15 +97,19 @@
 //!   contact (a time-domain contact law that sees the profile across the patch), and contact
 //!   filters ([`contact::filter`]: analytical, CNOSSOS-EU tables, mattress ensembles).
 //! * [`wheel`] — rigid, mass–spring and modal wheels.
-//! * [`track`] — Timoshenko and Euler–Bernoulli tracks and the rational track.
+//! * [`track`] — continuous (Timoshenko, Euler–Bernoulli), discretely supported and
+//!   pin-jointed tracks, the modal moving-load rail, and the rational track.
 //! * [`fit`] — physical rational fits (stable, passive everywhere, bounded) of any receptance.
 //! * [`presets`] — the reference parameter sets.
 //! * [`excitation`] — roughness histories, sinusoids and profiles as time inputs `r(t)`.
 //! * [`integrate`] — fixed-step RK4 and adaptive Dormand–Prince integrators.
 //! * [`solver`] — the generic time-domain [`InteractionSolver`](solver::InteractionSolver),
 //!   run settings and recorders.
-//! * [`linear`] — frequency-domain coupling (paper eq. 3), scalar and matrix, and the
-//!   linear-validity advisor.
+//! * [`linear`] — frequency-domain coupling (paper eq. 3), scalar and matrix, several wheels
+//!   on one rail, and the linear-validity advisor.
+//! * [`lateral`] — vertical–lateral coupling at the contact: rail and wheel receptance
+//!   matrices, Kalker's creep law following the normal load, the 2 × 2 eq. 3 and its time
+//!   domain.
 //! * [`study`] — the paper's roughness study (Figs 4–5) and sweeps.
 //! * [`hybrid`] — the equivalent roughness of a non-linear contact force (paper §3.2) and the
 //!   chain from a time-domain run to sound power ([`hybrid::impact_noise`]).
@@ -150,6 +154,7 @@ pub mod fit;
 pub mod guide;
 pub mod hybrid;
 pub mod integrate;
+pub mod lateral;
 pub mod limits;
 pub mod linear;
 pub mod observe;

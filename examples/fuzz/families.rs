@@ -58,6 +58,7 @@ pub const FAMILIES: &[Family] = &[
     ("study", 3, study),
     ("fit", 2, fit),
     ("discrete supports", 4, discrete_supports),
+    ("lateral", 4, lateral),
     ("serde", 16, crate::json::typed),
     ("scenario", 6, crate::json::scenario),
 ];
@@ -1935,5 +1936,192 @@ fn discrete_supports(cx: &mut Cx) {
                 );
             }
         }
+    }
+}
+
+/// The fitted standard lateral track, built once (a fit per case would dominate the run).
+fn lateral_fit() -> &'static wheelrail::lateral::RationalLateralTrack {
+    static FIT: std::sync::OnceLock<wheelrail::lateral::RationalLateralTrack> =
+        std::sync::OnceLock::new();
+    FIT.get_or_init(|| {
+        let o = FitOptions::default();
+        match wheelrail::lateral::LateralTrack::standard().fit(&o, &o, &o) {
+            Ok((t, _)) => t,
+            Err(e) => panic!("the standard lateral track fits: {e}"),
+        }
+    })
+}
+
+fn lateral(cx: &mut Cx) {
+    use wheelrail::lateral::{
+        CoupledMode, CoupledWheel, KalkerCoefficients, KalkerCreep, LateralCoupling, LateralSolver,
+        LateralTrack, TorsionTrack,
+    };
+    let (mz, my) = (cx.num(600.0), cx.num(600.0));
+    let Some(mut wheel) = cx.call_with(
+        "CoupledWheel::rigid",
+        || CoupledWheel::rigid(mz, my),
+        |_| vec![],
+    ) else {
+        return;
+    };
+    for _ in 0..cx.count(2).min(8) {
+        let (f, z, a, b) = (cx.num(1500.0), cx.num(1e-3), cx.num(0.05), cx.num(0.05));
+        if let Some(m) = cx.call_with(
+            "CoupledMode::new",
+            || CoupledMode::new(f, z, a, b),
+            |_| vec![],
+        ) {
+            if let Some(w) = cx.call_with(
+                "CoupledWheel::with_modes",
+                || wheel.clone().with_modes(&[m]),
+                |_| vec![],
+            ) {
+                wheel = w;
+            }
+        }
+    }
+    let (ra, rb) = (cx.num(7e-3), cx.num(5e-3));
+    cx.call_with(
+        "KalkerCoefficients::for_semi_axes",
+        || KalkerCoefficients::for_semi_axes(ra, rb),
+        |c| vec![c.c11, c.c22, c.c23, c.c33],
+    );
+    let b = TorsionTrack::builder()
+        .torsion_constant_m4(cx.num(2.1e-6))
+        .polar_moment_m4(cx.num(4.5e-5))
+        .pad_roll_stiffness_n_m_per_rad(cx.num(6.6e5))
+        .pad_loss_factor(cx.num(0.25))
+        .loss_factor(cx.num(0.02))
+        .spacing_m(cx.num(0.6));
+    if let Some(t) = cx.call_with("TorsionTrackBuilder::build", || b.build(), |_| vec![]) {
+        exercise_receptance(cx, "TorsionTrack::receptance", &t);
+        let w = cx.special();
+        cx.call("TorsionTrack::decay_rate_db_per_m", || {
+            t.decay_rate_db_per_m(w)
+        });
+    }
+    let e = cx.num(0.01);
+    let Some(track) = cx.call_with(
+        "LateralTrack::with_contact_offset_m",
+        || LateralTrack::standard().with_contact_offset_m(e),
+        |_| vec![],
+    ) else {
+        return;
+    };
+    let (preload, g) = (cx.num(1e5), cx.num(8.1e10));
+    let hertz = presets::hertz();
+    let Some(creep) = cx.call_with(
+        "KalkerCreep::new",
+        || KalkerCreep::new(&hertz, preload, g),
+        |_| vec![],
+    ) else {
+        return;
+    };
+    let (n, sl, v) = (cx.num(1e5), cx.num(1e-3), cx.num(30.0));
+    cx.eval("KalkerCreep::creep_force_n", || {
+        creep.creep_force_n(n, sl, v)
+    });
+    let speed = cx.num(30.0);
+    let Some(c) = cx.call_with(
+        "LateralCoupling::new",
+        || LateralCoupling::new(&wheel, &track, &hertz, &creep, speed),
+        |_| vec![],
+    ) else {
+        return;
+    };
+    let w = if cx.coin(0.3) {
+        cx.special()
+    } else {
+        2.0 * PI * cx.num(800.0)
+    };
+    cx.call_with(
+        "LateralCoupling::transfer",
+        || c.transfer(w),
+        |t| {
+            [
+                t.vertical_n_per_m,
+                t.lateral_n_per_m,
+                t.uncoupled_vertical_n_per_m,
+                t.rail_lateral_m_per_m,
+            ]
+            .iter()
+            .flat_map(|z| [z.re, z.im])
+            .collect()
+        },
+    );
+    if cx.coin(0.3) {
+        if let Some(bs) = bands(cx) {
+            let levels: Vec<f64> = (0..bs.len()).map(|_| cx.num(0.0)).collect();
+            if let Some(r) = cx.call_with(
+                "BandSpectrum::from_levels_db",
+                || BandSpectrum::from_levels_db(bs, levels, Reference::Displacement),
+                |_| vec![],
+            ) {
+                if let Some(sp) = cx.call_with(
+                    "LateralCoupling::force_spectra",
+                    || c.force_spectra(&r),
+                    |s| {
+                        let mut v = s.vertical_change_db();
+                        v.push(s.overall_vertical_change_db());
+                        v.push(s.largest_vertical_change().1);
+                        v
+                    },
+                ) {
+                    let _ = sp;
+                }
+            }
+        }
+    }
+    if cx.coin(0.15) {
+        let fitted = lateral_fit();
+        let Some(fitted) = cx.call_with(
+            "RationalLateralTrack::with_contact_offset_m",
+            || fitted.clone().with_contact_offset_m(e),
+            |_| vec![],
+        ) else {
+            return;
+        };
+        let fs = cx.num(20480.0);
+        let dur = cx.num(0.004);
+        let Some(st) = cx.call_with(
+            "RunSettings::build",
+            || {
+                RunSettings::builder()
+                    .preload_n(preload)
+                    .sample_rate_hz(fs)
+                    .duration_s(dur)
+                    .build()
+            },
+            |_| vec![],
+        ) else {
+            return;
+        };
+        let Some(solver) = cx.call_with(
+            "LateralSolver::new",
+            || LateralSolver::new(wheel, fitted, hertz, creep, speed),
+            |_| vec![],
+        ) else {
+            return;
+        };
+        let (amp, f) = (cx.num(1e-5), cx.num(500.0));
+        let Some(exc) = cx.call_with("Sinusoid::new", || Sinusoid::new(amp, f), |_| vec![]) else {
+            return;
+        };
+        let solver = if cx.coin(0.3) {
+            solver.without_lateral_coupling()
+        } else {
+            solver
+        };
+        cx.call_with(
+            "LateralSolver::run",
+            || solver.run(&exc, &st),
+            |run| {
+                let mut v = run.vertical_force_n().to_vec();
+                v.extend_from_slice(run.lateral_force_n());
+                v.push(run.max_lateral_to_normal_ratio());
+                v
+            },
+        );
     }
 }
