@@ -88,6 +88,9 @@ const MIN_POINTS: usize = 64;
 /// # Ok::<(), wheelrail::Error>(())
 /// ```
 ///
+/// Configuration form: `{"rail": {…}, "foundation": {…}, "beam": "timoshenko"}`
+/// ([`SupportedRailSpec`]).
+///
 /// # References
 /// D. J. Thompson, *Railway Noise and Vibration* (2009), §3.4–3.5 (periodic supports,
 /// pinned–pinned resonance); D. J. Mead, "Wave propagation in continuous periodic structures",
@@ -564,6 +567,46 @@ impl DiscreteTrack {
         })
     }
 }
+
+/// The serialised form of a [`DiscreteTrack`] or a [`PinJointedTrack`](super::PinJointedTrack):
+/// `{"rail": {…}, "foundation": {…}, "beam": "timoshenko"}`, deserialised through the type's
+/// constructor (the same validation and error).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct SupportedRailSpec {
+    /// The rail (fields left out take the UIC60 values).
+    #[cfg_attr(feature = "serde", serde(default = "Rail::uic60"))]
+    pub rail: Rail,
+    /// The supports and their spacing (left out: the standard ballasted track).
+    #[cfg_attr(feature = "serde", serde(default = "Foundation::standard_ballasted"))]
+    pub foundation: Foundation,
+    /// The beam theory (left out: Timoshenko).
+    #[cfg_attr(feature = "serde", serde(default = "timoshenko"))]
+    pub beam: BeamTheory,
+}
+
+#[cfg(feature = "serde")]
+fn timoshenko() -> BeamTheory {
+    BeamTheory::Timoshenko
+}
+
+impl TryFrom<SupportedRailSpec> for DiscreteTrack {
+    type Error = Error;
+    fn try_from(s: SupportedRailSpec) -> Result<Self> {
+        DiscreteTrack::new(s.rail, s.foundation, s.beam)
+    }
+}
+impl From<DiscreteTrack> for SupportedRailSpec {
+    fn from(t: DiscreteTrack) -> Self {
+        SupportedRailSpec {
+            rail: t.rail,
+            foundation: t.foundation,
+            beam: t.beam,
+        }
+    }
+}
+serde_via!(DiscreteTrack, SupportedRailSpec);
 
 /// The reactions `R_n` (per unit force at offset `uf` of bay 0) of the supports
 /// `centre − half ..= centre + half`, solved directly.

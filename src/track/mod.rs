@@ -27,7 +27,7 @@ mod rational;
 pub(crate) mod support;
 mod timoshenko;
 
-pub use discrete::{BeamTheory, DiscreteTrack, DiscreteTrackPoint};
+pub use discrete::{BeamTheory, DiscreteTrack, DiscreteTrackPoint, SupportedRailSpec};
 pub use euler_bernoulli::EulerBernoulliTrack;
 pub use moving::{MovingLoadRail, MovingLoadRailBuilder};
 pub use pin_jointed::{PinJointedPoint, PinJointedTrack};

@@ -35,6 +35,8 @@ use num_complex::Complex64;
 /// the pin-jointed rail), or fitted by [`RationalTrack::fit`](super::RationalTrack::fit) for a
 /// time-domain run at the joint.
 ///
+/// Configuration form: as [`DiscreteTrack`](super::DiscreteTrack) ([`SupportedRailSpec`](super::SupportedRailSpec)).
+///
 /// ```
 /// use wheelrail::system::Receptance;
 /// use wheelrail::track::{BeamTheory, EulerBernoulliTrack, PinJointedTrack};
@@ -191,6 +193,23 @@ impl PinJointedTrack {
         })
     }
 }
+
+impl TryFrom<super::SupportedRailSpec> for PinJointedTrack {
+    type Error = Error;
+    fn try_from(s: super::SupportedRailSpec) -> Result<Self> {
+        PinJointedTrack::new(s.rail, s.foundation, s.beam)
+    }
+}
+impl From<PinJointedTrack> for super::SupportedRailSpec {
+    fn from(t: PinJointedTrack) -> Self {
+        super::SupportedRailSpec {
+            rail: t.rail,
+            foundation: t.foundation,
+            beam: t.beam,
+        }
+    }
+}
+serde_via!(PinJointedTrack, super::SupportedRailSpec);
 
 /// A [`PinJointedTrack`]'s point receptance at one distance from the joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
