@@ -7,6 +7,12 @@
 //! field's path in the document. Numbers round-trip exactly through [`Scenario::to_json`] and
 //! [`Scenario::from_json`].
 //!
+//! Besides the rational tracks (the preset fit, a fit of a continuous track, of a rail on
+//! discrete supports at a position in the bay or of a pin-jointed rail at a distance from the
+//! joint: [`FitTarget`]), a scenario may run the time-varying modal rail on discrete supports
+//! ([`TrackConfig::MovingLoadRail`], at the scenario's speed), with one wheel
+//! ([`Scenario::run`]) or several ([`ScenarioSpec::wheels`], [`Scenario::run_wheel_set`]).
+//!
 //! ```
 //! use wheelrail::scenario::Scenario;
 //! let json = r#"{
@@ -33,29 +39,52 @@ use crate::contact::ContactLaw;
 use crate::defect::{MeasuredFlat, Passage, Profile, RailJoint, WheelFlat};
 use crate::diagnostics::{self, Diagnostic};
 use crate::error::{validate, Error, Result};
-use crate::excitation::{ProfileAtSpeed, Sinusoid, Smooth};
+use crate::excitation::{Excitation, ProfileAtSpeed, Sinusoid, Smooth};
 use crate::fit::{FitOptions, FitReport};
 use crate::limits::MAX_SYNTHESIS_SAMPLES;
 use crate::linear::{Advice, Advisor, LinearCoupling};
 use crate::observe::{Observer, PollSweep, Quiet, SweepObserver};
 use crate::radiation::{NoiseModel, Radiation, SleeperRadiation, SoundPower};
 use crate::roughness::{PaperRoughness, RoughnessSpectrum, Synthesis};
-use crate::solver::{FullRecorder, InteractionSolver, RunSettings, Simulation};
+use crate::solver::{
+    FullRecorder, InteractionSolver, RunSettings, Simulation, WheelSetRun, WheelSetSolver,
+};
 use crate::spectrum::{BandSet, BandSpectrum, Reference};
-use crate::track::{EulerBernoulliTrack, RationalTrack, TimoshenkoTrack};
+use crate::track::{
+    DiscreteTrack, EulerBernoulliTrack, MovingLoadRail, MovingLoadRailBuilder, PinJointedTrack,
+    RationalTrack, TimoshenkoTrack, TrackModel,
+};
 use crate::wheel::ModalWheel;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The continuous track a scenario fits its rational track to.
+/// The track a scenario fits its rational track to: a continuous track, or the point receptance
+/// of a rail on discrete supports or of a pin-jointed rail at one position.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 #[non_exhaustive]
 pub enum FitTarget {
     /// A [`TimoshenkoTrack`].
     Timoshenko(TimoshenkoTrack),
     /// An [`EulerBernoulliTrack`].
     EulerBernoulli(EulerBernoulliTrack),
+    /// A [`DiscreteTrack`]'s point receptance at one position in the bay
+    /// ([`DiscreteTrack::at`]): `{"track": {"rail": …, "foundation": …, "beam": …},
+    /// "position_m": 0.3}`.
+    Discrete {
+        /// The track (its foundation's spacing is the support spacing).
+        track: DiscreteTrack,
+        /// The position along the rail, m: a support at 0, mid-span at half the spacing.
+        position_m: f64,
+    },
+    /// A [`PinJointedTrack`]'s point receptance at one distance from the joint
+    /// ([`PinJointedTrack::at`]).
+    PinJointed {
+        /// The track.
+        track: PinJointedTrack,
+        /// The distance from the joint, m (0: at the joint).
+        distance_m: f64,
+    },
 }
 
 /// The track of a scenario (it always runs as a time-domain model).
@@ -75,13 +104,21 @@ pub enum TrackConfig {
     },
     /// A time-domain track given directly.
     Model(AnyTrack),
+    /// A modal rail on discrete supports with the contact rolling along it
+    /// ([`MovingLoadRail`]): the wheel passes the sleepers at the scenario's speed (parametric
+    /// excitation at `V/d`). The builder's `speed_m_per_s` is left out (0) or equals the
+    /// scenario's `speed_m_per_s`; the rail runs at the scenario's speed. The only track that
+    /// takes several [`wheels`](ScenarioSpec::wheels). Not an [`AnyTrack`]:
+    /// [`TrackConfig::build`] refuses it, [`Scenario::run`] builds it.
+    MovingLoadRail(MovingLoadRailBuilder),
 }
 
 impl TrackConfig {
     /// The time-domain track.
     ///
     /// # Errors
-    /// A fit that fails its physical requirements.
+    /// A fit that fails its physical requirements, a position off the rail; a
+    /// [`TrackConfig::MovingLoadRail`] (a time-varying rail, built by the scenario at its speed).
     pub fn build(&self) -> Result<AnyTrack> {
         self.build_observed(&mut Quiet)
     }
@@ -114,11 +151,29 @@ impl TrackConfig {
                     FitTarget::EulerBernoulli(t) => {
                         RationalTrack::fit_observed(t, options, observer)
                     }
+                    FitTarget::Discrete { track, position_m } => {
+                        let point = track
+                            .at(*position_m)
+                            .map_err(|e| e.within("track.fit.target.discrete"))?;
+                        RationalTrack::fit_observed(&point, options, observer)
+                    }
+                    FitTarget::PinJointed { track, distance_m } => {
+                        let point = track
+                            .at(*distance_m)
+                            .map_err(|e| e.within("track.fit.target.pin_jointed"))?;
+                        RationalTrack::fit_observed(&point, options, observer)
+                    }
                 };
                 let (track, report) = fit.map_err(|e| e.within("track.fit"))?;
                 (track.into(), Some(report))
             }
             TrackConfig::Model(t) => (t.clone(), None),
+            TrackConfig::MovingLoadRail(_) => {
+                return Err(Error::input(
+                    "track.moving_load_rail",
+                    "is a time-varying rail, not an AnyTrack: a scenario builds it at its speed (Scenario::run)",
+                ))
+            }
         })
     }
 }
@@ -375,6 +430,60 @@ impl Default for OutputSpec {
     }
 }
 
+/// Several identical wheels rolling together on a [`TrackConfig::MovingLoadRail`] (a bogie,
+/// adjacent bogies), each on its own contact, coupled through the rail ([`WheelSetSolver`]):
+/// `{"offsets_m": [0.0, -2.5]}`.
+///
+/// Wheel `i` is `offsets_m[i]` ahead of the rail's starting contact position (negative: behind);
+/// the offsets are listed from the leading wheel back (strictly decreasing), at most
+/// [`MAX_WHEELS`](crate::linear::MAX_WHEELS). Every wheel meets the scenario's excitation as a
+/// feature of the rail, at its own time: wheel `i` gets `r(t + offsets_m[i] / V)`, `r` the
+/// excitation of a wheel at offset 0 (a synthesised roughness repeats with the length of the
+/// run, a measured profile keeps its end values beyond its record, a defect — a joint, or a
+/// flat, which each wheel then carries — is passed by each wheel in turn).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelsConfig {
+    /// The wheels' offsets along the rail, m, the leading wheel first.
+    pub offsets_m: Vec<f64>,
+}
+
+impl WheelsConfig {
+    /// The offsets checked: at least one wheel and at most
+    /// [`MAX_WHEELS`](crate::linear::MAX_WHEELS), finite, strictly decreasing.
+    fn check(&self) -> Result<()> {
+        let o = &self.offsets_m;
+        if o.is_empty() {
+            return Err(Error::input(
+                "wheels.offsets_m",
+                "must hold at least one wheel",
+            ));
+        }
+        crate::limits::check(
+            "wheels.offsets_m",
+            o.len(),
+            crate::linear::MAX_WHEELS,
+            "wheels",
+        )?;
+        for (i, x) in o.iter().enumerate() {
+            let name = format!("wheels.offsets_m[{i}]");
+            validate::finite(&name, *x)?;
+            if i > 0 && !(*x < o[i - 1]) {
+                return Err(Error::param(
+                    &name,
+                    *x,
+                    format!(
+                        "must be behind offsets_m[{}] = {:e} m: list the wheels from the leading one back",
+                        i - 1,
+                        o[i - 1]
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The serialised form of a [`Scenario`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -403,6 +512,10 @@ pub struct ScenarioSpec {
     /// What to compute besides the time history (default: nothing more).
     #[serde(default)]
     pub outputs: OutputSpec,
+    /// Several wheels on the rail (only with [`TrackConfig::MovingLoadRail`]; run by
+    /// [`Scenario::run_wheel_set`]). Left out: one wheel, run by [`Scenario::run`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheels: Option<WheelsConfig>,
 }
 
 /// A complete run, validated.
@@ -478,6 +591,38 @@ impl TryFrom<ScenarioSpec> for Scenario {
             }
             _ => {}
         }
+        match &s.track {
+            TrackConfig::Fit {
+                target: FitTarget::Discrete { position_m, .. },
+                ..
+            } => {
+                validate::in_range(
+                    "track.fit.target.discrete.position_m",
+                    *position_m,
+                    -1e6,
+                    1e6,
+                )?;
+            }
+            TrackConfig::Fit {
+                target: FitTarget::PinJointed { distance_m, .. },
+                ..
+            } => {
+                validate::in_range(
+                    "track.fit.target.pin_jointed.distance_m",
+                    *distance_m,
+                    -1e6,
+                    1e6,
+                )?;
+            }
+            TrackConfig::MovingLoadRail(b) => check_moving_load_rail(&s, b)?,
+            _ => {}
+        }
+        if s.wheels.is_some() && !matches!(s.track, TrackConfig::MovingLoadRail(_)) {
+            return Err(Error::input(
+                "wheels",
+                "needs the moving_load_rail track (the wheels are coupled through its modes)",
+            ));
+        }
         let o = &s.outputs;
         if o.advice && !s.excitation.is_spectrum() {
             return Err(Error::input(
@@ -485,7 +630,12 @@ impl TryFrom<ScenarioSpec> for Scenario {
                 "needs a roughness spectrum excitation (paper_roughness, roughness, roughness_csv)",
             ));
         }
-        if o.fit_report && matches!(s.track, TrackConfig::Model(_)) {
+        if o.fit_report
+            && matches!(
+                s.track,
+                TrackConfig::Model(_) | TrackConfig::MovingLoadRail(_)
+            )
+        {
             return Err(Error::input(
                 "outputs.fit_report",
                 "needs a fitted track (standard_fit or fit)",
@@ -502,6 +652,87 @@ impl From<Scenario> for ScenarioSpec {
     fn from(s: Scenario) -> Self {
         s.s
     }
+}
+
+/// The moving-load rail at the scenario's speed (its own speed 0 or the same).
+fn moving_load_rail(b: &MovingLoadRailBuilder, speed_m_per_s: f64) -> Result<MovingLoadRail> {
+    let field = "track.moving_load_rail";
+    let rail = b
+        .speed_m_per_s(speed_m_per_s)
+        .build()
+        .map_err(|e| e.within(field))?;
+    // the builder's own speed (private) by comparison: left out (0) or the scenario's
+    if *b != b.speed_m_per_s(0.0) && *b != b.speed_m_per_s(speed_m_per_s) {
+        let own = b.build().map_err(|e| e.within(field))?.speed_m_per_s();
+        return Err(Error::param(
+            "track.moving_load_rail.speed_m_per_s",
+            own,
+            format!(
+                "differs from the scenario's speed_m_per_s ({speed_m_per_s:e} m/s), at which the rail runs: leave it out"
+            ),
+        ));
+    }
+    Ok(rail)
+}
+
+/// The last time of a run, s (the last sample, settling included; as the solvers count it).
+fn run_end_s(st: &RunSettings) -> f64 {
+    (st.settling_samples() + st.recorded_samples()).saturating_sub(1) as f64 / st.sample_rate_hz()
+}
+
+/// The checks of a moving-load rail scenario that need the rail: its parameters (named), its
+/// speed, the wheels' offsets on it, the run's duration against the rail's length, and what the
+/// outputs and the integrator need.
+fn check_moving_load_rail(s: &ScenarioSpec, b: &MovingLoadRailBuilder) -> Result<()> {
+    let rail = moving_load_rail(b, s.speed_m_per_s)?;
+    if matches!(s.integrator, AnyIntegrator::Exponential(_)) {
+        return Err(Error::input(
+            "integrator",
+            "the exponential integrator needs a time-invariant track, and the moving-load rail changes as the wheel rolls: use rk4 or dormand_prince",
+        ));
+    }
+    let o = &s.outputs;
+    for (asked, name) in [
+        (o.linear, "outputs.linear"),
+        (o.equivalent_roughness, "outputs.equivalent_roughness"),
+        (o.advice, "outputs.advice"),
+        (o.sound.is_some(), "outputs.sound"),
+    ] {
+        if asked {
+            return Err(Error::input(
+                name,
+                "needs a time-invariant track (the moving-load rail's receptance changes along the bay): fit a discrete track at a position instead",
+            ));
+        }
+    }
+    let (until, who) = match &s.wheels {
+        Some(w) => {
+            w.check()?;
+            let set = WheelSetSolver::new(
+                &s.wheel,
+                rail.clone(),
+                &s.contact,
+                s.integrator,
+                w.offsets_m.clone(),
+            )
+            .map_err(|e| e.within("wheels"))?;
+            (set.valid_until_s(), "the leading wheel")
+        }
+        None => (rail.valid_until_s(), "the contact"),
+    };
+    let end = run_end_s(&s.settings);
+    if end > until {
+        return Err(Error::param(
+            "settings.duration_s",
+            s.settings.duration_s(),
+            format!(
+                "with the settling time the run lasts {end:e} s, but at {:e} m/s {who} comes within a quarter of the rail's length ({:e} m) of its end after {until:e} s: use more bays (track.moving_load_rail.bays), a shorter run or a start further back (start_m)",
+                s.speed_m_per_s,
+                0.25 * rail.length_m()
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The summary written next to the time history.
@@ -590,6 +821,85 @@ impl ScenarioOutput {
     }
 }
 
+/// The summary of a [`Scenario::run_wheel_set`] (`summary.json` of `wheelrail run`): the
+/// offsets, one [`Summary`] per wheel (in the order of the offsets, the leading wheel first;
+/// no sound level), and the warnings of the excitation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WheelSetSummary {
+    offsets_m: Vec<f64>,
+    wheels: Vec<Summary>,
+    diagnostics: Vec<Diagnostic>,
+}
+
+impl WheelSetSummary {
+    /// The wheels' offsets, m (the leading wheel first).
+    pub fn offsets_m(&self) -> &[f64] {
+        &self.offsets_m
+    }
+    /// The summary of each wheel, in the order of the offsets (each with the warnings of its
+    /// own force record).
+    pub fn wheels(&self) -> &[Summary] {
+        &self.wheels
+    }
+    /// The warnings of the excitation (shared by the wheels).
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.diagnostics
+    }
+}
+
+/// The outcome of [`Scenario::run_wheel_set`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelSetOutput {
+    run: WheelSetRun,
+    summary: WheelSetSummary,
+}
+
+impl WheelSetOutput {
+    /// The force records.
+    pub fn run(&self) -> &WheelSetRun {
+        &self.run
+    }
+    /// The summary.
+    pub fn summary(&self) -> &WheelSetSummary {
+        &self.summary
+    }
+    /// Number of wheels.
+    pub fn wheels(&self) -> usize {
+        self.run.wheels()
+    }
+    /// The summary of each wheel, the leading wheel first.
+    pub fn summaries(&self) -> &[Summary] {
+        &self.summary.wheels
+    }
+    /// Every warning of the run: the excitation's, then each wheel's.
+    pub fn diagnostics(&self) -> Vec<Diagnostic> {
+        let mut all = self.summary.diagnostics.clone();
+        for w in &self.summary.wheels {
+            all.extend(w.diagnostics.iter().cloned());
+        }
+        all
+    }
+    /// The time history as CSV: `time_s` and each wheel's contact force,
+    /// `wheel_0_force_n,wheel_1_force_n,…` (numbers that read back exactly).
+    pub fn time_history_csv(&self) -> String {
+        use std::fmt::Write;
+        let r = &self.run;
+        let mut s = String::from("time_s");
+        for i in 0..r.wheels() {
+            let _ = write!(s, ",wheel_{i}_force_n");
+        }
+        s.push('\n');
+        for k in 0..r.len() {
+            let _ = write!(s, "{:e}", r.start_time_s() + k as f64 / r.sample_rate_hz());
+            for i in 0..r.wheels() {
+                let _ = write!(s, ",{:e}", r.force_n(i)[k]);
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
 /// Parses any configuration type from JSON with the path of an error in the document.
 ///
 /// # Errors
@@ -653,6 +963,31 @@ struct Built {
     /// The roughness table of a spectrum excitation.
     spectrum: Option<RoughnessSpectrum>,
     diagnostics: Vec<Diagnostic>,
+    /// The time of `excitation` at which the run starts for a wheel at offset 0, s (a defect's
+    /// passage built over a widened [`Window`] starts earlier).
+    origin_s: f64,
+}
+
+/// Extra time a defect's passage covers before the run starts and after it ends, s: the wheels
+/// behind and ahead of offset 0 meet it later and earlier.
+#[derive(Debug, Clone, Copy, Default)]
+struct Window {
+    before_s: f64,
+    after_s: f64,
+}
+
+/// An excitation advanced by `shift_s`: `r(t + shift_s)` (a wheel ahead meets the rail's
+/// features earlier).
+struct Shifted<'a> {
+    inner: &'a AnyExcitation,
+    shift_s: f64,
+}
+
+impl Excitation for Shifted<'_> {
+    #[inline]
+    fn displacement_m(&self, t_s: f64) -> f64 {
+        self.inner.displacement_m(t_s + self.shift_s)
+    }
 }
 
 impl Scenario {
@@ -748,10 +1083,17 @@ impl Scenario {
     }
 
     /// The passage of a defect in this scenario's run (the input is built from the start of
-    /// the run to its end: `V (settle_s + duration_s)` at the spacing).
-    fn passage(&self, field: &str, arrival_s: Option<f64>, spacing_m: f64) -> Result<Passage> {
+    /// the run to its end: `V (settle_s + duration_s)` at the spacing), widened by the
+    /// window's times before and after.
+    fn passage(
+        &self,
+        field: &str,
+        arrival_s: Option<f64>,
+        spacing_m: f64,
+        window: Window,
+    ) -> Result<Passage> {
         let st = &self.s.settings;
-        let end = st.settle_s() + st.duration_s() + 0.01;
+        let end = st.settle_s() + st.duration_s() + 0.01 + window.before_s + window.after_s;
         let v = self.s.speed_m_per_s;
         let samples = v * end / spacing_m;
         if spacing_m > 0.0 && samples > crate::limits::MAX_PROFILE_SAMPLES as f64 {
@@ -767,7 +1109,7 @@ impl Scenario {
         }
         Passage::builder()
             .speed_m_per_s(v)
-            .arrival_s(arrival_s.unwrap_or(st.settle_s() + 0.2 * st.duration_s()))
+            .arrival_s(arrival_s.unwrap_or(st.settle_s() + 0.2 * st.duration_s()) + window.before_s)
             .duration_s(end)
             .spacing_m(spacing_m)
             .build()
@@ -775,6 +1117,12 @@ impl Scenario {
     }
 
     fn build(&self) -> Result<Built> {
+        self.build_in(Window::default())
+    }
+
+    /// The excitation of a wheel at offset 0, a defect's passage widened by `window` (its
+    /// time origin then `window.before_s` earlier: [`Built::origin_s`]).
+    fn build_in(&self, window: Window) -> Result<Built> {
         let st = &self.s.settings;
         let v = self.s.speed_m_per_s;
         let n = (st.settling_samples() + st.recorded_samples()).max(2);
@@ -795,20 +1143,23 @@ impl Scenario {
                 excitation: AnyExcitation::History(spec.synthesize(&s)?),
                 spectrum: Some(spec),
                 diagnostics,
+                origin_s: 0.0,
             })
         };
-        let profile = |p: ProfileAtSpeed| -> Result<Built> {
+        let profile = |p: ProfileAtSpeed, origin_s: f64| -> Result<Built> {
             let diagnostics = diagnostics::profile_excitation(&p, st, self.patch_length_m()?);
             Ok(Built {
                 excitation: AnyExcitation::Profile(p),
                 spectrum: None,
                 diagnostics,
+                origin_s,
             })
         };
         let plain = |excitation| Built {
             excitation,
             spectrum: None,
             diagnostics: Vec::new(),
+            origin_s: 0.0,
         };
         match &self.s.excitation {
             ExcitationConfig::Smooth => Ok(plain(AnyExcitation::Smooth(Smooth))),
@@ -852,18 +1203,26 @@ impl Scenario {
                 }
                 let dx = (x[x.len() - 1] - x[0]) / (x.len() - 1) as f64;
                 let sampled = p.to_sampled(dx).map_err(|e| e.within(field))?;
-                profile(ProfileAtSpeed::new(sampled, v, start_m.unwrap_or(x[0]))?)
+                profile(
+                    ProfileAtSpeed::new(sampled, v, start_m.unwrap_or(x[0]))?,
+                    0.0,
+                )
             }
             ExcitationConfig::Flat {
                 flat,
                 arrival_s,
                 spacing_m,
             } => {
-                let pass =
-                    self.passage("excitation.flat", *arrival_s, spacing_m.unwrap_or(2e-5))?;
+                let pass = self.passage(
+                    "excitation.flat",
+                    *arrival_s,
+                    spacing_m.unwrap_or(2e-5),
+                    window,
+                )?;
                 profile(
                     flat.excitation(&pass)
                         .map_err(|e| e.within("excitation.flat"))?,
+                    window.before_s,
                 )
             }
             ExcitationConfig::MeasuredFlat {
@@ -875,8 +1234,11 @@ impl Scenario {
                 let field = "excitation.measured_flat";
                 let p = self.read_profile("excitation.measured_flat.path", path)?;
                 let flat = MeasuredFlat::new(p, *wheel_radius_m).map_err(|e| e.within(field))?;
-                let pass = self.passage(field, *arrival_s, spacing_m.unwrap_or(2e-5))?;
-                profile(flat.excitation(&pass).map_err(|e| e.within(field))?)
+                let pass = self.passage(field, *arrival_s, spacing_m.unwrap_or(2e-5), window)?;
+                profile(
+                    flat.excitation(&pass).map_err(|e| e.within(field))?,
+                    window.before_s,
+                )
             }
             ExcitationConfig::Joint {
                 joint,
@@ -893,9 +1255,12 @@ impl Scenario {
                         format!("is after the run ends ({end:e} s): the wheel would never reach the joint"),
                     ));
                 }
-                let pass = self.passage(field, *arrival_s, spacing_m.unwrap_or(5e-5))?;
+                let pass = self.passage(field, *arrival_s, spacing_m.unwrap_or(5e-5), window)?;
                 let r = wheel_radius_m.unwrap_or(crate::presets::WHEEL_RADIUS_M);
-                profile(joint.excitation(&pass, r).map_err(|e| e.within(field))?)
+                profile(
+                    joint.excitation(&pass, r).map_err(|e| e.within(field))?,
+                    window.before_s,
+                )
             }
         }
     }
@@ -925,6 +1290,31 @@ impl Scenario {
     /// # Errors
     /// As [`Scenario::run`]; [`Error::Cancelled`].
     pub fn run_observed<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<ScenarioOutput> {
+        if self.s.wheels.is_some() {
+            return Err(Error::input(
+                "wheels",
+                "a scenario with several wheels runs with Scenario::run_wheel_set",
+            ));
+        }
+        match &self.s.track {
+            TrackConfig::MovingLoadRail(b) => {
+                let rail = moving_load_rail(b, self.s.speed_m_per_s)?;
+                self.run_on(&rail, None, observer)
+            }
+            t => {
+                let (track, report) = t.build_with_report_observed(observer)?;
+                self.run_on(&track, report, observer)
+            }
+        }
+    }
+
+    /// The single-wheel run on a built track.
+    fn run_on<T: TrackModel, O: Observer + ?Sized>(
+        &self,
+        track: &T,
+        report: Option<FitReport>,
+        observer: &mut O,
+    ) -> Result<ScenarioOutput> {
         let s = &self.s;
         let (w, fs, v, bands) = (
             s.settings.preload_n(),
@@ -932,14 +1322,13 @@ impl Scenario {
             s.speed_m_per_s,
             s.bands,
         );
-        let (track, report) = s.track.build_with_report_observed(observer)?;
         let built = self.build()?;
         let contact = if s.linearise_contact {
             AnyContact::Linear(s.contact.linearised(w)?)
         } else {
             s.contact.clone()
         };
-        let solver = InteractionSolver::new(&s.wheel, &track, &contact, &s.integrator);
+        let solver = InteractionSolver::new(&s.wheel, track, &contact, &s.integrator);
         let simulation = solver.run_with(
             &built.excitation,
             &s.settings,
@@ -954,7 +1343,7 @@ impl Scenario {
         }
         let o = &s.outputs;
         let coupling = if o.linear || o.equivalent_roughness || o.sound.is_some() {
-            Some(LinearCoupling::from_contact(&s.wheel, &track, &contact, w)?)
+            Some(LinearCoupling::from_contact(&s.wheel, track, &contact, w)?)
         } else {
             None
         };
@@ -979,7 +1368,7 @@ impl Scenario {
         };
         let advice = match (&built.spectrum, o.advice) {
             (Some(sp), true) => Some(
-                Advisor::new(&s.wheel, &track, contact.clone())
+                Advisor::new(&s.wheel, track, contact.clone())
                     .bands(bands)
                     .advise(sp, v, w)?,
             ),
@@ -1009,6 +1398,105 @@ impl Scenario {
             advice,
             fit_report: if o.fit_report { report } else { None },
             sound,
+        })
+    }
+
+    /// Runs a scenario with several [`wheels`](ScenarioSpec::wheels) on its moving-load rail
+    /// ([`WheelSetSolver`]), each wheel meeting the excitation at its own time (see
+    /// [`WheelsConfig`]); the summary per wheel as [`Scenario::run`]'s (peak and minimum force,
+    /// contact-loss fraction, force band spectrum; a warning for a peak between samples).
+    ///
+    /// ```
+    /// use wheelrail::scenario::Scenario;
+    /// let json = r#"{
+    ///   "wheel": { "rigid": { "mass_kg": 600.0 } },
+    ///   "track": { "moving_load_rail": { "bays": 40, "max_frequency_hz": 1500.0 } },
+    ///   "contact": { "hertz": { "hertz_constant_n_per_m1_5": 9.41e10 } },
+    ///   "excitation": "smooth",
+    ///   "settings": { "preload_n": 100000.0, "duration_s": 0.1, "sample_rate_hz": 5120.0 },
+    ///   "speed_m_per_s": 20.0,
+    ///   "bands": { "low_hz": 100.0, "high_hz": 1000.0 },
+    ///   "wheels": { "offsets_m": [0.0, -2.5] }
+    /// }"#;
+    /// let out = Scenario::from_json(json)?.run_wheel_set()?;
+    /// assert_eq!(out.wheels(), 2);
+    /// // on a smooth rail each wheel's force varies only as it passes the sleepers
+    /// for w in out.summaries() {
+    ///     assert!(w.min_force_n() > 90e3 && w.peak_force_n() < 110e3);
+    /// }
+    /// # Ok::<(), wheelrail::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// A scenario without `wheels` (run it with [`Scenario::run`]); as [`Scenario::run`];
+    /// [`WheelSetSolver::run`]'s errors.
+    pub fn run_wheel_set(&self) -> Result<WheelSetOutput> {
+        let s = &self.s;
+        let (wheels, b) = match (&s.wheels, &s.track) {
+            (Some(w), TrackConfig::MovingLoadRail(b)) => (w, b),
+            _ => {
+                return Err(Error::input(
+                    "wheels",
+                    "the scenario has no `wheels` (on a moving_load_rail track): run it with Scenario::run",
+                ))
+            }
+        };
+        let (w, fs, v, bands) = (
+            s.settings.preload_n(),
+            s.settings.sample_rate_hz(),
+            s.speed_m_per_s,
+            s.bands,
+        );
+        let rail = moving_load_rail(b, v)?;
+        let offsets = wheels.offsets_m.clone();
+        // the offsets are validated and listed from the leading wheel back
+        let (lead, last) = (offsets[0], offsets[offsets.len() - 1]);
+        let window = Window {
+            before_s: (-last).max(0.0) / v,
+            after_s: lead.max(0.0) / v,
+        };
+        let built = self.build_in(window)?;
+        let contact = if s.linearise_contact {
+            AnyContact::Linear(s.contact.linearised(w)?)
+        } else {
+            s.contact.clone()
+        };
+        let shifted: Vec<Shifted> = offsets
+            .iter()
+            .map(|o| Shifted {
+                inner: &built.excitation,
+                shift_s: built.origin_s + o / v,
+            })
+            .collect();
+        let excitations: Vec<&dyn Excitation> =
+            shifted.iter().map(|e| e as &dyn Excitation).collect();
+        let solver = WheelSetSolver::new(&s.wheel, rail, &contact, s.integrator, offsets.clone())
+            .map_err(|e| e.within("wheels"))?;
+        let run = solver.run(&excitations, &s.settings)?;
+        let mut summaries = Vec::with_capacity(run.wheels());
+        for i in 0..run.wheels() {
+            let force = run.force_n(i);
+            let lines = crate::hybrid::ForceLines::of(force, fs, w, bands)?;
+            let mut diagnostics = Vec::new();
+            if s.excitation.is_impact() {
+                diagnostics.extend(diagnostics::sampled_peak(force, fs, w));
+            }
+            summaries.push(Summary {
+                peak_force_n: run.peak_force_n(i),
+                min_force_n: force.iter().copied().fold(f64::INFINITY, f64::min),
+                contact_loss_fraction: run.samples_without_contact(i) as f64 / run.len() as f64,
+                force_spectrum: lines.spectrum,
+                lwa_db: None,
+                diagnostics,
+            });
+        }
+        Ok(WheelSetOutput {
+            run,
+            summary: WheelSetSummary {
+                offsets_m: offsets,
+                wheels: summaries,
+                diagnostics: built.diagnostics,
+            },
         })
     }
 
@@ -1086,12 +1574,36 @@ pub struct Sweep {
 impl TryFrom<SweepSpec> for Sweep {
     type Error = Error;
     fn try_from(mut s: SweepSpec) -> Result<Self> {
+        if s.scenario.s.wheels.is_some() {
+            return Err(Error::input(
+                "scenario.wheels",
+                "a sweep runs one wheel per point (leave out `wheels`)",
+            ));
+        }
+        // a moving contact must stay clear of its rail's ends at every speed of the sweep
+        let room = match &s.scenario.s.track {
+            TrackConfig::MovingLoadRail(b) => {
+                let v = s.scenario.s.speed_m_per_s;
+                Some(moving_load_rail(b, v)?.valid_until_s() * v)
+            }
+            _ => None,
+        };
+        let end = run_end_s(&s.scenario.s.settings);
         for (i, v) in s.speeds_m_per_s.iter().enumerate() {
-            validate::in_limits(
-                &format!("speeds_m_per_s[{i}]"),
-                *v,
-                &crate::limits::SPEED_M_PER_S,
-            )?;
+            let name = format!("speeds_m_per_s[{i}]");
+            validate::in_limits(&name, *v, &crate::limits::SPEED_M_PER_S)?;
+            if let Some(room_m) = room {
+                if end * v > room_m {
+                    return Err(Error::param(
+                        &name,
+                        *v,
+                        format!(
+                            "the contact would roll {:e} m in the run ({end:e} s with the settling time), but the moving-load rail leaves room for {room_m:e} m: use more bays or a shorter run",
+                            end * v
+                        ),
+                    ));
+                }
+            }
         }
         for (i, w) in s.loads_n.iter().enumerate() {
             s.scenario
@@ -1286,6 +1798,12 @@ impl Sweep {
         );
         let mut spec = self.s.scenario.s.clone();
         spec.speed_m_per_s = self.s.speeds_m_per_s[iv];
+        // a moving-load rail given its speed runs at the point's
+        if let TrackConfig::MovingLoadRail(b) = &mut spec.track {
+            if *b != b.speed_m_per_s(0.0) {
+                *b = b.speed_m_per_s(spec.speed_m_per_s);
+            }
+        }
         spec.settings = spec.settings.with_preload_n(self.s.loads_n[il])?;
         let mut seed = None;
         if let Some(s) = spec.excitation.seed_mut() {

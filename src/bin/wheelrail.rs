@@ -197,6 +197,38 @@ fn to_json<T: serde::Serialize>(what: &str, value: &T) -> Result<String, Failure
     serde_json::to_string_pretty(value).map_err(|e| Failure(1, format!("error: {what}: {e}")))
 }
 
+/// `wheelrail run` for a scenario with several wheels: the forces of every wheel in
+/// `time_history.csv`, a summary per wheel in `summary.json`, `force_bands_wheel_I.csv` per
+/// wheel.
+fn run_wheel_set(s: &Scenario, out: &Path) -> Result<(), Failure> {
+    let o = s.run_wheel_set().map_err(computation)?;
+    if s.spec().outputs.time_history {
+        write(&out.join("time_history.csv"), &o.time_history_csv())?;
+    }
+    write(&out.join("summary.json"), &to_json("summary", o.summary())?)?;
+    for (i, w) in o.summaries().iter().enumerate() {
+        write(
+            &out.join(format!("force_bands_wheel_{i}.csv")),
+            &wheelrail::csv::band_spectrum_to_csv(w.force_spectrum()),
+        )?;
+    }
+    for d in o.diagnostics() {
+        note!("warning: {d}");
+    }
+    let preload = s.spec().settings.preload_n();
+    for (w, x) in o.summaries().iter().zip(o.summary().offsets_m()) {
+        say!(
+            "wheel at {x:+} m: peak force {:.1} N ({:.3} W), minimum {:.1} N, contact lost {:.2} % of the time",
+            w.peak_force_n(),
+            w.peak_force_n() / preload,
+            w.min_force_n(),
+            100.0 * w.contact_loss_fraction()
+        );
+    }
+    say!("written to {}", out.display());
+    Ok(())
+}
+
 fn run(command: Command) -> Result<(), Failure> {
     match command {
         Command::Run { scenario, out } => {
@@ -204,6 +236,9 @@ fn run(command: Command) -> Result<(), Failure> {
                 Scenario::from_file(&scenario).map_err(|e| file_error(&scenario, "invalid", e))?;
             // an output folder that cannot be made is found before the computation
             std::fs::create_dir_all(&out).map_err(|e| file_error(&out, "cannot create", e))?;
+            if s.spec().wheels.is_some() {
+                return run_wheel_set(&s, &out);
+            }
             let mut progress = RunBar(bar(0, "run"));
             let o = s.run_observed(&mut progress);
             progress.0.finish_and_clear();
