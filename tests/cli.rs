@@ -59,6 +59,56 @@ fn run_writes_what_the_library_computes() {
         .starts_with("centre_hz,"));
 }
 
+/// A bogie on the moving-load rail: one force column and one summary per wheel, as the library
+/// computes them.
+#[test]
+fn run_writes_every_wheel_of_a_bogie() {
+    let dir = scratch("cli_bogie");
+    let scenario = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scenario_bogie.json");
+    let out = bin()
+        .args(["run", scenario, "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lib = Scenario::from_file(scenario)
+        .unwrap()
+        .run_wheel_set()
+        .unwrap();
+    let history = std::fs::read_to_string(dir.join("time_history.csv")).unwrap();
+    let mut lines = history.lines();
+    assert_eq!(lines.next(), Some("time_s,wheel_0_force_n,wheel_1_force_n"));
+    assert_eq!(lines.count(), lib.run().len());
+    let row: Vec<f64> = history
+        .lines()
+        .nth(900)
+        .unwrap()
+        .split(',')
+        .map(|c| c.parse().unwrap())
+        .collect();
+    assert_eq!(row[1], lib.run().force_n(0)[899]);
+    assert_eq!(row[2], lib.run().force_n(1)[899]);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for i in 0..2 {
+        assert_eq!(
+            summary["wheels"][i]["peak_force_n"].as_f64().unwrap(),
+            lib.summaries()[i].peak_force_n()
+        );
+        assert!(
+            std::fs::read_to_string(dir.join(format!("force_bands_wheel_{i}.csv")))
+                .unwrap()
+                .starts_with("centre_hz,")
+        );
+    }
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(said.contains("wheel at -2.5 m"), "{said}");
+}
+
 #[test]
 fn roughness_of_a_record() {
     let dir = scratch("cli_roughness");

@@ -89,7 +89,7 @@ fn deserialising_and_constructing_give_the_same_error() {
 #[test]
 fn every_json_snippet_in_the_guide_parses() {
     use wheelrail::config::{AnyContact, AnyIntegrator, AnyWheel};
-    use wheelrail::scenario::{ExcitationConfig, OutputSpec, Sweep, TrackConfig};
+    use wheelrail::scenario::{ExcitationConfig, OutputSpec, Sweep, TrackConfig, WheelsConfig};
     let mut n = 0;
     let mut kind = "scenario";
     let mut block: Option<String> = None;
@@ -113,6 +113,7 @@ fn every_json_snippet_in_the_guide_parses() {
                 "excitation" => from_json_str::<ExcitationConfig>(&b).map(|_| ()),
                 "outputs" => from_json_str::<OutputSpec>(&b).map(|_| ()),
                 "sweep" => from_json_str::<Sweep>(&b).map(|_| ()),
+                "wheels" => from_json_str::<WheelsConfig>(&b).map(|_| ()),
                 other => panic!("unknown snippet type {other}"),
             };
             assert!(ok.is_ok(), "{kind} snippet does not parse:\n{b}\n{ok:?}");
@@ -130,4 +131,408 @@ fn every_json_snippet_in_the_guide_parses() {
         "docs/sweep.json differs from the guide's block"
     );
     assert_eq!(from_json_str::<Sweep>(sweep).unwrap().len(), 18);
+    // and docs/scenario_bogie.json the bogie block
+    assert!(
+        GUIDE.contains(BOGIE.trim()),
+        "docs/scenario_bogie.json differs from the guide's block"
+    );
+}
+
+// ---- the discrete-support, pin-jointed and moving-load tracks; several wheels ----
+
+const BOGIE: &str = include_str!("../docs/scenario_bogie.json");
+
+/// A smooth rail, one rigid wheel on the moving-load rail at `speed` (m/s).
+fn moving(speed: f64) -> String {
+    format!(
+        r#"{{
+  "wheel": {{ "rigid": {{ "mass_kg": 600.0 }} }},
+  "track": {{ "moving_load_rail": {{ "max_frequency_hz": 2500.0 }} }},
+  "contact": {{ "hertz": {{ "hertz_constant_n_per_m1_5": 9.41e10 }} }},
+  "excitation": "smooth",
+  "settings": {{ "preload_n": 100000.0, "duration_s": 0.25, "sample_rate_hz": 10240.0 }},
+  "speed_m_per_s": {speed:?},
+  "bands": {{ "low_hz": 31.5, "high_hz": 1000.0 }}
+}}"#
+    )
+}
+
+fn with_wheels(json: &str, offsets: &str) -> String {
+    json.replacen(
+        "\"speed_m_per_s\"",
+        &format!("\"wheels\": {{ \"offsets_m\": {offsets} }}, \"speed_m_per_s\""),
+        1,
+    )
+}
+
+/// The error's field, whether it was found while parsing (the path and the reason) or by a
+/// constructor (the parameter's name).
+fn named(e: Error) -> String {
+    match e {
+        Error::Scenario { path, reason } => format!("{path}: {reason}"),
+        e => e.to_string(),
+    }
+}
+
+#[test]
+fn new_tracks_and_wheels_round_trip() {
+    let discrete = SAMPLE.replace(
+        "\"track\": \"standard_fit\"",
+        r#""track": { "fit": { "target": { "discrete": { "track": { "beam": "euler_bernoulli" }, "position_m": 0.3 } }, "options": { "order": 6 } } }"#,
+    );
+    let pin = SAMPLE.replace(
+        "\"track\": \"standard_fit\"",
+        r#""track": { "fit": { "target": { "pin_jointed": { "track": {}, "distance_m": 0.25 } } } }"#,
+    );
+    let explicit_speed = moving(20.0).replace(
+        "\"max_frequency_hz\": 2500.0",
+        "\"max_frequency_hz\": 2500.0, \"speed_m_per_s\": 20.0",
+    );
+    for json in [
+        discrete,
+        pin,
+        moving(30.0),
+        explicit_speed,
+        BOGIE.to_string(),
+    ] {
+        let s = Scenario::from_json(&json).unwrap();
+        let text = s.to_json().unwrap();
+        let back = Scenario::from_json(&text).unwrap();
+        assert_eq!(back, s);
+        assert_eq!(back.to_json().unwrap(), text);
+    }
+    // a scenario without wheels writes no `wheels` (the JSON of existing files is unchanged)
+    assert!(!Scenario::from_json(SAMPLE)
+        .unwrap()
+        .to_json()
+        .unwrap()
+        .contains("wheels"));
+}
+
+#[test]
+fn bad_track_and_wheel_values_are_named() {
+    use wheelrail::track::{BeamTheory, DiscreteTrack, Foundation, Rail};
+    // the discrete track is validated by its constructor: the same message, at its path
+    let slack = Rail::builder().loss_factor(1e-4).build().unwrap();
+    let ctor = DiscreteTrack::new(
+        slack,
+        Foundation::standard_ballasted(),
+        BeamTheory::Timoshenko,
+    )
+    .unwrap_err()
+    .to_string();
+    let json = SAMPLE.replace(
+        "\"track\": \"standard_fit\"",
+        r#""track": { "fit": { "target": { "discrete": { "track": { "rail": { "loss_factor": 1e-4 } }, "position_m": 0.0 } } } }"#,
+    );
+    let (p, r) = path_and_reason(Scenario::from_json(&json).unwrap_err());
+    assert_eq!(p, "track.fit.target.discrete.track");
+    assert!(r.starts_with(&ctor), "{r}");
+    // a negative spacing, at the foundation's path
+    let json = SAMPLE.replace(
+        "\"track\": \"standard_fit\"",
+        r#""track": { "fit": { "target": { "pin_jointed": { "track": { "foundation": { "one_layer": { "pad": { "stiffness_n_per_m": 1e8, "loss_factor": 0.2 }, "spacing_m": -0.6 } } }, "distance_m": 0.0 } } } }"#,
+    );
+    let (p, r) = path_and_reason(Scenario::from_json(&json).unwrap_err());
+    assert_eq!(p, "track.fit.target.pin_jointed.track.foundation");
+    assert!(r.contains("spacing_m") && r.contains("-6e-1"), "{r}");
+    let json = moving(30.0).replace(
+        "\"max_frequency_hz\": 2500.0",
+        r#""foundation": { "one_layer": { "pad": { "stiffness_n_per_m": 1e8, "loss_factor": 0.2 }, "spacing_m": -0.6 } }"#,
+    );
+    let (p, r) = path_and_reason(Scenario::from_json(&json).unwrap_err());
+    assert_eq!(p, "track.moving_load_rail.foundation");
+    assert!(r.contains("spacing_m"), "{r}");
+    // values a scenario checks, named by their path in the document
+    let cases: Vec<(String, &str)> = vec![
+        (
+            moving(30.0).replace("\"max_frequency_hz\": 2500.0", "\"bays\": 0"),
+            "track.moving_load_rail.bays",
+        ),
+        (
+            moving(30.0).replace(
+                "\"max_frequency_hz\": 2500.0",
+                "\"max_frequency_hz\": 2500.0, \"speed_m_per_s\": 20.0",
+            ),
+            "track.moving_load_rail.speed_m_per_s",
+        ),
+        (
+            moving(30.0).replace("\"duration_s\": 0.25", "\"duration_s\": 0.31"),
+            "settings.duration_s",
+        ),
+        (
+            moving(30.0).replace(
+                "\"smooth\"",
+                "\"smooth\", \"integrator\": { \"exponential\": { \"event_substeps\": 16 } }",
+            ),
+            "integrator",
+        ),
+        (
+            moving(30.0).replace(
+                "\"smooth\"",
+                "\"smooth\", \"outputs\": { \"linear\": true }",
+            ),
+            "outputs.linear",
+        ),
+        (with_wheels(&moving(30.0), "[]"), "wheels.offsets_m"),
+        (
+            with_wheels(&moving(30.0), "[0.0, 2.5]"),
+            "wheels.offsets_m[1]",
+        ),
+        (
+            with_wheels(&moving(30.0), "[0.0, -0.0005]"),
+            "wheels.offsets_m[1]",
+        ),
+        (
+            with_wheels(
+                &moving(30.0),
+                &format!(
+                    "[{}]",
+                    (0..17)
+                        .map(|i| format!("{}.0", -i))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ),
+            "wheels.offsets_m",
+        ),
+        // the trailing wheel of a long train starts off the middle half of the rail
+        (
+            with_wheels(&moving(30.0), "[0.0, -12.0]"),
+            "wheels.offsets_m[1]",
+        ),
+        // the leading wheel, 2 m ahead, reaches the rail's last quarter 2 m early
+        (
+            with_wheels(
+                &moving(30.0).replace("\"duration_s\": 0.25", "\"duration_s\": 0.24"),
+                "[2.0, 0.0]",
+            ),
+            "settings.duration_s",
+        ),
+        (with_wheels(SAMPLE, "[0.0]"), "wheels"),
+    ];
+    for (json, field) in cases {
+        let e = named(Scenario::from_json(&json).unwrap_err());
+        assert!(e.contains(&format!("`{field}`")), "{field}: {e}");
+    }
+    // NaN is no JSON number: the Rust API names it
+    let mut spec = Scenario::from_json(BOGIE).unwrap().spec().clone();
+    spec.wheels.as_mut().unwrap().offsets_m[1] = f64::NAN;
+    let e = Scenario::new(spec).unwrap_err();
+    assert!(
+        matches!(&e, Error::InvalidParameter { name, .. } if name == "wheels.offsets_m[1]"),
+        "{e:?}"
+    );
+    let mut spec = Scenario::from_json(&SAMPLE.replace(
+        "\"track\": \"standard_fit\"",
+        r#""track": { "fit": { "target": { "discrete": { "track": {}, "position_m": 0.0 } } } }"#,
+    ))
+    .unwrap()
+    .spec()
+    .clone();
+    if let wheelrail::scenario::TrackConfig::Fit {
+        target: wheelrail::scenario::FitTarget::Discrete { position_m, .. },
+        ..
+    } = &mut spec.track
+    {
+        *position_m = f64::NAN;
+    }
+    let e = Scenario::new(spec).unwrap_err();
+    assert!(
+        matches!(&e, Error::InvalidParameter { name, .. } if name == "track.fit.target.discrete.position_m"),
+        "{e:?}"
+    );
+    // the two runs refuse each other's scenarios
+    let e = Scenario::from_json(BOGIE).unwrap().run().unwrap_err();
+    assert!(e.to_string().contains("run_wheel_set"), "{e}");
+    let e = Scenario::from_json(&moving(30.0))
+        .unwrap()
+        .run_wheel_set()
+        .unwrap_err();
+    assert!(e.to_string().contains("Scenario::run"), "{e}");
+    // a moving-load rail is no AnyTrack
+    let t: wheelrail::scenario::TrackConfig =
+        from_json_str(r#"{ "moving_load_rail": {} }"#).unwrap();
+    assert!(t.build().is_err());
+}
+
+/// A sweep of a moving-load rail scenario: every speed must leave the contact clear of the
+/// rail's end, a rail given its own speed follows the sweep's, several wheels are refused.
+#[test]
+fn sweeps_of_moving_load_rails() {
+    use wheelrail::scenario::{Sweep, TrackConfig};
+    use wheelrail::track::MovingLoadRail;
+    let sweep = |scenario: &str, speeds: &str| {
+        from_json_str::<Sweep>(&format!(
+            "{{\"scenario\": {scenario}, \"speeds_m_per_s\": {speeds}}}"
+        ))
+    };
+    let explicit = moving(20.0).replace(
+        "\"max_frequency_hz\": 2500.0",
+        "\"max_frequency_hz\": 2500.0, \"speed_m_per_s\": 20.0",
+    );
+    let sw = sweep(&explicit, "[20.0, 30.0]").unwrap();
+    let (point, _) = sw.scenario_at(1).unwrap();
+    match &point.spec().track {
+        TrackConfig::MovingLoadRail(b) => {
+            assert_eq!(
+                *b,
+                MovingLoadRail::builder()
+                    .max_frequency_hz(2500.0)
+                    .speed_m_per_s(30.0)
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    // 9 m of room ahead: 0.25 s at 40 m/s is 10 m
+    let e = named(sweep(&moving(20.0), "[20.0, 40.0]").unwrap_err());
+    assert!(e.contains("speeds_m_per_s[1]"), "{e}");
+    let e = named(sweep(BOGIE, "[]").unwrap_err());
+    assert!(e.contains("scenario.wheels"), "{e}");
+}
+
+/// One wheel in a wheel set is the single-wheel scenario: the same force record bit for bit.
+#[test]
+fn one_wheel_set_is_the_single_wheel_run() {
+    let rough = moving(30.0).replace(
+        "\"smooth\"",
+        r#"{ "paper_roughness": { "case": "corrugated", "seed": 3 } }"#,
+    );
+    let single = Scenario::from_json(&rough).unwrap().run().unwrap();
+    let set = Scenario::from_json(&with_wheels(&rough, "[0.0]"))
+        .unwrap()
+        .run_wheel_set()
+        .unwrap();
+    assert_eq!(set.wheels(), 1);
+    assert_eq!(set.run().force_n(0), single.simulation().force_n());
+    let (a, b) = (&set.summaries()[0], single.summary());
+    assert_eq!(a.peak_force_n(), b.peak_force_n());
+    assert_eq!(a.min_force_n(), b.min_force_n());
+    assert_eq!(a.contact_loss_fraction(), b.contact_loss_fraction());
+    assert_eq!(a.force_spectrum(), b.force_spectrum());
+    // the time history's rows are the samples
+    let csv = set.time_history_csv();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("time_s,wheel_0_force_n"));
+    let row: Vec<f64> = lines
+        .nth(7)
+        .unwrap()
+        .split(',')
+        .map(|c| c.parse().unwrap())
+        .collect();
+    assert_eq!(row[0], single.simulation().time_s(7));
+    assert_eq!(row[1], single.simulation().force_n()[7]);
+}
+
+/// On a smooth rail the only excitation is the wheel passing the sleepers: the force spectrum's
+/// largest band is the one holding the sleeper-passing frequency V/d (0.6 m sleeper spacing),
+/// 3 dB or more above every other band (the leakage of the line of a 0.25 s record into the next
+/// band is 5 dB down at 20 m/s, the harmonics 10 dB or more down), at two speeds.
+#[test]
+fn smooth_rail_force_peaks_at_the_sleeper_passing_frequency() {
+    for speed in [20.0, 30.0] {
+        let out = Scenario::from_json(&moving(speed)).unwrap().run().unwrap();
+        let sp = out.summary().force_spectrum();
+        let f = speed / 0.6;
+        let levels = sp.levels_db();
+        let (k, top) =
+            levels
+                .iter()
+                .copied()
+                .enumerate()
+                .fold(
+                    (0, f64::NEG_INFINITY),
+                    |a, (i, l)| if l > a.1 { (i, l) } else { a },
+                );
+        let band = sp.bands().bands().nth(k).unwrap();
+        assert!(
+            band.lower_hz() <= f && f < band.upper_hz(),
+            "{speed} m/s: V/d = {f} Hz, largest band {} Hz",
+            band.center_hz()
+        );
+        for (i, l) in levels.iter().enumerate() {
+            assert!(
+                i == k || *l < top - 3.0,
+                "{speed} m/s: band {i} at {l} dB, V/d band {top} dB"
+            );
+        }
+    }
+}
+
+/// Each wheel of a bogie passes the joint in turn: the trailing wheel's impact comes 2.5 m / V
+/// after the leading wheel's, within two samples, and both are impacts of similar size.
+#[test]
+fn the_bogie_passes_the_joint_wheel_by_wheel() {
+    let s = Scenario::from_json(BOGIE).unwrap();
+    let out = s.run_wheel_set().unwrap();
+    assert_eq!(out.wheels(), 2);
+    let run = out.run();
+    let fs = run.sample_rate_hz();
+    let peak_time = |i: usize| {
+        let f = run.force_n(i);
+        let k = (0..f.len()).fold(0, |a, j| if f[j] > f[a] { j } else { a });
+        run.start_time_s() + k as f64 / fs
+    };
+    let v = s.spec().speed_m_per_s;
+    let lag = peak_time(1) - peak_time(0);
+    assert!(
+        (lag - 2.5 / v).abs() <= 2.0 / fs,
+        "lag {lag} s, 2.5/V = {} s",
+        2.5 / v
+    );
+    let w = out.summaries();
+    assert!(w[0].peak_force_n() > 1.2e5 && w[1].peak_force_n() > 1.2e5);
+    assert!((w[0].peak_force_n() / w[1].peak_force_n() - 1.0).abs() < 0.1);
+    // the summary file's form: the offsets and one summary per wheel
+    let json: serde_json::Value = serde_json::to_value(out.summary()).unwrap();
+    assert_eq!(json["offsets_m"][1].as_f64(), Some(-2.5));
+    assert_eq!(
+        json["wheels"][1]["peak_force_n"].as_f64(),
+        Some(w[1].peak_force_n())
+    );
+}
+
+/// The rational fit of the discrete track over a sleeper (order 6) follows the Floquet
+/// receptance at frequencies between the fit's own, within the error the fit reports; and the
+/// pin-jointed rail at the joint likewise.
+#[test]
+fn fits_of_the_discrete_and_pin_jointed_tracks_follow_their_receptances() {
+    use std::f64::consts::PI;
+    use wheelrail::config::AnyTrack;
+    use wheelrail::system::Receptance;
+    use wheelrail::track::{DiscreteTrack, PinJointedTrack};
+    let fit = |target: &str| {
+        let t: wheelrail::scenario::TrackConfig = from_json_str(&format!(
+            r#"{{ "fit": {{ "target": {target}, "options": {{ "order": 6 }} }} }}"#
+        ))
+        .unwrap();
+        let (track, report) = t
+            .build_with_report_observed(&mut wheelrail::observe::Quiet)
+            .unwrap();
+        (track, report.unwrap())
+    };
+    let check = |track: &AnyTrack, max_db: f64, exact: &dyn Fn(f64) -> f64| {
+        // 37 frequencies over 50–5000 Hz, off the fit's 400-point grid
+        for i in 0..37 {
+            let f = 50.0 * 100f64.powf((i as f64 + 0.37) / 37.0);
+            let w = 2.0 * PI * f;
+            let err = 20.0 * (track.receptance(w).norm() / exact(w)).log10();
+            assert!(
+                err.abs() <= max_db + 0.1,
+                "{f} Hz: {err} dB, fit's maximum {max_db} dB"
+            );
+        }
+    };
+    let (track, report) = fit(r#"{ "discrete": { "track": {}, "position_m": 0.0 } }"#);
+    assert!(report.max_error_db() < 6.0, "{report:?}");
+    let d = DiscreteTrack::standard();
+    check(&track, report.max_error_db(), &|w| {
+        d.receptance_at(w, 0.0).unwrap().norm()
+    });
+    let (track, report) = fit(r#"{ "pin_jointed": { "track": {}, "distance_m": 0.0 } }"#);
+    assert!(report.max_error_db() < 2.0, "{report:?}");
+    let p = PinJointedTrack::standard();
+    check(&track, report.max_error_db(), &|w| {
+        p.receptance_at(w, 0.0).unwrap().norm()
+    });
 }

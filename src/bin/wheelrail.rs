@@ -36,7 +36,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a scenario file (docs/scenario.md): time history CSV, summary JSON, force bands CSV.
+    /// Run a scenario file (docs/scenario.md): time history CSV, summary JSON, force bands CSV
+    /// (for several wheels: a force column, a summary and a band file per wheel).
     Run {
         /// The scenario (JSON).
         scenario: PathBuf,
