@@ -70,7 +70,9 @@ pub enum FitTarget {
     EulerBernoulli(EulerBernoulliTrack),
     /// A [`DiscreteTrack`]'s point receptance at one position in the bay
     /// ([`DiscreteTrack::at`]): `{"track": {"rail": …, "foundation": …, "beam": …},
-    /// "position_m": 0.3}`.
+    /// "position_m": 0.3}`. The default order 4 misses the pinned–pinned resonance (12 dB at
+    /// most, 3.6 dB r.m.s. over a sleeper of the standard track); order 6 is within about 5 dB,
+    /// order 8 within 4–5 dB (0.7–1 dB r.m.s.).
     Discrete {
         /// The track (its foundation's spacing is the support spacing).
         track: DiscreteTrack,

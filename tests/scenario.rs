@@ -228,6 +228,15 @@ fn bad_track_and_wheel_values_are_named() {
     let (p, r) = path_and_reason(Scenario::from_json(&json).unwrap_err());
     assert_eq!(p, "track.fit.target.discrete.track");
     assert!(r.starts_with(&ctor), "{r}");
+    let typo = SAMPLE.replace(
+        "\"track\": \"standard_fit\"",
+        r#""track": { "fit": { "target": { "discrete": { "track": {}, "position_m": 0.0, "postion_m": 0.3 } } } }"#,
+    );
+    let (p, r) = path_and_reason(Scenario::from_json(&typo).unwrap_err());
+    assert!(
+        p.starts_with("track.fit.target") && r.contains("postion_m"),
+        "{p}: {r}"
+    );
     // a negative spacing, at the foundation's path
     let json = SAMPLE.replace(
         "\"track\": \"standard_fit\"",
