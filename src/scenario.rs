@@ -442,12 +442,35 @@ impl Default for OutputSpec {
 /// feature of the rail, at its own time: wheel `i` gets `r(t + offsets_m[i] / V)`, `r` the
 /// excitation of a wheel at offset 0 (a synthesised roughness repeats with the length of the
 /// run, a measured profile keeps its end values beyond its record, a defect — a joint, or a
-/// flat, which each wheel then carries — is passed by each wheel in turn).
+/// flat, which each wheel then carries — is passed by each wheel in turn). With
+/// `"excited": "leading"` only the leading wheel meets the excitation and the others roll on a
+/// smooth rail: a flat on one wheel of a bogie, `{"offsets_m": [0.0, -2.5], "excited":
+/// "leading"}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WheelsConfig {
     /// The wheels' offsets along the rail, m, the leading wheel first.
     pub offsets_m: Vec<f64>,
+    /// Which wheels meet the excitation (default all).
+    #[serde(default, skip_serializing_if = "ExcitedWheels::is_all")]
+    pub excited: ExcitedWheels,
+}
+
+/// Which wheels of a [`WheelsConfig`] meet the scenario's excitation.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ExcitedWheels {
+    /// Every wheel, each at its own time (a feature of the rail).
+    #[default]
+    All,
+    /// The leading wheel only (a defect of that wheel); the others on a smooth rail.
+    Leading,
+}
+
+impl ExcitedWheels {
+    fn is_all(&self) -> bool {
+        *self == ExcitedWheels::All
+    }
 }
 
 impl WheelsConfig {
@@ -1470,8 +1493,18 @@ impl Scenario {
                 shift_s: built.origin_s + o / v,
             })
             .collect();
-        let excitations: Vec<&dyn Excitation> =
-            shifted.iter().map(|e| e as &dyn Excitation).collect();
+        let leading_only = wheels.excited == ExcitedWheels::Leading;
+        let excitations: Vec<&dyn Excitation> = shifted
+            .iter()
+            .enumerate()
+            .map(|(i, e)| {
+                if leading_only && i > 0 {
+                    &crate::excitation::Smooth as &dyn Excitation
+                } else {
+                    e as &dyn Excitation
+                }
+            })
+            .collect();
         let solver = WheelSetSolver::new(&s.wheel, rail, &contact, s.integrator, offsets.clone())
             .map_err(|e| e.within("wheels"))?;
         let run = solver.run(&excitations, &s.settings)?;

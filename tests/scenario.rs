@@ -501,6 +501,41 @@ fn the_bogie_passes_the_joint_wheel_by_wheel() {
     );
 }
 
+/// A flat on the leading wheel of a bogie only (`"excited": "leading"`): the leading wheel
+/// leaves the rail, the trailing one, on a smooth rail, only feels it through the rail; with every
+/// wheel excited both leave it.
+#[test]
+fn a_flat_on_the_leading_wheel_only() {
+    let flat =
+        r#"{ "flat": { "flat": { "depth_m": 2e-3, "wheel_radius_m": 0.46 }, "arrival_s": 0.06 } }"#;
+    let json = |excited: &str| {
+        BOGIE
+            .replace(
+                r#""wheels": { "offsets_m": [0.0, -2.5] }"#,
+                &format!(r#""wheels": {{ "offsets_m": [0.0, -2.5]{excited} }}"#),
+            )
+            .replace(
+                &BOGIE
+                    [BOGIE.find(r#""excitation""#).unwrap()..BOGIE.find(r#""settings""#).unwrap()],
+                &format!(r#""excitation": {flat}, "#),
+            )
+    };
+    let leading = Scenario::from_json(&json(r#", "excited": "leading""#)).unwrap();
+    assert!(leading.to_json().unwrap().contains(r#""leading""#));
+    let all = Scenario::from_json(&json("")).unwrap();
+    assert!(!all.to_json().unwrap().contains("excited"));
+    let (l, a) = (
+        leading.run_wheel_set().unwrap(),
+        all.run_wheel_set().unwrap(),
+    );
+    let (ls, as_) = (l.summaries(), a.summaries());
+    assert!(ls[0].contact_loss_fraction() > 0.0 && as_[1].contact_loss_fraction() > 0.0);
+    assert_eq!(ls[1].contact_loss_fraction(), 0.0);
+    assert!(ls[1].peak_force_n() < 0.5 * ls[0].peak_force_n());
+    assert!(ls[0].peak_force_n() > 2.0 * 1e5 && as_[1].peak_force_n() > 2.0 * 1e5);
+    assert!(Scenario::from_json(&json(r#", "excited": "trailing""#)).is_err());
+}
+
 /// The rational fit of the discrete track over a sleeper (order 6) follows the Floquet
 /// receptance at frequencies between the fit's own, within the error the fit reports; and the
 /// pin-jointed rail at the joint likewise.
