@@ -227,15 +227,8 @@ fn main() -> Result<()> {
 
     // the rail as a pin-jointed beam at a fish-plated joint (the paper's §4): its receptance at
     // the joint fitted for the time domain, and used for the equivalent roughness
-    let pin = wheelrail::track::PinJointedTrack::standard();
-    let at_joint = pin.at(0.0)?;
-    let (pin_fit, pin_report) = wheelrail::track::RationalTrack::fit(
-        &at_joint,
-        &wheelrail::fit::FitOptions::builder()
-            .low_hz(20.0)
-            .order(6)
-            .build()?,
-    )?;
+    let at_joint = wheelrail::track::PinJointedTrack::standard().at(0.0)?;
+    let (pin_fit, pin_report) = common::paper::pin_jointed_fit()?;
     println!(
         "\nPin-jointed rail at the joint (order-6 fit, rms error {:.2} dB): static receptance {:.2e} m/N against {:.2e} m/N continuous",
         pin_report.rms_error_db(),
@@ -264,6 +257,70 @@ fn main() -> Result<()> {
             pin_rows.push(vec![v, continuous, pinned]);
         }
     }
+    // the equivalent roughness of a pin-jointed run must be taken with the pin-jointed
+    // receptance (the paper's correction): for a small joint, where the contact is linear, it
+    // then gives back the joint's own profile
+    println!(
+        "\nEquivalent roughness of a dipped joint at 100 km/h from its run on the pin-jointed rail, re the joint's own profile (dB):"
+    );
+    println!(
+        "{:>8} {:>22} {:>22} {:>22}",
+        "band Hz", "0.05 mm dip, pin", "0.05 mm dip, continuous", "5 mm dip, pin"
+    );
+    let dip = |d: f64| {
+        wheelrail::defect::RailJoint::builder()
+            .gap_m(7e-3)
+            .dip_depth_m(d)
+            .build()
+    };
+    let (small_pin, small_cont, bands) =
+        common::paper::pin_equivalent_roughness(&dip(5e-5)?, 100.0, &pin_fit)?;
+    let (large_pin, _, _) = common::paper::pin_equivalent_roughness(&dip(5e-3)?, 100.0, &pin_fit)?;
+    let mut eq_rows = Vec::new();
+    for (i, f) in bands.centers_hz().iter().enumerate() {
+        if i % 3 == 0 {
+            println!(
+                "{f:>8.0} {:>+22.2} {:>+22.2} {:>+22.2}",
+                small_pin[i], small_cont[i], large_pin[i]
+            );
+        }
+        eq_rows.push(vec![*f, small_pin[i], small_cont[i], large_pin[i]]);
+    }
+    write_csv(
+        &out.join("pin_jointed_equivalent_roughness.csv"),
+        &[
+            "band_hz",
+            "small_dip_pin_receptance_db",
+            "small_dip_continuous_receptance_db",
+            "large_dip_pin_receptance_db",
+        ],
+        &eq_rows,
+    );
+    plot(
+        &out.join("pin_jointed_equivalent_roughness.svg"),
+        &Axes {
+            title: "Equivalent roughness of a pin-jointed run re the joint's profile, 100 km/h",
+            x_label: "Frequency, Hz",
+            y_label: "Level difference, dB",
+            x_scale: Scale::LogFrequency,
+            x_range: Some((50.0, 5000.0)),
+            ..Default::default()
+        },
+        &[
+            Series::line_markers(
+                "0.05 mm dip, pin-jointed receptance",
+                eq_rows.iter().map(|r| (r[0], r[1])).collect(),
+            ),
+            Series::line_markers(
+                "0.05 mm dip, continuous receptance",
+                eq_rows.iter().map(|r| (r[0], r[2])).collect(),
+            ),
+            Series::line_markers(
+                "5 mm dip, pin-jointed receptance",
+                eq_rows.iter().map(|r| (r[0], r[3])).collect(),
+            ),
+        ],
+    );
     write_csv(
         &out.join("pin_jointed_peaks.csv"),
         &[

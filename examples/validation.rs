@@ -1479,6 +1479,14 @@ fn several_wheels(md: &mut Md) -> Result<()> {
         far_pin = far_pin.max((pin.receptance_at(w, 150.0)? / track.receptance(w) - 1.0).norm());
     }
     let shear_ratio = (pin.receptance_at(0.0, 0.0)? / track.receptance(0.0)).norm();
+    // the equivalent roughness of a small dip (a linear contact) from its pin-jointed run
+    let (pin_fit, _) = paper::pin_jointed_fit()?;
+    let small = wheelrail::defect::RailJoint::builder()
+        .gap_m(7e-3)
+        .dip_depth_m(5e-5)
+        .build()?;
+    let (eq_pin, eq_cont, _) = paper::pin_equivalent_roughness(&small, 100.0, &pin_fit)?;
+    let worst = |v: &[f64]| v.iter().fold(0.0f64, |a, d| a.max(d.abs()));
     let _ = write!(
         md,
         "## Pin-jointed rail (`track::PinJointedTrack`, `examples/paper_joints`)
@@ -1488,9 +1496,12 @@ fn several_wheels(md: &mut Md) -> Result<()> {
 | Euler–Bernoulli rail with a hinge, receptance at the joint, 0–5 kHz | exactly twice the continuous rail (two semi-infinite rails with free ends, each 4× as flexible, carrying half the force) | {} relative |
 | Timoshenko, 150 m from the joint, 100 Hz – 3 kHz | the continuous rail | {far_pin:.1e} relative |
 | Timoshenko at the joint, static | below the Euler–Bernoulli factor 2 (shear flexibility is not doubled by the hinge); tends to 2 as the shear modulus grows (tests) | {shear_ratio:.3} × the continuous rail |
+| equivalent roughness (`hybrid::equivalent_roughness`) of a 0.05 mm dipped joint at 100 km/h from its run on the order-6 fit of the pin-jointed receptance, rigid wheel, bands 50–5000 Hz | the joint's own profile over the record (the contact is linear at this depth) | within {:.2} dB with the pin-jointed receptance; {:.2} dB off with the continuous track's (the correction of the paper's §4) |
 
 ",
-        tiny(twice)
+        tiny(twice),
+        worst(&eq_pin),
+        worst(&eq_cont),
     );
     let _ = write!(
         md,

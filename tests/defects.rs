@@ -311,3 +311,71 @@ fn order_8_track_settles_between_impacts_like_order_4() {
     }
     assert!((peaks[1] / peaks[0] - 1.0).abs() < 0.05, "{peaks:?}");
 }
+
+/// The hybrid method on a pin-jointed rail (the paper's §4): the equivalent roughness of a run
+/// over a small dipped joint (a linear contact) taken with the pin-jointed receptance the run
+/// used gives back the joint's own profile spectrum; taken with the continuous track's it is
+/// several dB off — the correction the paper says the hybrid method needs at a joint.
+#[test]
+fn pin_jointed_equivalent_roughness_recovers_the_joint() -> wheelrail::Result<()> {
+    use wheelrail::defect::{Passage, RailJoint};
+    use wheelrail::excitation::Excitation;
+    use wheelrail::linear::LinearCoupling;
+    use wheelrail::solver::{InteractionSolver, RunSettings};
+    use wheelrail::spectrum::{narrowband_mean_squares, BandSet, BandSpectrum, Reference};
+    use wheelrail::track::{PinJointedTrack, RationalTrack};
+    use wheelrail::wheel::RigidWheel;
+    let w = 100e3;
+    let (pin, _) = RationalTrack::fit(
+        &PinJointedTrack::standard().at(0.0)?,
+        &wheelrail::fit::FitOptions::builder()
+            .low_hz(20.0)
+            .order(6)
+            .build()?,
+    )?;
+    let joint = RailJoint::builder().gap_m(7e-3).dip_depth_m(5e-5).build()?;
+    let v = 100.0 / 3.6;
+    let settle = (joint.dip_length_m() + 0.3) / v;
+    let pass = Passage::builder()
+        .speed_m_per_s(v)
+        .arrival_s(settle + 0.025)
+        .duration_s(settle + 0.15)
+        .spacing_m(5e-5)
+        .build()?;
+    let exc = joint.excitation(&pass, 0.46)?;
+    let fs = 102_400.0;
+    let settings = RunSettings::builder()
+        .preload_n(w)
+        .sample_rate_hz(fs)
+        .duration_s(0.125)
+        .settle_s(settle)
+        .build()?;
+    let sim = InteractionSolver::new(
+        RigidWheel::default(),
+        &pin,
+        presets::hertz(),
+        wheelrail::integrate::Rk4::default(),
+    )
+    .run(&exc, &settings)?;
+    let bands = BandSet::new(50.0, 5000.0)?;
+    let force = sim.force_band_spectrum(bands)?;
+    let r: Vec<f64> = (0..sim.len())
+        .map(|i| exc.displacement_m(sim.time_s(i)))
+        .collect();
+    let mean = r.iter().sum::<f64>() / r.len() as f64;
+    let r: Vec<f64> = r.iter().map(|x| x - mean).collect();
+    let (f, p) = narrowband_mean_squares(&r, fs)?;
+    let profile = BandSpectrum::from_lines(&f, &p, bands, Reference::Displacement)?;
+    let k = presets::hertz().linear_stiffness(w)?;
+    let wheel = RigidWheel::default();
+    let worst = |track: &RationalTrack| -> wheelrail::Result<f64> {
+        let simple = LinearCoupling::new(&wheel, track, k)?;
+        let d =
+            wheelrail::hybrid::equivalent_roughness(&force, &simple)?.difference_db(&profile)?;
+        Ok(d.iter().fold(0.0f64, |a, x| a.max(x.abs())))
+    };
+    let (with_pin, with_continuous) = (worst(&pin)?, worst(&presets::standard_track_fit())?);
+    assert!(with_pin < 1.0, "{with_pin} dB");
+    assert!(with_continuous > 3.0, "{with_continuous} dB");
+    Ok(())
+}

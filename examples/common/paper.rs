@@ -180,6 +180,54 @@ pub fn run_joint<Wh: WheelModel>(wheel: Wh, joint: &RailJoint, kmh: f64) -> Resu
     .run(&exc, &settings)
 }
 
+/// The pin-jointed rail at a fish-plated joint: its receptance at the joint, fitted (order 6
+/// from 20 Hz) for the time domain, and the fit's report.
+pub fn pin_jointed_fit() -> Result<(wheelrail::track::RationalTrack, wheelrail::fit::FitReport)> {
+    let at_joint = wheelrail::track::PinJointedTrack::standard().at(0.0)?;
+    wheelrail::track::RationalTrack::fit(
+        &at_joint,
+        &wheelrail::fit::FitOptions::builder()
+            .low_hz(20.0)
+            .order(6)
+            .build()?,
+    )
+}
+
+/// The equivalent roughness of a rigid wheel's force passing `joint` at `kmh` on the
+/// pin-jointed rail `pin` (its fit), against the joint's own profile over the same record:
+/// per band, the equivalent roughness computed with the pin-jointed receptance minus the
+/// profile's level, and the same with the continuous track's receptance (the correction the
+/// paper's §4 says the hybrid method needs), dB, and the bands.
+pub fn pin_equivalent_roughness(
+    joint: &RailJoint,
+    kmh: f64,
+    pin: &wheelrail::track::RationalTrack,
+) -> Result<(Vec<f64>, Vec<f64>, BandSet)> {
+    use wheelrail::excitation::Excitation;
+    use wheelrail::linear::LinearCoupling;
+    use wheelrail::spectrum::{narrowband_mean_squares, BandSpectrum, Reference};
+    let (exc, settings) = joint_passage(joint, kmh, JOINT_FS)?;
+    let sim = InteractionSolver::new(RigidWheel::default(), pin, presets::hertz(), Rk4::default())
+        .run(&exc, &settings)?;
+    let bands = BandSet::new(50.0, 5000.0)?;
+    let force = sim.force_band_spectrum(bands)?;
+    let r: Vec<f64> = (0..sim.len())
+        .map(|i| exc.displacement_m(sim.time_s(i)))
+        .collect();
+    let mean = r.iter().sum::<f64>() / r.len() as f64;
+    let r: Vec<f64> = r.iter().map(|x| x - mean).collect();
+    let (f, p) = narrowband_mean_squares(&r, JOINT_FS)?;
+    let profile = BandSpectrum::from_lines(&f, &p, bands, Reference::Displacement)?;
+    let k = presets::hertz().linear_stiffness(W)?;
+    let wheel = RigidWheel::default();
+    let continuous = presets::standard_track_fit();
+    let with = |track: &wheelrail::track::RationalTrack| -> Result<Vec<f64>> {
+        let simple = LinearCoupling::new(&wheel, track, k)?;
+        wheelrail::hybrid::equivalent_roughness(&force, &simple)?.difference_db(&profile)
+    };
+    Ok((with(pin)?, with(&continuous)?, bands))
+}
+
 // ---- sound power (Figs 10–13) ------------------------------------------------------------------
 
 use wheelrail::contact::filter::CnossosFilter;
