@@ -293,3 +293,26 @@ fn refusals() -> Result<()> {
     }
     Ok(())
 }
+
+/// Called by hand at a NaN time or long after the run the track holds, the moving-load rail's
+/// trait methods keep the contact on the rail instead of returning NaN.
+#[test]
+fn moving_load_rail_trait_methods_stay_on_the_rail() -> Result<()> {
+    use wheelrail::track::{MovingLoadRail, TrackModel};
+    let rail = MovingLoadRail::builder()
+        .bays(20)
+        .max_frequency_hz(1000.0)
+        .speed_m_per_s(30.0)
+        .build()?;
+    let n = wheelrail::system::StateSpaceModel::state_dim(&rail);
+    let mut z = vec![0.0; n];
+    rail.static_state(1e5, &mut z);
+    let mut dz = vec![0.0; n];
+    for t in [f64::NAN, -1e9, 1e9, f64::INFINITY] {
+        assert!(rail.output_at(t, &z).is_finite(), "{t}");
+        assert!(rail.contact_compliance_at(t).is_finite(), "{t}");
+        rail.derivative_at(t, &z, 1e5, &mut dz);
+        assert!(dz.iter().all(|v| v.is_finite()), "{t}");
+    }
+    Ok(())
+}

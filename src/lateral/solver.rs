@@ -137,7 +137,7 @@ impl<C: ContactLaw> LateralSolver<C> {
             + track.lateral().state_dim()
             + track.torsion().state_dim();
         crate::limits::check(
-            "wheel",
+            "wheel + track",
             states,
             crate::limits::MAX_STATES,
             "states of the coupled model",

@@ -186,7 +186,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
         let t = checked_state_space(&self.track, "track")?;
         let w = checked_state_space(&self.wheel, "wheel")?;
         crate::limits::check(
-            "wheel",
+            "wheel + track",
             t.dim() + w.dim(),
             MAX_STATES,
             "states of the coupled model",

@@ -300,6 +300,15 @@ impl MovingLoadRail {
         self.middle_support_m() + self.spec.start_m + self.spec.speed_m_per_s * time_s
     }
 
+    /// The contact position at `time_s` as the trait methods use it: kept on the rail (a time
+    /// beyond [`valid_until_s`](Self::valid_until_s) the solvers refuse; called by hand, the
+    /// contact stops at the rail's end), and a NaN time taken as 0.
+    #[inline]
+    fn contact_on_rail_m(&self, time_s: f64) -> f64 {
+        let t = if time_s.is_nan() { 0.0 } else { time_s };
+        self.contact_position_m(t).clamp(0.0, self.length_m)
+    }
+
     /// The support nearest the middle of the rail, m from its left end (the origin of
     /// `start_m` and of the positions of [`TransferReceptance`](super::TransferReceptance)).
     pub fn middle_support_m(&self) -> f64 {
@@ -746,12 +755,12 @@ impl TrackModel for MovingLoadRail {
 
     #[inline]
     fn derivative_at(&self, time_s: f64, state: &[f64], force_n: f64, d_state: &mut [f64]) {
-        self.rail_derivative(self.contact_position_m(time_s), state, force_n, d_state)
+        self.rail_derivative(self.contact_on_rail_m(time_s), state, force_n, d_state)
     }
 
     #[inline]
     fn output_at(&self, time_s: f64, state: &[f64]) -> f64 {
-        self.rail_output(self.contact_position_m(time_s), state)
+        self.rail_output(self.contact_on_rail_m(time_s), state)
     }
 
     fn is_time_varying(&self) -> bool {
@@ -763,6 +772,6 @@ impl TrackModel for MovingLoadRail {
     }
 
     fn contact_compliance_at(&self, time_s: f64) -> f64 {
-        self.residual_compliance_m_per_n(self.contact_position_m(time_s))
+        self.residual_compliance_m_per_n(self.contact_on_rail_m(time_s))
     }
 }
