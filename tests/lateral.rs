@@ -374,8 +374,13 @@ fn hostile_input_is_refused() -> Result<()> {
         "speed_m_per_s"
     );
     let c = LateralCoupling::new(&wheel, &track, &hertz, &creep, 30.0)?;
-    assert!(c.transfer(f64::NAN).is_err());
-    assert!(c.transfer(-1.0).is_err());
+    for w in [f64::NAN, -1.0, 1e-300, 1e300] {
+        assert_eq!(name(c.transfer(w).unwrap_err()), "omega_rad_per_s", "{w}");
+    }
+    assert_eq!(
+        name(KalkerCreep::new(&hertz, 1e12, G_PA).unwrap_err()),
+        "preload_n"
+    );
     let solver = LateralSolver::new(wheel.clone(), fitted(0.01), hertz, creep, 30.0)?;
     // a preload other than the creep law's
     let s50 = RunSettings::builder()

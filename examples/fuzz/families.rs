@@ -2019,7 +2019,7 @@ fn lateral(cx: &mut Cx) {
         return;
     };
     let (n, sl, v) = (cx.num(1e5), cx.num(1e-3), cx.num(30.0));
-    cx.eval("KalkerCreep::creep_force_n", || {
+    cx.call("KalkerCreep::creep_force_n", || {
         creep.creep_force_n(n, sl, v)
     });
     let speed = cx.num(30.0);

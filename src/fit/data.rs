@@ -2,6 +2,7 @@
 
 use super::FitOptions;
 use crate::error::{Error, Result};
+use crate::observe::{self, Observer, Progress, Stage};
 use crate::system::Receptance;
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -31,6 +32,20 @@ fn log_spaced(lo: f64, hi: f64, n: usize) -> impl Iterator<Item = f64> {
     })
 }
 
+/// Lets `observer` cancel between samples of a slow target (e.g. a discretely supported track,
+/// milliseconds per frequency): a report every [`SAMPLES_PER_REPORT`] samples.
+/// The report counts the samples of the current sweep (`i` of `n`).
+pub(crate) fn poll<O: Observer + ?Sized>(observer: &mut O, i: usize, n: usize) -> Result<()> {
+    if i.is_multiple_of(SAMPLES_PER_REPORT) {
+        let p = Progress::new(Stage::Fitting, i as u64, n as u64, None);
+        observe::check(observer, "fit (sampling the target)", p)?;
+    }
+    Ok(())
+}
+
+/// Target samples between two observer reports.
+const SAMPLES_PER_REPORT: usize = 16;
+
 fn sample<R: Receptance + ?Sized>(target: &R, f_hz: f64) -> Result<Complex64> {
     let h = target.receptance_hz(f_hz);
     if !(h.re.is_finite() && h.im.is_finite()) || h.norm() == 0.0 {
@@ -43,7 +58,11 @@ fn sample<R: Receptance + ?Sized>(target: &R, f_hz: f64) -> Result<Complex64> {
 }
 
 impl Data {
-    pub fn new<R: Receptance + ?Sized>(target: &R, o: &FitOptions) -> Result<Self> {
+    pub fn new<R: Receptance + ?Sized, O: Observer + ?Sized>(
+        target: &R,
+        o: &FitOptions,
+        observer: &mut O,
+    ) -> Result<Self> {
         let (lo, hi) = (o.low_hz, o.high_hz);
         let omega_n = 2.0 * PI * (lo * hi).sqrt();
         let h0 = sample(target, 0.0).map_err(|_| {
@@ -85,7 +104,9 @@ impl Data {
         let mut s = Vec::with_capacity(freqs.len() + 1);
         let mut h = Vec::with_capacity(freqs.len() + 1);
         let mut w = Vec::with_capacity(freqs.len() + 1);
-        for (f, wt) in freqs {
+        let n_freqs = freqs.len();
+        for (i, (f, wt)) in freqs.into_iter().enumerate() {
+            poll(observer, i, n_freqs)?;
             s.push(Complex64::new(0.0, 2.0 * PI * f / omega_n));
             h.push(sample(target, f)? / h_ref);
             w.push(wt);
@@ -96,7 +117,9 @@ impl Data {
         h.push(Complex64::new(1.0, 0.0));
         w.push(o.static_weight);
         let grid = log_spaced(below / 10.0, above * 10.0, 240)
-            .map(|f| {
+            .enumerate()
+            .map(|(i, f)| {
+                poll(observer, i, 240)?;
                 Ok((
                     Complex64::new(0.0, 2.0 * PI * f / omega_n),
                     sample(target, f)?.norm() / h_ref,

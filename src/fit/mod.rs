@@ -330,7 +330,7 @@ pub fn fit_rational_observed<R: Receptance + ?Sized, O: Observer + ?Sized>(
     observer: &mut O,
 ) -> Result<(Rational, FitReport)> {
     let o = options;
-    let data = Data::new(target, o)?;
+    let data = Data::new(target, o, observer)?;
     let problem = Problem::new(&data, o);
     let mut refined = Vec::new();
     for poles in starts(&data, o, observer)? {
@@ -571,7 +571,8 @@ impl Problem {
             return Ok(Err("no refinement ran".into()));
         };
         let pinned = Bounds::pinned(&x[..self.n_pole_params]);
-        let report = FitReport::evaluate(&fit, target, o)?.with_search_limit(pinned);
+        let report =
+            FitReport::evaluate_observed(&fit, target, o, observer)?.with_search_limit(pinned);
         if let Some(reason) = report.failed_requirement(o) {
             return Ok(Err(format!("order {}: {reason}", o.order)));
         }

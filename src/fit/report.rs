@@ -44,10 +44,24 @@ impl FitReport {
         target: &R,
         options: &FitOptions,
     ) -> Result<Self> {
+        Self::evaluate_observed(fit, target, options, &mut crate::observe::Quiet)
+    }
+
+    /// As [`FitReport::evaluate`], letting `observer` cancel between samples of the target.
+    pub(crate) fn evaluate_observed<
+        R: Receptance + ?Sized,
+        O: crate::observe::Observer + ?Sized,
+    >(
+        fit: &Rational,
+        target: &R,
+        options: &FitOptions,
+        observer: &mut O,
+    ) -> Result<Self> {
         let (lo, hi) = (options.low_hz, options.high_hz);
         let n = options.band_points;
         let (mut max_db, mut sum_sq, mut max_ph) = (0.0f64, 0.0, 0.0f64);
         for i in 0..n {
+            super::data::poll(observer, i, n)?;
             let f = lo * (hi / lo).powf(i as f64 / (n - 1).max(1) as f64);
             let h = target_at(target, f)?;
             let ratio = fit.receptance_hz(f) / h;
@@ -61,6 +75,7 @@ impl FitReport {
         let mut target_peak = 0.0f64;
         let mut max_im = f64::NEG_INFINITY;
         for i in 0..=400 {
+            super::data::poll(observer, i, 401)?;
             let f = if i == 0 {
                 0.0
             } else {

@@ -165,8 +165,17 @@ impl<'a, V: Receptance, L: Receptance, T: Receptance> LateralCoupling<'a, V, L, 
     /// The forces per unit vertical roughness at `omega_rad_per_s`.
     ///
     /// # Errors
-    /// A non-positive or non-finite frequency; a singular or non-finite coupled matrix.
+    /// A frequency outside [`FREQUENCY_HZ`](crate::limits::FREQUENCY_HZ) (or NaN); a singular
+    /// or non-finite coupled matrix.
     pub fn transfer(&self, omega_rad_per_s: f64) -> Result<LateralTransfer> {
+        let f_hz = omega_rad_per_s / (2.0 * std::f64::consts::PI);
+        if !crate::limits::FREQUENCY_HZ.contains(&f_hz) {
+            return Err(Error::param(
+                "omega_rad_per_s",
+                omega_rad_per_s,
+                "must correspond to a frequency in [1e-3, 1e9] Hz",
+            ));
+        }
         let aw = self.wheel.receptance_matrix(omega_rad_per_s);
         let ar = self.track.receptance_matrix(omega_rad_per_s);
         let ac = self.contact_matrix(omega_rad_per_s)?;

@@ -111,7 +111,9 @@ impl KalkerCoefficients {
 /// and 1 beyond (continuous with its slope). The linear frequency-domain coupling
 /// ([`LateralCoupling`](super::LateralCoupling)) uses the slope at zero, `f₂₂`;
 /// [`KalkerCreep::without_saturation`] makes the time domain use it too. Spin and longitudinal
-/// creepage are left out. Kalker's coefficients are taken for Poisson's ratio 0.25 (his table);
+/// creepage are left out, and so is the creep's relaxation (the time the patch takes to build
+/// its creep force, about `a/V`): the steady law overestimates the creep force above about
+/// `V/(2πa)` — 620 Hz at 100 km/h, 300 Hz at 50 km/h for the 7 mm patch. Kalker's coefficients are taken for Poisson's ratio 0.25 (his table);
 /// steel's 0.3 raises `C₂₂` by about 1 %.
 ///
 /// ```
@@ -122,7 +124,7 @@ impl KalkerCoefficients {
 /// assert!((creep.creep_coefficient_n(100e3) / 1.28e7 - 1.0).abs() < 0.02);
 /// assert_eq!(creep.creep_coefficient_n(-1.0), 0.0); // no contact, no creep force
 /// // a lateral slip of 1 m/s at 30 m/s saturates: at most μN
-/// assert!((creep.creep_force_n(100e3, 1.0, 30.0) - 0.3 * 100e3).abs() < 1e-6);
+/// assert!((creep.creep_force_n(100e3, 1.0, 30.0)? - 0.3 * 100e3).abs() < 1e-6);
 /// # Ok::<(), wheelrail::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,7 +142,8 @@ impl KalkerCreep {
     /// coefficient of 0.3.
     ///
     /// # Errors
-    /// A Hertz law built from `C_H` alone (no patch geometry); a non-positive preload; a shear
+    /// A Hertz law built from `C_H` alone (no patch geometry); a preload outside `(0, 1e8]` N
+    /// (that of [`RunSettings`](crate::solver::RunSettings)); a shear
     /// modulus outside [`MODULUS_PA`](crate::limits::MODULUS_PA); a patch beyond Kalker's table.
     pub fn new(hertz: &Hertz, preload_n: f64, shear_modulus_pa: f64) -> Result<Self> {
         validate::in_limits(
@@ -148,7 +151,8 @@ impl KalkerCreep {
             shear_modulus_pa,
             &crate::limits::MODULUS_PA,
         )?;
-        validate::positive("preload_n", preload_n)?;
+        // the run settings' range of preloads
+        validate::in_range("preload_n", preload_n, f64::MIN_POSITIVE, 1e8)?;
         let patch = hertz.contact_patch(preload_n)?;
         let (a, b) = (patch.semi_axis_rolling_m(), patch.semi_axis_lateral_m());
         let coefficients = KalkerCoefficients::for_semi_axes(a, b)?;
@@ -187,14 +191,35 @@ impl KalkerCreep {
 
     /// The lateral creep force on the rail, N, under the normal force `normal_force_n` for the
     /// wheel's lateral sliding velocity over the rail `sliding_m_per_s` at the rolling speed
-    /// `speed_m_per_s` (0 without contact).
+    /// `speed_m_per_s` (0 without contact, `N ≤ 0`).
+    ///
+    /// # Errors
+    /// A non-finite normal force or sliding velocity; a speed outside
+    /// [`SPEED_M_PER_S`](crate::limits::SPEED_M_PER_S).
     pub fn creep_force_n(
         &self,
         normal_force_n: f64,
         sliding_m_per_s: f64,
         speed_m_per_s: f64,
+    ) -> Result<f64> {
+        validate::finite("normal_force_n", normal_force_n)?;
+        validate::finite("sliding_m_per_s", sliding_m_per_s)?;
+        validate::in_limits(
+            "speed_m_per_s",
+            speed_m_per_s,
+            &crate::limits::SPEED_M_PER_S,
+        )?;
+        Ok(self.force_unchecked(normal_force_n, sliding_m_per_s, speed_m_per_s))
+    }
+
+    /// [`KalkerCreep::creep_force_n`] for checked inputs (the solver's).
+    pub(crate) fn force_unchecked(
+        &self,
+        normal_force_n: f64,
+        sliding_m_per_s: f64,
+        speed_m_per_s: f64,
     ) -> f64 {
-        let linear = self.damping_n_s_per_m(normal_force_n, speed_m_per_s) * sliding_m_per_s;
+        let linear = self.damping_unchecked(normal_force_n, speed_m_per_s) * sliding_m_per_s;
         match self.friction {
             Some(mu) if linear != 0.0 => {
                 let limit = mu * normal_force_n;
@@ -212,7 +237,7 @@ impl KalkerCreep {
 
     /// The slope `∂F_y/∂(sliding)` of [`KalkerCreep::creep_force_n`], N·s/m.
     fn creep_slope(&self, normal_force_n: f64, sliding_m_per_s: f64, speed_m_per_s: f64) -> f64 {
-        let c = self.damping_n_s_per_m(normal_force_n, speed_m_per_s);
+        let c = self.damping_unchecked(normal_force_n, speed_m_per_s);
         match self.friction {
             Some(mu) if c > 0.0 => {
                 let psi = (c * sliding_m_per_s).abs() / (mu * normal_force_n);
@@ -237,7 +262,7 @@ impl KalkerCreep {
         g1: f64,
         speed_m_per_s: f64,
     ) -> f64 {
-        let c = self.damping_n_s_per_m(normal_force_n, speed_m_per_s);
+        let c = self.damping_unchecked(normal_force_n, speed_m_per_s);
         if !(c > 0.0) {
             return 0.0;
         }
@@ -245,12 +270,12 @@ impl KalkerCreep {
             if self.friction.is_none() {
                 return c * free_sliding_m_per_s / (1.0 + c * g1.max(0.0));
             }
-            return self.creep_force_n(normal_force_n, free_sliding_m_per_s, speed_m_per_s);
+            return self.force_unchecked(normal_force_n, free_sliding_m_per_s, speed_m_per_s);
         }
         let f_at = |f: f64| {
-            f - self.creep_force_n(normal_force_n, free_sliding_m_per_s - g1 * f, speed_m_per_s)
+            f - self.force_unchecked(normal_force_n, free_sliding_m_per_s - g1 * f, speed_m_per_s)
         };
-        let end = self.creep_force_n(normal_force_n, free_sliding_m_per_s, speed_m_per_s);
+        let end = self.force_unchecked(normal_force_n, free_sliding_m_per_s, speed_m_per_s);
         let (mut lo, mut hi) = if end >= 0.0 { (0.0, end) } else { (end, 0.0) };
         // start from the unsaturated solution, inside the bracket
         let mut f = (c * free_sliding_m_per_s / (1.0 + c * g1)).clamp(lo, hi);
@@ -313,9 +338,25 @@ impl KalkerCreep {
         }
     }
 
-    /// The creep damper `f₂₂(N)/V` under a normal force at speed `speed_m_per_s`, N·s/m.
+    /// The creep damper `f₂₂(N)/V` under a normal force at speed `speed_m_per_s` (the slope of
+    /// the force at zero creepage), N·s/m.
+    ///
+    /// # Errors
+    /// A non-finite normal force; a speed outside
+    /// [`SPEED_M_PER_S`](crate::limits::SPEED_M_PER_S).
+    pub fn damping_n_s_per_m(&self, normal_force_n: f64, speed_m_per_s: f64) -> Result<f64> {
+        validate::finite("normal_force_n", normal_force_n)?;
+        validate::in_limits(
+            "speed_m_per_s",
+            speed_m_per_s,
+            &crate::limits::SPEED_M_PER_S,
+        )?;
+        Ok(self.damping_unchecked(normal_force_n, speed_m_per_s))
+    }
+
+    /// [`KalkerCreep::damping_n_s_per_m`] for checked inputs.
     #[inline]
-    pub fn damping_n_s_per_m(&self, normal_force_n: f64, speed_m_per_s: f64) -> f64 {
+    pub(crate) fn damping_unchecked(&self, normal_force_n: f64, speed_m_per_s: f64) -> f64 {
         self.creep_coefficient_n(normal_force_n) / speed_m_per_s
     }
 
@@ -367,22 +408,22 @@ mod tests {
     fn saturation_and_the_implicit_solve() {
         let creep = KalkerCreep::new(&crate::presets::hertz(), 100e3, 8.1e10).unwrap();
         let (n, v) = (80e3, 25.0);
-        let c = creep.damping_n_s_per_m(n, v);
+        let c = creep.damping_unchecked(n, v);
         // small creepage: the linear law; the slope at zero is f₂₂/V
         let s = 1e-9;
-        assert!((creep.creep_force_n(n, s, v) / (c * s) - 1.0).abs() < 1e-6);
+        assert!((creep.force_unchecked(n, s, v) / (c * s) - 1.0).abs() < 1e-6);
         assert!((creep.creep_slope(n, 0.0, v) - c).abs() < 1e-9 * c);
         // odd, monotone, continuous with its slope at ψ = 3, bounded by μN
         let s3 = 3.0 * 0.3 * n / c;
-        let below = creep.creep_force_n(n, s3 * (1.0 - 1e-9), v);
+        let below = creep.force_unchecked(n, s3 * (1.0 - 1e-9), v);
         assert!((below - 0.3 * n).abs() < 1e-6 * n);
         assert!(creep.creep_slope(n, s3 * (1.0 - 1e-6), v) < 1e-9 * c);
         let mut last = f64::NEG_INFINITY;
         for i in -200..=200 {
             let si = s3 * f64::from(i) / 50.0;
-            let f = creep.creep_force_n(n, si, v);
+            let f = creep.force_unchecked(n, si, v);
             assert!(f >= last && f.abs() <= 0.3 * n * (1.0 + 1e-12));
-            assert_eq!(f, -creep.creep_force_n(n, -si, v));
+            assert_eq!(f, -creep.force_unchecked(n, -si, v));
             last = f;
         }
         // the implicit solve satisfies its equation, saturated or not
@@ -398,7 +439,7 @@ mod tests {
             (7.9e-8, 3.4e-5),
         ] {
             let f = creep.force_with_feedthrough(n, s0, g1, v);
-            let r = f - creep.creep_force_n(n, s0 - g1 * f, v);
+            let r = f - creep.force_unchecked(n, s0 - g1 * f, v);
             assert!(
                 r.abs() <= 1e-9 * (1.0 + f.abs()),
                 "{s0} {g1}: {f} residual {r}"

@@ -481,7 +481,7 @@ impl<C: ContactLaw, I: Integrator, E: Excitation + ?Sized> System<'_, C, I, E> {
             .max(s.contact.stiffness(self.d0));
         let c = if s.coupled {
             s.creep
-                .damping_n_s_per_m(2.0 * self.preload_n, s.speed_m_per_s)
+                .damping_unchecked(2.0 * self.preload_n, s.speed_m_per_s)
         } else {
             0.0
         };

@@ -33,6 +33,14 @@ use num_complex::Complex64;
 /// only. The matrix is symmetric, and passive (`Im A_r` negative semi-definite) whenever the
 /// three receptances are.
 ///
+/// Limits: the pads act at the rail foot, below the shear centre, which couples lateral bending
+/// and roll in the rail itself — left out here. The standard track smears the pads' roll
+/// stiffness; its roll wave decays within 0.4 m statically, less than a sleeper spacing, so
+/// discrete pads change the roll receptance by about ±2 dB at 10–100 Hz (above a pad / mid-span)
+/// and by +13 / −15 dB at the torsional pinned–pinned frequency near 580 Hz (an outside
+/// finite-element check). The vertical–lateral results that depend on the roll (an offset
+/// contact, 250–315 Hz) carry that uncertainty.
+///
 /// ```
 /// use wheelrail::lateral::LateralTrack;
 /// use wheelrail::system::Receptance;
