@@ -36,11 +36,16 @@
 use crate::config::{AnyContact, AnyExcitation, AnyIntegrator, AnyTrack, AnyWheel};
 use crate::contact::filter::{AnalyticalFilter, CnossosFilter, ContactFilter};
 use crate::contact::ContactLaw;
+use crate::contact::Hertz;
 use crate::defect::{MeasuredFlat, Passage, Profile, RailJoint, WheelFlat};
 use crate::diagnostics::{self, Diagnostic};
 use crate::error::{validate, Error, Result};
 use crate::excitation::{Excitation, ProfileAtSpeed, Sinusoid, Smooth};
 use crate::fit::{FitOptions, FitReport};
+use crate::lateral::{
+    CoupledMode, CoupledWheel, KalkerCreep, LateralRun, LateralSolver, LateralTrack,
+    RationalLateralTrack,
+};
 use crate::limits::MAX_SYNTHESIS_SAMPLES;
 use crate::linear::{Advice, Advisor, LinearCoupling};
 use crate::observe::{Observer, PollSweep, Quiet, SweepObserver};
@@ -509,6 +514,190 @@ impl WheelsConfig {
     }
 }
 
+fn default_contact_height_m() -> f64 {
+    0.13
+}
+
+fn default_shear_modulus_pa() -> f64 {
+    8.1e10
+}
+
+fn default_friction_coefficient() -> Option<f64> {
+    Some(0.3)
+}
+
+/// Vertical–lateral coupling at the contact ([`crate::lateral`]): the scenario's wheel on a rail
+/// loaded at a contact `contact_offset_m` off its centre line, with the lateral creep force
+/// following the normal load ([`LateralSolver`]); run by [`Scenario::run_lateral`]:
+/// `{"contact_offset_m": 0.01}`, every other field optional.
+///
+/// * The wheel is `rigid` ([`CoupledWheel::rigid`] with the lateral mass below) or `modal` (its
+///   modes become [`CoupledMode`]s with radial shape `1/√(modal mass)` and lateral shape 0: no
+///   axial motion at the contact, so its cross receptance is 0); a mass–spring wheel is refused.
+/// * The contact is a Hertz law built from its geometry (the creep law needs the patch).
+/// * The track is `standard_fit` or a `fit` of a Timoshenko or Euler–Bernoulli track: its
+///   rational fit is the vertical receptance; the lateral bending and roll receptances are those
+///   of [`LateralTrack::standard`], fitted with [`FitOptions::default`] (the lateral one at
+///   order 6) when the scenario runs.
+/// * The integrator is `rk4` or `dormand_prince`; `wheels` and the outputs that need the linear
+///   vertical model (`linear`, `equivalent_roughness`, `advice`, `sound`) are refused.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LateralConfig {
+    /// The contact's lateral offset from the rail's centre line `e`, m (within ±0.1 m).
+    pub contact_offset_m: f64,
+    /// The contact's height above the rail's shear centre `h`, m (default 0.13, in `[0, 0.5]`).
+    #[serde(default = "default_contact_height_m")]
+    pub contact_height_m: f64,
+    /// The wheel's lateral mass, kg (default: its vertical rigid mass).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral_mass_kg: Option<f64>,
+    /// The shear modulus of wheel and rail steel, Pa (default 8.1e10).
+    #[serde(default = "default_shear_modulus_pa")]
+    pub shear_modulus_pa: f64,
+    /// The friction coefficient the creep force saturates at (default 0.3; `null`: no
+    /// saturation, [`KalkerCreep::without_saturation`]).
+    #[serde(default = "default_friction_coefficient")]
+    pub friction_coefficient: Option<f64>,
+    /// Whether the creep force couples wheel and rail laterally (default true; false: the
+    /// vertical-only model, [`LateralSolver::without_lateral_coupling`]).
+    #[serde(default = "yes")]
+    pub coupled: bool,
+}
+
+impl LateralConfig {
+    /// A coupled contact at `contact_offset_m` with every other field at its default.
+    pub fn at_offset_m(contact_offset_m: f64) -> Self {
+        Self {
+            contact_offset_m,
+            contact_height_m: default_contact_height_m(),
+            lateral_mass_kg: None,
+            shear_modulus_pa: default_shear_modulus_pa(),
+            friction_coefficient: default_friction_coefficient(),
+            coupled: true,
+        }
+    }
+}
+
+/// The parts of a lateral scenario that need no fit: the coupled wheel and the creep law.
+struct LateralParts {
+    wheel: CoupledWheel,
+    hertz: Hertz,
+    creep: KalkerCreep,
+}
+
+/// The rules of a lateral scenario (checked when it is read), and the parts they build.
+fn lateral_parts(s: &ScenarioSpec, l: &LateralConfig) -> Result<LateralParts> {
+    let field = "lateral";
+    // the offset and height, by the track's constructor
+    let st = LateralTrack::standard();
+    LateralTrack::new(
+        *st.vertical(),
+        *st.lateral(),
+        *st.torsion(),
+        l.contact_offset_m,
+        l.contact_height_m,
+    )
+    .map_err(|e| e.within(field))?;
+    if s.wheels.is_some() {
+        return Err(Error::input(
+            "wheels",
+            "a lateral scenario runs one wheel (leave out `wheels` or `lateral`)",
+        ));
+    }
+    match &s.track {
+        TrackConfig::StandardFit
+        | TrackConfig::Fit {
+            target: FitTarget::Timoshenko(_) | FitTarget::EulerBernoulli(_),
+            ..
+        } => {}
+        _ => {
+            return Err(Error::input(
+                "track",
+                "with `lateral` the track is standard_fit or a fit of a timoshenko or euler_bernoulli track (its vertical receptance)",
+            ))
+        }
+    }
+    if matches!(s.integrator, AnyIntegrator::Exponential(_)) {
+        return Err(Error::input(
+            "integrator",
+            "the exponential integrator does not apply to the lateral model (two non-linear forces): use rk4 or dormand_prince",
+        ));
+    }
+    let o = &s.outputs;
+    for (asked, name) in [
+        (o.linear, "outputs.linear"),
+        (o.equivalent_roughness, "outputs.equivalent_roughness"),
+        (o.advice, "outputs.advice"),
+        (o.sound.is_some(), "outputs.sound"),
+    ] {
+        if asked {
+            return Err(Error::input(
+                name,
+                "needs the linear vertical model, which a lateral scenario does not build: leave it out (or leave out `lateral`)",
+            ));
+        }
+    }
+    let hertz = match &s.contact {
+        AnyContact::Hertz(h) if h.geometry().is_some() => *h,
+        _ => {
+            return Err(Error::input(
+                "contact",
+                "the lateral creep law needs the contact patch: give a Hertz law from its geometry, {\"hertz\": {\"geometry\": {...}}}",
+            ))
+        }
+    };
+    let (mass, modes) = match &s.wheel {
+        AnyWheel::Rigid(r) => (r.mass_kg(), Vec::new()),
+        AnyWheel::Modal(m) => {
+            let modes = m
+                .modes()
+                .iter()
+                .enumerate()
+                .map(|(i, w)| {
+                    CoupledMode::new(
+                        w.frequency_hz(),
+                        w.damping_ratio(),
+                        1.0 / w.modal_mass_kg().sqrt(),
+                        0.0,
+                    )
+                    .map_err(|e| e.within(&format!("wheel.modal.modes[{i}]")))
+                })
+                .collect::<Result<Vec<_>>>()?;
+            (m.rigid_mass_kg(), modes)
+        }
+        _ => return Err(Error::input(
+            "wheel",
+            "with `lateral` the wheel is rigid or modal (a mass-spring wheel has no lateral model)",
+        )),
+    };
+    let lateral_mass = l.lateral_mass_kg.unwrap_or(mass);
+    let wheel = CoupledWheel::rigid(mass, lateral_mass)
+        .map_err(|e| match e.parameter() {
+            Some("lateral_mass_kg") => e.within(field),
+            _ => e.within("wheel"),
+        })?
+        .with_modes(&modes)
+        .map_err(|e| e.within("wheel"))?;
+    let creep = KalkerCreep::new(&hertz, s.settings.preload_n(), l.shear_modulus_pa).map_err(
+        |e| match e.parameter() {
+            Some("shear_modulus_pa") => e.within(field),
+            _ => e.within("contact.hertz"),
+        },
+    )?;
+    let creep = match l.friction_coefficient {
+        Some(mu) => creep
+            .with_friction_coefficient(mu)
+            .map_err(|e| e.within(field))?,
+        None => creep.without_saturation(),
+    };
+    Ok(LateralParts {
+        wheel,
+        hertz,
+        creep,
+    })
+}
+
 /// The serialised form of a [`Scenario`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -541,6 +730,10 @@ pub struct ScenarioSpec {
     /// [`Scenario::run_wheel_set`]). Left out: one wheel, run by [`Scenario::run`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wheels: Option<WheelsConfig>,
+    /// Vertical–lateral coupling at an offset contact (run by [`Scenario::run_lateral`]). Left
+    /// out: the vertical model alone.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<LateralConfig>,
 }
 
 /// A complete run, validated.
@@ -668,6 +861,9 @@ impl TryFrom<ScenarioSpec> for Scenario {
         }
         if let Some(sound) = &o.sound {
             sound.filter.build(s.settings.preload_n())?;
+        }
+        if let Some(l) = &s.lateral {
+            lateral_parts(&s, l)?;
         }
         Ok(Self { s, base: None })
     }
@@ -920,6 +1116,121 @@ impl WheelSetOutput {
                 let _ = write!(s, ",{:e}", r.force_n(i)[k]);
             }
             s.push('\n');
+        }
+        s
+    }
+}
+
+/// The summary of a [`Scenario::run_lateral`] (`summary.json` of `wheelrail run`): the vertical
+/// force as [`Summary`] gives it (peak, minimum, contact-loss fraction, band spectrum of
+/// `F_z − W`), the lateral creep force on the rail (peak magnitude, largest `|F_y| / F_z` in
+/// contact, band spectrum of `F_y`), and the run's warnings.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LateralSummary {
+    peak_vertical_force_n: f64,
+    min_vertical_force_n: f64,
+    contact_loss_fraction: f64,
+    vertical_force_spectrum: BandSpectrum,
+    peak_lateral_force_n: f64,
+    max_lateral_to_normal_ratio: f64,
+    lateral_force_spectrum: BandSpectrum,
+    diagnostics: Vec<Diagnostic>,
+}
+
+impl LateralSummary {
+    /// Peak vertical (normal) contact force, N.
+    pub fn peak_vertical_force_n(&self) -> f64 {
+        self.peak_vertical_force_n
+    }
+    /// Minimum vertical contact force, N.
+    pub fn min_vertical_force_n(&self) -> f64 {
+        self.min_vertical_force_n
+    }
+    /// Fraction of samples with `F_z ≤ 0`.
+    pub fn contact_loss_fraction(&self) -> f64 {
+        self.contact_loss_fraction
+    }
+    /// One-third-octave spectrum of `F_z − W`, dB re 1 N.
+    pub fn vertical_force_spectrum(&self) -> &BandSpectrum {
+        &self.vertical_force_spectrum
+    }
+    /// Peak `|F_y|` of the lateral creep force, N.
+    pub fn peak_lateral_force_n(&self) -> f64 {
+        self.peak_lateral_force_n
+    }
+    /// The largest `|F_y| / F_z` over the samples in contact
+    /// ([`LateralRun::max_lateral_to_normal_ratio`]).
+    pub fn max_lateral_to_normal_ratio(&self) -> f64 {
+        self.max_lateral_to_normal_ratio
+    }
+    /// One-third-octave spectrum of `F_y`, dB re 1 N.
+    pub fn lateral_force_spectrum(&self) -> &BandSpectrum {
+        &self.lateral_force_spectrum
+    }
+    /// The warnings of the run ([`crate::diagnostics`]).
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.diagnostics
+    }
+}
+
+/// The reports of the three rational fits of a lateral scenario's track (`fit_report.json` of
+/// `wheelrail run`): the vertical one is the scenario's own track fit (the preset report for
+/// `standard_fit`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LateralFitReports {
+    /// The vertical bending receptance's fit.
+    pub vertical: FitReport,
+    /// The lateral bending receptance's fit (order 6).
+    pub lateral: FitReport,
+    /// The roll receptance's fit.
+    pub roll: FitReport,
+}
+
+/// The outcome of [`Scenario::run_lateral`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LateralOutput {
+    run: LateralRun,
+    summary: LateralSummary,
+    fit_reports: Option<LateralFitReports>,
+}
+
+impl LateralOutput {
+    /// The time histories.
+    pub fn run(&self) -> &LateralRun {
+        &self.run
+    }
+    /// The summary.
+    pub fn summary(&self) -> &LateralSummary {
+        &self.summary
+    }
+    /// The warnings of the run (also in the summary).
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.summary.diagnostics
+    }
+    /// The three track fits' reports, when `outputs.fit_report` asked for them.
+    pub fn fit_reports(&self) -> Option<&LateralFitReports> {
+        self.fit_reports.as_ref()
+    }
+    /// The time history as CSV,
+    /// `time_s,vertical_force_n,lateral_force_n,compression_m,wheel_lateral_m,rail_lateral_m`
+    /// (numbers that read back exactly).
+    pub fn time_history_csv(&self) -> String {
+        use std::fmt::Write;
+        let r = &self.run;
+        let mut s = String::from(
+            "time_s,vertical_force_n,lateral_force_n,compression_m,wheel_lateral_m,rail_lateral_m\n",
+        );
+        for k in 0..r.len() {
+            let _ = writeln!(
+                s,
+                "{:e},{:e},{:e},{:e},{:e},{:e}",
+                r.start_time_s() + k as f64 / r.sample_rate_hz(),
+                r.vertical_force_n()[k],
+                r.lateral_force_n()[k],
+                r.compression_m()[k],
+                r.wheel_lateral_m()[k],
+                r.rail_lateral_m()[k]
+            );
         }
         s
     }
@@ -1321,6 +1632,12 @@ impl Scenario {
                 "a scenario with several wheels runs with Scenario::run_wheel_set",
             ));
         }
+        if self.s.lateral.is_some() {
+            return Err(Error::input(
+                "lateral",
+                "a scenario with lateral coupling runs with Scenario::run_lateral",
+            ));
+        }
         match &self.s.track {
             TrackConfig::MovingLoadRail(b) => {
                 let rail = moving_load_rail(b, self.s.speed_m_per_s)?;
@@ -1535,6 +1852,129 @@ impl Scenario {
         })
     }
 
+    /// Runs a scenario with [`lateral`](ScenarioSpec::lateral) coupling ([`LateralSolver`]):
+    /// the scenario's rational track fit is the rail's vertical receptance, the lateral bending
+    /// and roll receptances of [`LateralTrack::standard`] are fitted here (order 6 and the
+    /// default options, about half a second), the contact offset and height are the
+    /// [`LateralConfig`]'s. The summary gives the vertical force as [`Scenario::run`]'s does and
+    /// the lateral creep force beside it.
+    ///
+    /// ```
+    /// use wheelrail::scenario::Scenario;
+    /// let json = r#"{
+    ///   "wheel": { "rigid": { "mass_kg": 600.0 } },
+    ///   "track": "standard_fit",
+    ///   "contact": { "hertz": { "geometry": { "wheel_rolling_radius_m": 0.46, "rail_transverse_radius_m": 0.30 } } },
+    ///   "excitation": { "sinusoid": { "amplitude_m": 5e-6, "frequency_hz": 500.0 } },
+    ///   "settings": { "preload_n": 100000.0, "duration_s": 0.02, "sample_rate_hz": 51200.0 },
+    ///   "speed_m_per_s": 27.8,
+    ///   "bands": { "low_hz": 200.0, "high_hz": 2000.0 },
+    ///   "lateral": { "contact_offset_m": 0.01 }
+    /// }"#;
+    /// let s = Scenario::from_json(json)?;
+    /// assert!(s.run().is_err()); // the vertical-only run refuses it
+    /// let out = s.run_lateral()?;
+    /// assert!(out.summary().peak_vertical_force_n() > 100e3);
+    /// assert!(out.summary().peak_lateral_force_n() > 0.0);
+    /// # Ok::<(), wheelrail::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// A scenario without `lateral` (run it with [`Scenario::run`]); a fit that fails (named
+    /// `track.fit`, `lateral.lateral_fit`, `lateral.roll_fit`); as [`Scenario::run`];
+    /// [`LateralSolver::run`]'s errors.
+    pub fn run_lateral(&self) -> Result<LateralOutput> {
+        let s = &self.s;
+        let Some(l) = &s.lateral else {
+            return Err(Error::input(
+                "lateral",
+                "the scenario has no `lateral` coupling: run it with Scenario::run",
+            ));
+        };
+        let parts = lateral_parts(s, l)?;
+        let (w, fs, v, bands) = (
+            s.settings.preload_n(),
+            s.settings.sample_rate_hz(),
+            s.speed_m_per_s,
+            s.bands,
+        );
+        let (vertical, vertical_report) = match &s.track {
+            TrackConfig::StandardFit => (
+                crate::presets::standard_track_fit(),
+                crate::presets::standard_track_fit_report(),
+            ),
+            TrackConfig::Fit {
+                target: FitTarget::Timoshenko(t),
+                options,
+            } => RationalTrack::fit(t, options).map_err(|e| e.within("track.fit"))?,
+            TrackConfig::Fit {
+                target: FitTarget::EulerBernoulli(t),
+                options,
+            } => RationalTrack::fit(t, options).map_err(|e| e.within("track.fit"))?,
+            // refused when the scenario was read
+            _ => {
+                return Err(Error::input(
+                    "track",
+                    "with `lateral` the track is standard_fit or a fit of a timoshenko or euler_bernoulli track",
+                ))
+            }
+        };
+        let st = LateralTrack::standard();
+        let (lateral, lateral_report) =
+            RationalTrack::fit(st.lateral(), &FitOptions::builder().order(6).build()?)
+                .map_err(|e| e.within("lateral.lateral_fit"))?;
+        let (roll, roll_report) = RationalTrack::fit(st.torsion(), &FitOptions::default())
+            .map_err(|e| e.within("lateral.roll_fit"))?;
+        let track: RationalLateralTrack = LateralTrack::new(
+            vertical,
+            lateral,
+            roll,
+            l.contact_offset_m,
+            l.contact_height_m,
+        )
+        .map_err(|e| e.within("lateral"))?;
+        let contact = if s.linearise_contact {
+            AnyContact::Linear(s.contact.linearised(w)?)
+        } else {
+            AnyContact::Hertz(parts.hertz)
+        };
+        let mut solver = LateralSolver::new(parts.wheel, track, contact, parts.creep, v)?;
+        if !l.coupled {
+            solver = solver.without_lateral_coupling();
+        }
+        let built = self.build()?;
+        let run = solver
+            .with_integrator(s.integrator)
+            .run(&built.excitation, &s.settings)?;
+        let (fz, fy) = (run.vertical_force_n(), run.lateral_force_n());
+        let vertical_lines = crate::hybrid::ForceLines::of(fz, fs, w, bands)?;
+        let lateral_lines = crate::hybrid::ForceLines::of(fy, fs, 0.0, bands)?;
+        let mut diagnostics = built.diagnostics;
+        if s.excitation.is_impact() {
+            diagnostics.extend(diagnostics::sampled_peak(fz, fs, w));
+        }
+        let lost = fz.iter().filter(|f| **f <= 0.0).count();
+        let summary = LateralSummary {
+            peak_vertical_force_n: fz.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            min_vertical_force_n: fz.iter().copied().fold(f64::INFINITY, f64::min),
+            contact_loss_fraction: lost as f64 / run.len().max(1) as f64,
+            vertical_force_spectrum: vertical_lines.spectrum,
+            peak_lateral_force_n: fy.iter().fold(0.0, |a: f64, b| a.max(b.abs())),
+            max_lateral_to_normal_ratio: run.max_lateral_to_normal_ratio(),
+            lateral_force_spectrum: lateral_lines.spectrum,
+            diagnostics,
+        };
+        Ok(LateralOutput {
+            run,
+            summary,
+            fit_reports: s.outputs.fit_report.then_some(LateralFitReports {
+                vertical: vertical_report,
+                lateral: lateral_report,
+                roll: roll_report,
+            }),
+        })
+    }
+
     /// The sound power of a finished run through the hybrid chain.
     fn sound(
         &self,
@@ -1613,6 +2053,12 @@ impl TryFrom<SweepSpec> for Sweep {
             return Err(Error::input(
                 "scenario.wheels",
                 "a sweep runs one wheel per point (leave out `wheels`)",
+            ));
+        }
+        if s.scenario.s.lateral.is_some() {
+            return Err(Error::input(
+                "scenario.lateral",
+                "a sweep runs the vertical model (leave out `lateral`)",
             ));
         }
         // a moving contact must stay clear of its rail's ends at every speed of the sweep
