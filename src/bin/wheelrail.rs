@@ -37,7 +37,8 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scenario file (docs/scenario.md): time history CSV, summary JSON, force bands CSV
-    /// (for several wheels: a force column, a summary and a band file per wheel).
+    /// (for several wheels: a force column, a summary and a band file per wheel; with lateral
+    /// coupling: the lateral force too, and its bands).
     Run {
         /// The scenario (JSON).
         scenario: PathBuf,
@@ -230,6 +231,46 @@ fn run_wheel_set(s: &Scenario, out: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
+/// `wheelrail run` for a scenario with lateral coupling: the vertical and lateral forces and the
+/// lateral displacements in `time_history.csv`, the summary of both forces in `summary.json`,
+/// `force_bands.csv` (vertical) and `lateral_force_bands.csv`, the three fits' reports in
+/// `fit_report.json` when asked for.
+fn run_lateral(s: &Scenario, out: &Path) -> Result<(), Failure> {
+    let o = s.run_lateral().map_err(computation)?;
+    if s.spec().outputs.time_history {
+        write(&out.join("time_history.csv"), &o.time_history_csv())?;
+    }
+    let sm = o.summary();
+    write(&out.join("summary.json"), &to_json("summary", sm)?)?;
+    write(
+        &out.join("force_bands.csv"),
+        &wheelrail::csv::band_spectrum_to_csv(sm.vertical_force_spectrum()),
+    )?;
+    write(
+        &out.join("lateral_force_bands.csv"),
+        &wheelrail::csv::band_spectrum_to_csv(sm.lateral_force_spectrum()),
+    )?;
+    if let Some(r) = o.fit_reports() {
+        write(&out.join("fit_report.json"), &to_json("fit report", r)?)?;
+    }
+    for d in o.diagnostics() {
+        note!("warning: {d}");
+    }
+    let preload = s.spec().settings.preload_n();
+    say!(
+        "peak vertical force {:.1} N ({:.3} W), minimum {:.1} N, contact lost {:.2} % of the time, \
+         peak lateral force {:.1} N, max |F_y|/F_z {:.4}; written to {}",
+        sm.peak_vertical_force_n(),
+        sm.peak_vertical_force_n() / preload,
+        sm.min_vertical_force_n(),
+        100.0 * sm.contact_loss_fraction(),
+        sm.peak_lateral_force_n(),
+        sm.max_lateral_to_normal_ratio(),
+        out.display()
+    );
+    Ok(())
+}
+
 fn run(command: Command) -> Result<(), Failure> {
     match command {
         Command::Run { scenario, out } => {
@@ -239,6 +280,9 @@ fn run(command: Command) -> Result<(), Failure> {
             std::fs::create_dir_all(&out).map_err(|e| file_error(&out, "cannot create", e))?;
             if s.spec().wheels.is_some() {
                 return run_wheel_set(&s, &out);
+            }
+            if s.spec().lateral.is_some() {
+                return run_lateral(&s, &out);
             }
             let mut progress = RunBar(bar(0, "run"));
             let o = s.run_observed(&mut progress);
