@@ -12,6 +12,8 @@
 //! joint: [`FitTarget`]), a scenario may run the time-varying modal rail on discrete supports
 //! ([`TrackConfig::MovingLoadRail`], at the scenario's speed), with one wheel
 //! ([`Scenario::run`]) or several ([`ScenarioSpec::wheels`], [`Scenario::run_wheel_set`]).
+//! With [`ScenarioSpec::lateral`] a scenario adds the lateral direction at an offset contact
+//! ([`crate::lateral`], [`Scenario::run_lateral`]).
 //!
 //! ```
 //! use wheelrail::scenario::Scenario;
