@@ -89,7 +89,9 @@ fn deserialising_and_constructing_give_the_same_error() {
 #[test]
 fn every_json_snippet_in_the_guide_parses() {
     use wheelrail::config::{AnyContact, AnyIntegrator, AnyWheel};
-    use wheelrail::scenario::{ExcitationConfig, OutputSpec, Sweep, TrackConfig, WheelsConfig};
+    use wheelrail::scenario::{
+        ExcitationConfig, LateralConfig, OutputSpec, Sweep, TrackConfig, WheelsConfig,
+    };
     let mut n = 0;
     let mut kind = "scenario";
     let mut block: Option<String> = None;
@@ -114,6 +116,7 @@ fn every_json_snippet_in_the_guide_parses() {
                 "outputs" => from_json_str::<OutputSpec>(&b).map(|_| ()),
                 "sweep" => from_json_str::<Sweep>(&b).map(|_| ()),
                 "wheels" => from_json_str::<WheelsConfig>(&b).map(|_| ()),
+                "lateral" => from_json_str::<LateralConfig>(&b).map(|_| ()),
                 other => panic!("unknown snippet type {other}"),
             };
             assert!(ok.is_ok(), "{kind} snippet does not parse:\n{b}\n{ok:?}");
@@ -135,6 +138,11 @@ fn every_json_snippet_in_the_guide_parses() {
     assert!(
         GUIDE.contains(BOGIE.trim()),
         "docs/scenario_bogie.json differs from the guide's block"
+    );
+    // and docs/scenario_lateral.json the lateral block
+    assert!(
+        GUIDE.contains(LATERAL.trim()),
+        "docs/scenario_lateral.json differs from the guide's block"
     );
 }
 
@@ -579,4 +587,289 @@ fn fits_of_the_discrete_and_pin_jointed_tracks_follow_their_receptances() {
     check(&track, report.max_error_db(), &|w| {
         p.receptance_at(w, 0.0).unwrap().norm()
     });
+}
+
+// ---- vertical–lateral coupling ----
+
+const LATERAL: &str = include_str!("../docs/scenario_lateral.json");
+
+/// The documented lateral scenario with its `"lateral": {…}` object replaced by `lateral`.
+fn lateral_with(lateral: &str) -> String {
+    let (head, _) = LATERAL.split_once("\"lateral\":").unwrap();
+    format!("{head}\"lateral\": {lateral}\n}}")
+}
+
+/// The documented lateral scenario with `from` replaced by `to` (which must occur).
+fn lateral_replace(from: &str, to: &str) -> String {
+    assert!(LATERAL.contains(from), "{from}");
+    LATERAL.replace(from, to)
+}
+
+#[test]
+fn lateral_scenarios_round_trip_and_leave_other_files_unchanged() {
+    for json in [
+        LATERAL.to_string(),
+        lateral_with(r#"{ "contact_offset_m": -0.02 }"#),
+        lateral_with(
+            r#"{ "contact_offset_m": 0.0, "lateral_mass_kg": 450.0, "friction_coefficient": null, "coupled": false }"#,
+        ),
+    ] {
+        let s = Scenario::from_json(&json).unwrap();
+        let text = s.to_json().unwrap();
+        let back = Scenario::from_json(&text).unwrap();
+        assert_eq!(back, s);
+        assert_eq!(back.to_json().unwrap(), text);
+    }
+    // the defaults, and `null` for no saturation
+    let s = Scenario::from_json(&lateral_with(r#"{ "contact_offset_m": 0.01 }"#)).unwrap();
+    let l = s.spec().lateral.unwrap();
+    assert_eq!(l, wheelrail::scenario::LateralConfig::at_offset_m(0.01));
+    assert_eq!(l.contact_height_m, 0.13);
+    assert_eq!(l.shear_modulus_pa, 8.1e10);
+    assert_eq!(l.friction_coefficient, Some(0.3));
+    assert_eq!(l.lateral_mass_kg, None);
+    assert!(l.coupled);
+    let s = Scenario::from_json(&lateral_with(
+        r#"{ "contact_offset_m": 0.01, "friction_coefficient": null }"#,
+    ))
+    .unwrap();
+    assert_eq!(s.spec().lateral.unwrap().friction_coefficient, None);
+    // a scenario without `lateral` writes no such field
+    let plain = Scenario::from_json(SAMPLE).unwrap().to_json().unwrap();
+    assert!(!plain.contains("lateral"), "{plain}");
+}
+
+#[test]
+fn lateral_refusals_name_their_field() {
+    let refused = |json: &str, field: &str, says: &str| {
+        let e = named(Scenario::from_json(json).unwrap_err());
+        assert!(e.contains(field) && e.contains(says), "{field}: {e}");
+    };
+    let offset = |v: &str| lateral_with(&format!("{{ \"contact_offset_m\": {v} }}"));
+    let field = |f: &str| lateral_with(&format!("{{ \"contact_offset_m\": 0.01, {f} }}"));
+    // the values, by the library's constructors
+    refused(&offset("0.2"), "lateral.contact_offset_m", "2e-1");
+    refused(
+        &field("\"contact_height_m\": -0.1"),
+        "lateral.contact_height_m",
+        "-1e-1",
+    );
+    refused(
+        &field("\"lateral_mass_kg\": -1"),
+        "lateral.lateral_mass_kg",
+        "-1e0",
+    );
+    refused(
+        &field("\"shear_modulus_pa\": 1.0"),
+        "lateral.shear_modulus_pa",
+        "1e0",
+    );
+    refused(
+        &field("\"friction_coefficient\": 0.0"),
+        "lateral.friction_coefficient",
+        "0e0",
+    );
+    refused(&field("\"offset_m\": 0.01"), "lateral", "offset_m");
+    refused(&lateral_with("{}"), "lateral", "contact_offset_m");
+    // the wheel
+    refused(
+        &lateral_replace(
+            "{ \"rigid\": { \"mass_kg\": 600.0 } }",
+            r#"{ "mass_spring": { "mass_kg": 600, "stiffness_n_per_m": 1e10, "contact_mass_kg": 3 } }"#,
+        ),
+        "wheel",
+        "rigid or modal",
+    );
+    // the contact: Hertz from C_H alone, or linear
+    let hertz = r#"{ "hertz": { "geometry": { "wheel_rolling_radius_m": 0.46, "wheel_transverse_radius_m": null, "rail_transverse_radius_m": 0.30 } } }"#;
+    for c in [
+        r#"{ "hertz": { "hertz_constant_n_per_m1_5": 9.41e10 } }"#,
+        r#"{ "linear": { "stiffness_n_per_m": 1.44e9, "unloaded_compression_m": 3.47e-5 } }"#,
+    ] {
+        refused(
+            &lateral_replace(hertz, c),
+            "contact",
+            r#"{"hertz": {"geometry""#,
+        );
+    }
+    // the track
+    for t in [
+        r#"{ "model": { "rational": { "b": [0.0, 0.01], "a": [200.0, 1e6] } } }"#,
+        r#"{ "fit": { "target": { "pin_jointed": { "track": {}, "distance_m": 0.0 } } } }"#,
+        r#"{ "moving_load_rail": { "max_frequency_hz": 2500.0 } }"#,
+    ] {
+        let json = lateral_replace("\"standard_fit\"", t);
+        let e = named(Scenario::from_json(&json).unwrap_err());
+        assert!(e.contains("track"), "{e}");
+    }
+    // the integrator
+    refused(
+        &lateral_replace(
+            "\"excitation\"",
+            r#""integrator": { "exponential": { "event_substeps": 16 } }, "excitation""#,
+        ),
+        "integrator",
+        "exponential",
+    );
+    // several wheels
+    refused(
+        &lateral_replace(
+            "\"lateral\"",
+            r#""wheels": { "offsets_m": [0.0, -2.5] }, "lateral""#,
+        ),
+        "wheels",
+        "",
+    );
+    // the outputs that need the linear vertical model
+    for o in ["linear", "equivalent_roughness", "advice"] {
+        refused(
+            &lateral_replace(
+                "\"lateral\"",
+                &format!("\"outputs\": {{ \"{o}\": true }}, \"lateral\""),
+            ),
+            &format!("outputs.{o}"),
+            "",
+        );
+    }
+    refused(
+        &lateral_replace("\"lateral\"", r#""outputs": { "sound": {} }, "lateral""#),
+        "outputs.sound",
+        "linear vertical model",
+    );
+    // a sweep
+    let sweep = format!("{{ \"scenario\": {LATERAL}, \"speeds_m_per_s\": [20.0] }}");
+    let e = named(from_json_str::<wheelrail::scenario::Sweep>(&sweep).unwrap_err());
+    assert!(e.contains("scenario.lateral"), "{e}");
+    // and each run refuses the other kind
+    let s = Scenario::from_json(LATERAL).unwrap();
+    let e = named(s.run().unwrap_err());
+    assert!(e.contains("run_lateral"), "{e}");
+    let e = named(
+        Scenario::from_json(SAMPLE)
+            .unwrap()
+            .run_lateral()
+            .unwrap_err(),
+    );
+    assert!(e.contains("lateral") && e.contains("Scenario::run"), "{e}");
+}
+
+/// The lateral solver with the creep force off and a centred contact is the vertical model: the
+/// lateral and roll receptances are then driven by nothing, and the vertical force history is
+/// the single-wheel run's (same wheel, track fit, contact, excitation, integrator steps) to
+/// within 1e-6 of the preload. A modal wheel checks that its modes map to radial mode shapes
+/// `1/√(modal mass)`. With automatic RK4 substeps the two models take different steps (the
+/// lateral model's fastest rate includes its lateral and roll states), so they agree only to the
+/// integration error: 6.7 N at the flat's 400 kN impact, checked within 1e-4 of the preload.
+#[test]
+fn uncoupled_centred_lateral_run_is_the_vertical_run() {
+    let modal = r#"{ "modal": { "rigid_mass_kg": 600, "modes": [
+  { "frequency_hz": 1350, "damping_ratio": 0.01, "modal_mass_kg": 250 },
+  { "frequency_hz": 2600, "damping_ratio": 0.01, "modal_mass_kg": 400 }
+] } }"#;
+    let rigid = "{ \"rigid\": { \"mass_kg\": 600.0 } }";
+    let uncoupled = lateral_with(r#"{ "contact_offset_m": 0.0, "coupled": false }"#);
+    for (wheel, integrator, tolerance) in [
+        (rigid, r#"{ "rk4": { "substeps": 4 } }"#, 1e-6),
+        (modal, r#"{ "rk4": { "substeps": 4 } }"#, 1e-6),
+        (rigid, r#"{ "rk4": { "substeps": null } }"#, 1e-4),
+    ] {
+        let lateral = uncoupled.replace(rigid, wheel).replace(
+            "\"excitation\"",
+            &format!("\"integrator\": {integrator}, \"excitation\""),
+        );
+        let s = Scenario::from_json(&lateral).unwrap();
+        let lat = s.run_lateral().unwrap();
+        let mut spec = s.spec().clone();
+        spec.lateral = None;
+        let vertical = Scenario::new(spec).unwrap().run().unwrap();
+        let (a, b) = (
+            lat.run().vertical_force_n(),
+            vertical.simulation().force_n(),
+        );
+        assert_eq!(a.len(), b.len());
+        let w = 100e3;
+        let worst = a
+            .iter()
+            .zip(b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        assert!(worst <= tolerance * w, "{wheel} {integrator}: {worst:e} N");
+        // the flat really hits: contact is lost, and the peak is several times the load
+        assert!(lat.summary().contact_loss_fraction() > 0.0);
+        assert!(lat.summary().peak_vertical_force_n() > 2.0 * w);
+        assert_eq!(
+            lat.summary().contact_loss_fraction(),
+            vertical.summary().contact_loss_fraction()
+        );
+        // no creep force, and the centred contact does not roll the rail sideways
+        assert!(lat.run().lateral_force_n().iter().all(|f| f.abs() == 0.0));
+        assert!(lat.run().rail_lateral_m().iter().all(|x| x.abs() < 1e-15));
+        eprintln!("{wheel} {integrator}: worst {worst:e} N");
+    }
+}
+
+/// With the coupling on and the contact 10 mm off centre, the creep force is there, bounded by
+/// μ F_z, and exactly zero whenever the wheel is off the rail; the vertical force is little
+/// changed (the paper's §5: "the vertical interaction is found to be largely unaffected").
+#[test]
+fn coupled_offset_contact_has_a_creep_force_that_vanishes_without_contact() {
+    let s = Scenario::from_json(LATERAL).unwrap();
+    let out = s.run_lateral().unwrap();
+    let r = out.run();
+    let (fz, fy) = (r.vertical_force_n(), r.lateral_force_n());
+    assert_eq!(r.len(), 10240);
+    let off: Vec<usize> = (0..fz.len()).filter(|&i| fz[i] <= 0.0).collect();
+    assert!(
+        off.len() > 10,
+        "the flat must lift the wheel: {}",
+        off.len()
+    );
+    for &i in &off {
+        assert_eq!(fy[i], 0.0, "sample {i}: F_z = {}", fz[i]);
+    }
+    let sm = out.summary();
+    assert!(
+        sm.peak_lateral_force_n() > 1e3,
+        "{}",
+        sm.peak_lateral_force_n()
+    );
+    assert!(sm.max_lateral_to_normal_ratio() <= 0.3 + 1e-9);
+    assert!(sm.max_lateral_to_normal_ratio() > 0.0);
+    assert!(sm.lateral_force_spectrum().overall_db().is_finite());
+    // the vertical force without the coupling
+    let mut spec = s.spec().clone();
+    spec.lateral.as_mut().unwrap().coupled = false;
+    let alone = Scenario::new(spec).unwrap().run_lateral().unwrap();
+    let (p, q) = (
+        sm.peak_vertical_force_n(),
+        alone.summary().peak_vertical_force_n(),
+    );
+    eprintln!(
+        "peak F_z coupled {p:.1} N, uncoupled {q:.1} N; peak |F_y| {:.1} N, max ratio {:.4}, loss {:.4}",
+        sm.peak_lateral_force_n(),
+        sm.max_lateral_to_normal_ratio(),
+        sm.contact_loss_fraction()
+    );
+    assert!((p / q - 1.0).abs() < 0.05, "{p} {q}");
+    assert!(alone.run().lateral_force_n().iter().all(|f| f.abs() == 0.0));
+    // the time history's rows are the samples
+    let csv = out.time_history_csv();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "time_s,vertical_force_n,lateral_force_n,compression_m,wheel_lateral_m,rail_lateral_m"
+        )
+    );
+    let row: Vec<f64> = lines
+        .nth(2000)
+        .unwrap()
+        .split(',')
+        .map(|c| c.parse().unwrap())
+        .collect();
+    assert_eq!(row[0], r.start_time_s() + 2000.0 / r.sample_rate_hz());
+    assert_eq!(row[1], fz[2000]);
+    assert_eq!(row[2], fy[2000]);
+    assert_eq!(row[3], r.compression_m()[2000]);
+    assert_eq!(row[4], r.wheel_lateral_m()[2000]);
+    assert_eq!(row[5], r.rail_lateral_m()[2000]);
 }
