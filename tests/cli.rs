@@ -109,6 +109,52 @@ fn run_writes_every_wheel_of_a_bogie() {
     assert!(said.contains("wheel at -2.5 m"), "{said}");
 }
 
+/// A lateral scenario: both forces and the lateral displacements, the summary of both forces and
+/// both band files, as the library computes them.
+#[test]
+fn run_writes_the_lateral_forces() {
+    let dir = scratch("cli_lateral");
+    let scenario = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scenario_lateral.json");
+    let out = bin()
+        .args(["run", scenario, "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lib = Scenario::from_file(scenario)
+        .unwrap()
+        .run_lateral()
+        .unwrap();
+    let history = std::fs::read_to_string(dir.join("time_history.csv")).unwrap();
+    assert_eq!(history, lib.time_history_csv());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary["peak_vertical_force_n"].as_f64().unwrap(),
+        lib.summary().peak_vertical_force_n()
+    );
+    assert_eq!(
+        summary["peak_lateral_force_n"].as_f64().unwrap(),
+        lib.summary().peak_lateral_force_n()
+    );
+    assert_eq!(
+        summary["max_lateral_to_normal_ratio"].as_f64().unwrap(),
+        lib.summary().max_lateral_to_normal_ratio()
+    );
+    for f in ["force_bands.csv", "lateral_force_bands.csv"] {
+        assert!(std::fs::read_to_string(dir.join(f))
+            .unwrap()
+            .starts_with("centre_hz,"));
+    }
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(said.lines().count(), 1, "{said}");
+    assert!(said.contains("peak lateral force"), "{said}");
+}
+
 #[test]
 fn roughness_of_a_record() {
     let dir = scratch("cli_roughness");
