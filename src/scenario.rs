@@ -657,13 +657,21 @@ fn lateral_parts(s: &ScenarioSpec, l: &LateralConfig) -> Result<LateralParts> {
                 .iter()
                 .enumerate()
                 .map(|(i, w)| {
+                    let name = format!("wheel.modal.modes[{i}]");
+                    if w.modal_mass_kg() < 1.0 {
+                        return Err(Error::param(
+                            &format!("{name}.modal_mass_kg"),
+                            w.modal_mass_kg(),
+                            "the lateral model takes modal masses of 1 kg or more (its mode shape 1/√m is at most 1 kg^-1/2)",
+                        ));
+                    }
                     CoupledMode::new(
                         w.frequency_hz(),
                         w.damping_ratio(),
                         1.0 / w.modal_mass_kg().sqrt(),
                         0.0,
                     )
-                    .map_err(|e| e.within(&format!("wheel.modal.modes[{i}]")))
+                    .map_err(|e| e.within(&name))
                 })
                 .collect::<Result<Vec<_>>>()?;
             (m.rigid_mass_kg(), modes)

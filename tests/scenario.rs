@@ -680,6 +680,12 @@ fn lateral_refusals_name_their_field() {
         "wheel",
         "rigid or modal",
     );
+    let light = r#"{ "modal": { "rigid_mass_kg": 600, "modes": [ { "frequency_hz": 1350, "damping_ratio": 0.001, "modal_mass_kg": 0.5 } ] } }"#;
+    refused(
+        &lateral_replace("{ \"rigid\": { \"mass_kg\": 600.0 } }", light),
+        "wheel.modal.modes[0].modal_mass_kg",
+        "1 kg or more",
+    );
     // the contact: Hertz from C_H alone, or linear
     let hertz = r#"{ "hertz": { "geometry": { "wheel_rolling_radius_m": 0.46, "wheel_transverse_radius_m": null, "rail_transverse_radius_m": 0.30 } } }"#;
     for c in [
