@@ -844,7 +844,14 @@ fn coupled_offset_contact_has_a_creep_force_that_vanishes_without_contact() {
     // the vertical force without the coupling
     let mut spec = s.spec().clone();
     spec.lateral.as_mut().unwrap().coupled = false;
+    spec.outputs.fit_report = true;
     let alone = Scenario::new(spec).unwrap().run_lateral().unwrap();
+    // the three fits' reports: the preset vertical fit, the lateral one at order 6
+    assert!(out.fit_reports().is_none());
+    let reports = alone.fit_reports().unwrap();
+    assert_eq!(reports.vertical.order(), 4);
+    assert_eq!(reports.lateral.order(), 6);
+    assert_eq!(reports.roll.order(), 4);
     let (p, q) = (
         sm.peak_vertical_force_n(),
         alone.summary().peak_vertical_force_n(),
