@@ -259,18 +259,12 @@ fn main() -> Result<()> {
         ("coupled, creep unsaturated", &unsaturated),
     ] {
         let run = s.run(&exc, &settings)?;
-        let peak = run.vertical_force_n().iter().fold(0.0f64, |a, &b| a.max(b));
-        let off = run.vertical_force_n().iter().filter(|&&f| f <= 0.0).count();
-        let fy = run
-            .lateral_force_n()
-            .iter()
-            .fold(0.0f64, |a, &b| a.max(b.abs()));
-        let fy_off = run
-            .vertical_force_n()
-            .iter()
-            .zip(run.lateral_force_n())
-            .filter(|(f, _)| **f <= 0.0)
-            .fold(0.0f64, |a, (_, y)| a.max(y.abs()));
+        let (peak, off, fy, fy_off) = (
+            run.peak_vertical_force_n(),
+            run.samples_without_contact(),
+            run.peak_lateral_force_n(),
+            run.max_lateral_force_without_contact_n(),
+        );
         println!(
             "{:<26} {:>14.1} {:>18.2} {:>16.2} {:>18.3} {:>28.1}",
             name,

@@ -1678,18 +1678,12 @@ fn lateral(md: &mut Md) -> Result<()> {
         ),
     ] {
         let run = s.run(&exc, &settings(W, fs, 0.06, 0.0)?)?;
-        let peak = run.vertical_force_n().iter().fold(0.0f64, |a, &b| a.max(b));
-        let off = run.vertical_force_n().iter().filter(|&&f| f <= 0.0).count();
-        let fy = run
-            .lateral_force_n()
-            .iter()
-            .fold(0.0f64, |a, &b| a.max(b.abs()));
-        let fy_off = run
-            .vertical_force_n()
-            .iter()
-            .zip(run.lateral_force_n())
-            .filter(|(f, _)| **f <= 0.0)
-            .fold(0.0f64, |a, (_, y)| a.max(y.abs()));
+        let (peak, off, fy, fy_off) = (
+            run.peak_vertical_force_n(),
+            run.samples_without_contact(),
+            run.peak_lateral_force_n(),
+            run.max_lateral_force_without_contact_n(),
+        );
         let _ = writeln!(
             flat_rows,
             "| {name} | {:.1} kN | {:.2} ms | {:.2} kN | {:.3} | {fy_off:.1} N |",

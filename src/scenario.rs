@@ -620,26 +620,11 @@ fn lateral_parts(s: &ScenarioSpec, l: &LateralConfig) -> Result<LateralParts> {
             ))
         }
     }
-    if matches!(s.integrator, AnyIntegrator::Exponential(_)) {
-        return Err(Error::input(
-            "integrator",
-            "the exponential integrator does not apply to the lateral model (two non-linear forces): use rk4 or dormand_prince",
-        ));
-    }
-    let o = &s.outputs;
-    for (asked, name) in [
-        (o.linear, "outputs.linear"),
-        (o.equivalent_roughness, "outputs.equivalent_roughness"),
-        (o.advice, "outputs.advice"),
-        (o.sound.is_some(), "outputs.sound"),
-    ] {
-        if asked {
-            return Err(Error::input(
-                name,
-                "needs the linear vertical model, which a lateral scenario does not build: leave it out (or leave out `lateral`)",
-            ));
-        }
-    }
+    refuse_exponential_and_linear_outputs(
+        s,
+        "the exponential integrator does not apply to the lateral model (two non-linear forces): use rk4 or dormand_prince",
+        "needs the linear vertical model, which a lateral scenario does not build: leave it out (or leave out `lateral`)",
+    )?;
     let hertz = match &s.contact {
         AnyContact::Hertz(h) if h.geometry().is_some() => *h,
         _ => {
@@ -911,16 +896,15 @@ fn run_end_s(st: &RunSettings) -> f64 {
     (st.settling_samples() + st.recorded_samples()).saturating_sub(1) as f64 / st.sample_rate_hz()
 }
 
-/// The checks of a moving-load rail scenario that need the rail: its parameters (named), its
-/// speed, the wheels' offsets on it, the run's duration against the rail's length, and what the
-/// outputs and the integrator need.
-fn check_moving_load_rail(s: &ScenarioSpec, b: &MovingLoadRailBuilder) -> Result<()> {
-    let rail = moving_load_rail(b, s.speed_m_per_s)?;
+/// Refuses the exponential integrator and the outputs that need the linear vertical model, each
+/// with its reason (for the scenario kinds that have neither).
+fn refuse_exponential_and_linear_outputs(
+    s: &ScenarioSpec,
+    integrator_reason: &str,
+    output_reason: &str,
+) -> Result<()> {
     if matches!(s.integrator, AnyIntegrator::Exponential(_)) {
-        return Err(Error::input(
-            "integrator",
-            "the exponential integrator needs a time-invariant track, and the moving-load rail changes as the wheel rolls: use rk4 or dormand_prince",
-        ));
+        return Err(Error::input("integrator", integrator_reason));
     }
     let o = &s.outputs;
     for (asked, name) in [
@@ -930,12 +914,22 @@ fn check_moving_load_rail(s: &ScenarioSpec, b: &MovingLoadRailBuilder) -> Result
         (o.sound.is_some(), "outputs.sound"),
     ] {
         if asked {
-            return Err(Error::input(
-                name,
-                "needs a time-invariant track (the moving-load rail's receptance changes along the bay): fit a discrete track at a position instead",
-            ));
+            return Err(Error::input(name, output_reason));
         }
     }
+    Ok(())
+}
+
+/// The checks of a moving-load rail scenario that need the rail: its parameters (named), its
+/// speed, the wheels' offsets on it, the run's duration against the rail's length, and what the
+/// outputs and the integrator need.
+fn check_moving_load_rail(s: &ScenarioSpec, b: &MovingLoadRailBuilder) -> Result<()> {
+    let rail = moving_load_rail(b, s.speed_m_per_s)?;
+    refuse_exponential_and_linear_outputs(
+        s,
+        "the exponential integrator needs a time-invariant track, and the moving-load rail changes as the wheel rolls: use rk4 or dormand_prince",
+        "needs a time-invariant track (the moving-load rail's receptance changes along the bay): fit a discrete track at a position instead",
+    )?;
     let (until, who) = match &s.wheels {
         Some(w) => {
             w.check()?;
@@ -1969,7 +1963,7 @@ impl Scenario {
             min_vertical_force_n: fz.iter().copied().fold(f64::INFINITY, f64::min),
             contact_loss_fraction: lost as f64 / run.len().max(1) as f64,
             vertical_force_spectrum: vertical_lines.spectrum,
-            peak_lateral_force_n: fy.iter().fold(0.0, |a: f64, b| a.max(b.abs())),
+            peak_lateral_force_n: run.peak_lateral_force_n(),
             max_lateral_to_normal_ratio: run.max_lateral_to_normal_ratio(),
             lateral_force_spectrum: lateral_lines.spectrum,
             diagnostics,

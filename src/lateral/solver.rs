@@ -92,6 +92,33 @@ impl LateralRun {
     pub fn rail_lateral_m(&self) -> &[f64] {
         &self.rail_lateral_m
     }
+    /// The largest vertical contact force, N.
+    pub fn peak_vertical_force_n(&self) -> f64 {
+        self.vertical_force_n.iter().fold(0.0, |a, &f| a.max(f))
+    }
+
+    /// The largest lateral creep force in magnitude, N.
+    pub fn peak_lateral_force_n(&self) -> f64 {
+        self.lateral_force_n
+            .iter()
+            .fold(0.0, |a, &f| a.max(f.abs()))
+    }
+
+    /// Samples with no contact (`F_z ≤ 0`).
+    pub fn samples_without_contact(&self) -> usize {
+        self.vertical_force_n.iter().filter(|&&f| f <= 0.0).count()
+    }
+
+    /// The largest lateral force in magnitude at a sample without contact, N (0 by the creep
+    /// law: the force vanishes with the normal load).
+    pub fn max_lateral_force_without_contact_n(&self) -> f64 {
+        self.vertical_force_n
+            .iter()
+            .zip(&self.lateral_force_n)
+            .filter(|(z, _)| **z <= 0.0)
+            .fold(0.0, |a, (_, y)| a.max(y.abs()))
+    }
+
     /// The largest ratio `|F_y| / F_z` over the samples in contact: the linear creep law holds
     /// while it stays well below the friction coefficient (0 when the contact never closes).
     pub fn max_lateral_to_normal_ratio(&self) -> f64 {
@@ -509,17 +536,7 @@ impl<C: ContactLaw, I: Integrator, E: Excitation + ?Sized> System<'_, C, I, E> {
             }
             yj[j] = 0.0;
         }
-        crate::system::max_eigen_magnitude(&a).or_else(|_| {
-            let b = crate::system::spectral_radius_bound(&a);
-            if b.is_finite() {
-                Ok(b)
-            } else {
-                Err(Error::input(
-                    "wheel",
-                    "the coupled model's state matrix is not finite",
-                ))
-            }
-        })
+        crate::system::coupled_max_rate(&a)
     }
 }
 

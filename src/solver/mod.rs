@@ -208,19 +208,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             ));
         }
         let a = coupled_matrix(t, w, k);
-        // the eigenvalues, or where the QR iteration cannot converge (e.g. many repeated,
-        // overdamped modes: a defective matrix) a norm bound on them, which only costs substeps
-        crate::system::max_eigen_magnitude(&a).or_else(|_| {
-            let b = crate::system::spectral_radius_bound(&a);
-            if b.is_finite() {
-                Ok(b)
-            } else {
-                Err(Error::input(
-                    "wheel",
-                    "the coupled model's state matrix is not finite",
-                ))
-            }
-        })
+        crate::system::coupled_max_rate(&a)
     }
 
     /// Runs the model under an excitation, recording everything.

@@ -315,17 +315,7 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
             a.view_mut((o, o), (nw, nw))
                 .copy_from(&(wheel.a() - wheel.b() * wheel.c().transpose() * k));
         }
-        crate::system::max_eigen_magnitude(&a).or_else(|_| {
-            let b = crate::system::spectral_radius_bound(&a);
-            if b.is_finite() {
-                Ok(b)
-            } else {
-                Err(Error::input(
-                    "wheel",
-                    "the coupled model's state matrix is not finite",
-                ))
-            }
-        })
+        crate::system::coupled_max_rate(&a)
     }
 }
 

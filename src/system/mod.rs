@@ -16,7 +16,7 @@ mod state_space;
 
 pub use rational::{FrequencyInterval, Passivity, Rational};
 pub use state_space::StateSpace;
-pub(crate) use state_space::{eigenvalues, max_eigen_magnitude, spectral_radius_bound};
+pub(crate) use state_space::{coupled_max_rate, eigenvalues};
 
 use crate::error::Result;
 use num_complex::Complex64;

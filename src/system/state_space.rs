@@ -184,6 +184,26 @@ fn balanced(a: &DMatrix<f64>) -> DMatrix<f64> {
 }
 
 /// An upper bound on the spectral radius: the largest absolute row sum of the balanced matrix.
+/// The largest eigenvalue magnitude of a coupled model's state matrix, or where the QR
+/// iteration cannot converge (e.g. many repeated, overdamped modes: a defective matrix) a norm
+/// bound on it, which only costs an explicit integrator substeps.
+///
+/// # Errors
+/// A matrix whose bound is not finite (named `wheel`, the model part that is usually at fault).
+pub(crate) fn coupled_max_rate(a: &DMatrix<f64>) -> crate::error::Result<f64> {
+    max_eigen_magnitude(a).or_else(|_| {
+        let b = spectral_radius_bound(a);
+        if b.is_finite() {
+            Ok(b)
+        } else {
+            Err(crate::error::Error::input(
+                "wheel",
+                "the coupled model's state matrix is not finite",
+            ))
+        }
+    })
+}
+
 pub(crate) fn spectral_radius_bound(a: &DMatrix<f64>) -> f64 {
     balanced(a)
         .row_iter()
