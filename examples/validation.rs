@@ -1616,6 +1616,22 @@ fn lateral(md: &mut Md) -> Result<()> {
             }
         }
     }
+    // lateral and roll decay rates: the lateral rail on discrete and on smeared pads, and roll
+    let lat = centred.lateral();
+    let lat_discrete =
+        DiscreteTrack::new(*lat.rail(), *lat.foundation(), BeamTheory::EulerBernoulli)?;
+    let lat_decay: Vec<String> = [100.0, 500.0, 1000.0, 2000.0]
+        .iter()
+        .map(|f| {
+            let w = 2.0 * PI * f;
+            Ok(format!(
+                "{f:.0} Hz {:.2} / {:.2} / {:.2}",
+                lat_discrete.decay_rate_db_per_m(w)?,
+                lat.decay_rate_db_per_m(w),
+                centred.torsion().decay_rate_db_per_m(w)?
+            ))
+        })
+        .collect::<Result<_>>()?;
     // the paper's claim: the vertical force with and without the lateral coupling
     let bands = BandSet::new(50.0, 5000.0)?;
     let roughness = PaperRoughness::Moderate
@@ -1702,6 +1718,7 @@ fn lateral(md: &mut Md) -> Result<()> {
 | centred contact, wheel without cross terms, 20 Hz – 5 kHz | eq. 3 with the vertical track (`LinearCoupling`) | {} relative |
 | rail roll receptance (`TorsionTrack`), 10 Hz – 4 kHz | its wavenumber integral (midpoint rule, 2e5 points) | {e_roll:.1e} relative |
 | creep coefficient at 100 kN | `G a b C₂₂` of the Hertz patch (a = {:.2} mm, b = {:.2} mm, Kalker's C₂₂ = {:.3} at ν = 0.25) | f₂₂ = {:.3e} N; the tests rebuild the patch at 10, 50, 200 kN against the N^(2/3) law |
+| lateral bending decay rate on discrete pads (`DiscreteTrack`, Euler–Bernoulli, the standard lateral rail and pads) / on the smeared pads / roll (`TorsionTrack`), dB/m | the smeared and discrete models must agree where the bay is short against the wavelength; typical values, not data | {} |
 | time domain (`LateralSolver`), linear contact, rigid and two-mode wheel, contact 10 mm off centre, 160 Hz – 2.5 kHz | the 2 × 2 matrix coupling of the same fitted receptances (fits: vertical {:.2} dB, lateral {:.2} dB, roll {:.2} dB max error) | vertical and lateral force amplitudes within {e_td:.1e} (complex) |
 
 The paper's statement (§5, after ref. [19]) that the vertical interaction is largely unaffected
@@ -1724,6 +1741,7 @@ A 2 mm flat at 50 km/h (rigid wheel, Hertz contact, contact 10 mm off centre, 10
         creep.patch().semi_axis_lateral_m() * 1e3,
         creep.coefficients().c22,
         creep.creep_coefficient_n(W),
+        lat_decay.join("; "),
         reports[0].max_error_db(),
         reports[1].max_error_db(),
         reports[2].max_error_db(),

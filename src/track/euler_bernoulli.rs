@@ -50,6 +50,16 @@ impl EulerBernoulliTrack {
         }
     }
 
+    /// The rail.
+    pub fn rail(&self) -> &Rail {
+        &self.rail
+    }
+
+    /// The foundation.
+    pub fn foundation(&self) -> &Foundation {
+        &self.foundation
+    }
+
     fn k1_ei(&self, w: f64) -> (Complex64, Complex64) {
         let r = &self.rail;
         let ei =
