@@ -413,6 +413,26 @@ fn hostile_input_is_refused() -> Result<()> {
         .duration_s(0.01)
         .build()?;
     assert!(solver.run(&Bad, &s).is_err());
+    // an absurdly light wheel: the error names the sample rate and says what to look for
+    let light = LateralSolver::new(
+        CoupledWheel::rigid(1e-9, 1e-9)?,
+        fitted(0.01),
+        hertz,
+        creep,
+        30.0,
+    )?;
+    let e = light.run(&wheelrail::excitation::Smooth, &s).unwrap_err();
+    assert_eq!(e.parameter(), Some("sample_rate_hz"), "{e}");
+    assert!(e.to_string().contains("unphysically"), "{e}");
+    let e = InteractionSolver::new(
+        RigidWheel::new(1e-9)?,
+        presets::standard_track_fit(),
+        hertz,
+        wheelrail::integrate::Rk4::default(),
+    )
+    .run(&wheelrail::excitation::Smooth, &s)
+    .unwrap_err();
+    assert_eq!(e.parameter(), Some("sample_rate_hz"), "{e}");
     // too many modes
     let mode = CoupledMode::new(1000.0, 0.01, 0.1, 0.1)?;
     assert!(wheel.clone().with_modes(&vec![mode; 200]).is_err());

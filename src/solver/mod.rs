@@ -383,6 +383,22 @@ pub(crate) fn checked_plan<I: Integrator, S: OdeSystem>(
             min_sample_rate_hz: fs * step_s / max_step_s,
             max_frequency_hz,
         },
+        // the integrator names its own argument; in a run it is the sample interval
+        Error::TooLarge {
+            name,
+            requested,
+            limit,
+            what,
+            ..
+        } if name == "output_step_s" => Error::param(
+            "sample_rate_hz",
+            fs,
+            format!(
+                "the coupled model's fastest time scale ({:e} Hz) needs {requested:e} {what} at this rate, more than the limit {limit:e}: raise the sample rate to at least {:e} Hz, or look for an unphysically stiff or light part of the wheel or track",
+                sys.max_rate_rad_per_s() / (2.0 * std::f64::consts::PI),
+                fs * requested / limit
+            ),
+        ),
         other => other,
     })?;
     if let Some(per) = integrator.steps_per_output(&plan) {
