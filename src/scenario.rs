@@ -1902,19 +1902,9 @@ impl Scenario {
             s.speed_m_per_s,
             s.bands,
         );
-        let (vertical, vertical_report) = match &s.track {
-            TrackConfig::StandardFit => (
-                crate::presets::standard_track_fit(),
-                crate::presets::standard_track_fit_report(),
-            ),
-            TrackConfig::Fit {
-                target: FitTarget::Timoshenko(t),
-                options,
-            } => RationalTrack::fit(t, options).map_err(|e| e.within("track.fit"))?,
-            TrackConfig::Fit {
-                target: FitTarget::EulerBernoulli(t),
-                options,
-            } => RationalTrack::fit(t, options).map_err(|e| e.within("track.fit"))?,
+        // the scenario's own track fit is the vertical part
+        let (vertical, vertical_report) = match s.track.build_with_report_observed(&mut Quiet)? {
+            (AnyTrack::Rational(t), Some(report)) => (t, report),
             // refused when the scenario was read
             _ => {
                 return Err(Error::input(
@@ -1957,7 +1947,7 @@ impl Scenario {
         if s.excitation.is_impact() {
             diagnostics.extend(diagnostics::sampled_peak(fz, fs, w));
         }
-        let lost = fz.iter().filter(|f| **f <= 0.0).count();
+        let lost = run.samples_without_contact();
         let summary = LateralSummary {
             peak_vertical_force_n: fz.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             min_vertical_force_n: fz.iter().copied().fold(f64::INFINITY, f64::min),

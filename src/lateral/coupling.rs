@@ -224,20 +224,21 @@ impl<'a, V: Receptance, L: Receptance, T: Receptance> LateralCoupling<'a, V, L, 
         let bands = roughness.bands();
         let mut ms = [Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new()];
         for (b, r2) in bands.bands().zip(roughness.mean_squares()) {
-            // a failed transfer is NaN, which the average carries through
-            let avg = |g: fn(&LateralTransfer) -> Complex64| {
-                crate::linear::band_average(b, |f| {
-                    self.transfer(2.0 * std::f64::consts::PI * f)
-                        .map_or(f64::NAN, |t| g(&t).norm_sqr())
-                })
-            };
-            let v = [
-                avg(|t| t.vertical_n_per_m),
-                avg(|t| t.lateral_n_per_m),
-                avg(|t| t.uncoupled_vertical_n_per_m),
-                avg(|t| t.rail_lateral_m_per_m),
-                avg(|t| t.uncoupled_rail_lateral_m_per_m),
-            ];
+            // one transfer per frequency for all five responses; a failed one is NaN, which the
+            // averages carry through
+            let v = crate::linear::band_averages(b, |f| {
+                self.transfer(2.0 * std::f64::consts::PI * f)
+                    .map_or([f64::NAN; 5], |t| {
+                        [
+                            t.vertical_n_per_m,
+                            t.lateral_n_per_m,
+                            t.uncoupled_vertical_n_per_m,
+                            t.rail_lateral_m_per_m,
+                            t.uncoupled_rail_lateral_m_per_m,
+                        ]
+                        .map(|c| c.norm_sqr())
+                    })
+            });
             if v.iter().any(|x| !x.is_finite()) {
                 return Err(Error::input(
                     "receptances",

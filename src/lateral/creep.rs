@@ -266,10 +266,12 @@ impl KalkerCreep {
         if !(c > 0.0) {
             return 0.0;
         }
-        if self.friction.is_none() || !(g1 > 0.0) {
-            if self.friction.is_none() {
-                return c * free_sliding_m_per_s / (1.0 + c * g1.max(0.0));
-            }
+        if self.friction.is_none() {
+            // linear in F: solved directly
+            return c * free_sliding_m_per_s / (1.0 + c * g1.max(0.0));
+        }
+        if !(g1 > 0.0) {
+            // no feedback from the rail: the law itself
             return self.force_unchecked(normal_force_n, free_sliding_m_per_s, speed_m_per_s);
         }
         let f_at = |f: f64| {

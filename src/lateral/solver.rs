@@ -242,18 +242,30 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         let total = n_settle + n_rec;
         crate::excitation::check_finite(excitation, 0.0, total as f64 * dt, 1000)?;
         let d0 = self.contact.static_compression(w)?;
+        let (e, h) = (self.track.contact_offset_m(), self.track.contact_height_m());
         let mut sys = System {
             s: self,
             excitation,
             preload_n: w,
             d0,
             layout: Layout::new(&self.wheel, &self.track),
-            cb: [0.0; 3],
+            g1: direct_velocity(self.track.lateral())
+                + h * h * direct_velocity(self.track.torsion()),
+            g_fz: h * direct_velocity(self.track.torsion()) * e,
             ca_l: velocity_row(self.track.lateral()),
             ca_r: velocity_row(self.track.torsion()),
+            modes: self
+                .wheel
+                .modes()
+                .iter()
+                .map(|m| {
+                    let wn = 2.0 * std::f64::consts::PI * m.frequency_hz();
+                    let [pz, py] = m.shape();
+                    [-2.0 * m.damping_ratio() * wn, wn * wn, pz, py]
+                })
+                .collect(),
             max_rate: 0.0,
         };
-        sys.cb = sys.feedthrough();
         sys.max_rate = sys.max_rate()?;
         let plan = crate::solver::checked_plan(&self.integrator, &sys, settings)?;
         let mut y = sys.rest_state();
@@ -291,6 +303,14 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         }
         Ok(run)
     }
+}
+
+/// `C B` of a rational track: its output's direct response in velocity to its input.
+fn direct_velocity(m: &RationalTrack) -> f64 {
+    let n = m.state_dim();
+    let (z, mut dz) = (vec![0.0; n], vec![0.0; n]);
+    m.derivative(&z, 1.0, &mut dz);
+    m.output(&dz)
 }
 
 /// `C A` of a rational track: its output's velocity per unit of each state (no input).
@@ -340,12 +360,15 @@ struct System<'a, C, I, E: ?Sized> {
     preload_n: f64,
     d0: f64,
     layout: Layout,
-    /// `C B` of the vertical, lateral and roll tracks: their outputs' direct response in
-    /// velocity to their inputs.
-    cb: [f64; 3],
+    /// The rail's lateral velocity at the contact responds directly to the forces, by `g1` per
+    /// unit `F_y` and `g_fz` per unit `F_z` (through the roll of an offset contact).
+    g1: f64,
+    g_fz: f64,
     /// `C A` of the lateral and roll tracks: their outputs' velocity per unit state.
     ca_l: Vec<f64>,
     ca_r: Vec<f64>,
+    /// Per wheel mode: `−2ζω_n`, `ω_n²`, `ψ_z`, `ψ_y`.
+    modes: Vec<[f64; 4]>,
     max_rate: f64,
 }
 
@@ -372,17 +395,6 @@ impl<C: ContactLaw, I: Integrator, E: Excitation + ?Sized> System<'_, C, I, E> {
         (&y[..l.v], &y[l.v..l.l], &y[l.l..l.r], &y[l.r..l.dim])
     }
 
-    fn feedthrough(&self) -> [f64; 3] {
-        let t = &self.s.track;
-        let cb = |m: &RationalTrack| {
-            let n = m.state_dim();
-            let (z, mut dz) = (vec![0.0; n], vec![0.0; n]);
-            m.derivative(&z, 1.0, &mut dz);
-            m.output(&dz)
-        };
-        [cb(t.vertical()), cb(t.lateral()), cb(t.torsion())]
-    }
-
     /// The contact forces and kinematics; fills the tracks' derivatives when `d` is given.
     fn evaluate(
         &self,
@@ -398,8 +410,7 @@ impl<C: ContactLaw, I: Integrator, E: Excitation + ?Sized> System<'_, C, I, E> {
         let m = self.layout.modes;
         let (q, qd) = (&wh[4..4 + m], &wh[4 + m..4 + 2 * m]);
         let (mut u_wz, mut u_wy, mut v_wy) = (wh[0], wh[1], wh[3]);
-        for (i, mode) in s.wheel.modes().iter().enumerate() {
-            let [pz, py] = mode.shape();
+        for (i, &[_, _, pz, py]) in self.modes.iter().enumerate() {
             u_wz += pz * q[i];
             u_wy += py * q[i];
             v_wy += py * qd[i];
@@ -414,18 +425,14 @@ impl<C: ContactLaw, I: Integrator, E: Excitation + ?Sized> System<'_, C, I, E> {
         let d = u_wz - u_rz - self.excitation.displacement_m(t);
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
         // the rail's lateral velocity at the contact is g0 + g1 F_y
-        let g = || {
-            let g0 = dot(&self.ca_l, zl) + h * dot(&self.ca_r, zr);
-            (g0, self.cb[1] + h * h * self.cb[2])
-        };
+        let g0 = || dot(&self.ca_l, zl) + h * dot(&self.ca_r, zr);
         let (fz, fy) = match forces {
             Forces::Laws => {
                 let fz = s.contact.force(d);
                 let fy = if s.coupled && fz > 0.0 {
-                    let (g0, g1) = g();
-                    let g0 = g0 + h * self.cb[2] * e * fz;
+                    let g0 = g0() + self.g_fz * fz;
                     s.creep
-                        .force_with_feedthrough(fz, v_wy - g0, g1, s.speed_m_per_s)
+                        .force_with_feedthrough(fz, v_wy - g0, self.g1, s.speed_m_per_s)
                 } else {
                     0.0
                 };
@@ -433,9 +440,8 @@ impl<C: ContactLaw, I: Integrator, E: Excitation + ?Sized> System<'_, C, I, E> {
             }
             Forces::Linear { k, c } => {
                 let fz = self.preload_n + k * (d - self.d0);
-                let (g0, g1) = g();
-                let g0 = g0 + h * self.cb[2] * e * fz;
-                (fz, c * (v_wy - g0) / (1.0 + c * g1))
+                let g0 = g0() + self.g_fz * fz;
+                (fz, c * (v_wy - g0) / (1.0 + c * self.g1))
             }
         };
         if let Some((dv, dl, dr)) = d_tracks {
@@ -470,13 +476,10 @@ impl<C: ContactLaw, I: Integrator, E: Excitation + ?Sized> System<'_, C, I, E> {
         dw[1] = y[3];
         dw[2] = (w - c.fz) / mz;
         dw[3] = -c.fy / my;
-        for (i, mode) in s.wheel.modes().iter().enumerate() {
-            let wn = 2.0 * std::f64::consts::PI * mode.frequency_hz();
-            let [pz, py] = mode.shape();
+        for (i, &[neg_two_zeta_wn, wn2, pz, py]) in self.modes.iter().enumerate() {
             let (q, qd) = (y[4 + i], y[4 + m + i]);
             dw[4 + i] = qd;
-            dw[4 + m + i] =
-                -2.0 * mode.damping_ratio() * wn * qd - wn * wn * q + pz * (w - c.fz) - py * c.fy;
+            dw[4 + m + i] = neg_two_zeta_wn * qd - wn2 * q + pz * (w - c.fz) - py * c.fy;
         }
     }
 

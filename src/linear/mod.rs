@@ -255,10 +255,24 @@ pub(crate) fn check_displacement(s: &BandSpectrum) -> Result<()> {
 
 /// `(1/Δf) ∫_band h(f) df` by the midpoint rule on 64 points.
 pub(crate) fn band_average(band: ThirdOctaveBand, h: impl Fn(f64) -> f64) -> f64 {
+    band_averages(band, |f| [h(f)])[0]
+}
+
+/// [`band_average`] of several integrands that share their work, each point evaluated once.
+pub(crate) fn band_averages<const N: usize>(
+    band: ThirdOctaveBand,
+    h: impl Fn(f64) -> [f64; N],
+) -> [f64; N] {
     let (lo, hi) = (band.lower_hz(), band.upper_hz());
     let n = 64;
     let df = (hi - lo) / n as f64;
-    (0..n).map(|i| h(lo + (i as f64 + 0.5) * df)).sum::<f64>() / n as f64
+    let mut sum = [0.0; N];
+    for i in 0..n {
+        for (s, v) in sum.iter_mut().zip(h(lo + (i as f64 + 0.5) * df)) {
+            *s += v;
+        }
+    }
+    sum.map(|s| s / n as f64)
 }
 
 #[cfg(test)]
