@@ -98,9 +98,13 @@ pub(crate) struct Coupled<'a, W, T, C, E: ?Sized> {
     /// of one step is the start of the next, so this saves a quarter to a half of the calls.
     pub last_r: Cell<(f64, f64)>,
     /// The last force evaluation `(t, d, F)`, keyed on the bits of `t` and `d` (the force is a
-    /// function of them alone): the state recorded at a sample is where the next step's first
-    /// stage starts, so each sample's force is computed once.
+    /// function of them alone), used if `cache_force`: a run with a costly law records each
+    /// sample just before the step that starts from it, so each sample's force is computed
+    /// once. (A point law's force is cheaper to compute again than to look up, and its run
+    /// records samples in blocks, after their steps.)
     pub last_f: Cell<(u64, u64, f64)>,
+    /// Whether `last_f` is used.
+    pub cache_force: bool,
 }
 
 impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> Coupled<'_, W, T, C, E> {
@@ -118,12 +122,22 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> Couple
     /// `(x_r, x_w, r, d, F)` at time `t`.
     #[inline(always)]
     pub fn contact_state(&self, t: f64, y: &[f64]) -> (f64, f64, f64, f64, f64) {
+        let (x_r, x_w) = self.outputs(t, y);
+        self.contact_from(t, x_r, x_w, self.excitation_at(t))
+    }
+
+    /// The rail's and the wheel's displacements `(x_r, x_w)` at time `t` (the rail's without
+    /// the series compliance's share).
+    #[inline(always)]
+    pub fn outputs(&self, t: f64, y: &[f64]) -> (f64, f64) {
         let (z, w) = y.split_at(self.n_track);
-        let (x_r, x_w, r) = (
-            self.track.output_at(t, z),
-            self.wheel.output(w),
-            self.excitation_at(t),
-        );
+        (self.track.output_at(t, z), self.wheel.output(w))
+    }
+
+    /// [`Coupled::contact_state`] from the displacements of [`Coupled::outputs`] and the
+    /// excitation `r = r(t)`.
+    #[inline(always)]
+    pub fn contact_from(&self, t: f64, x_r: f64, x_w: f64, r: f64) -> (f64, f64, f64, f64, f64) {
         let d = x_w - x_r - r;
         let c = self.track.contact_compliance_at(t);
         // a NaN compression (a NaN excitation) must not pass as loss of contact
@@ -131,7 +145,9 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> Couple
             f64::NAN
         } else {
             let (tc, dc, fc) = self.last_f.get();
-            if tc == t.to_bits() && dc == d.to_bits() {
+            if !self.cache_force {
+                series_force(self.contact, d, t, c)
+            } else if tc == t.to_bits() && dc == d.to_bits() {
                 fc
             } else {
                 let f = series_force(self.contact, d, t, c);

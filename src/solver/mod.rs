@@ -44,6 +44,9 @@ const OBSERVE_EVERY: u64 = 1024;
 /// still be cancelled promptly.
 const OBSERVE_WORK: u64 = 1 << 22;
 
+/// Samples stepped before they are recorded.
+const BLOCK: usize = 64;
+
 /// When the next observer call is due.
 struct Cadence {
     dim: u64,
@@ -284,6 +287,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             structure: (t_ss, w_ss),
             last_r: Cell::new((f64::NAN, 0.0)),
             last_f: Cell::new((f64::NAN.to_bits(), 0, 0.0)),
+            cache_force: self.contact.evaluation_cost() > 1,
         };
         let plan = checked_plan(&self.integrator, &sys, settings)?;
         let mut y = self.static_equilibrium(&sys, excitation)?;
@@ -295,35 +299,86 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             sys.dim()
                 .saturating_add(self.contact.evaluation_cost().min(1 << 30) as usize),
         );
-        for i in 0..total {
-            let ti = i as f64 * dt;
-            let recording = i >= n_settle;
-            let (x_r, x_w, r, d, f) = sys.contact_state(ti, &y);
-            if !f.is_finite() {
-                return Err(Error::Diverged {
-                    time_s: ti,
-                    reason: "non-finite contact force",
-                });
+        // Samples are stepped in blocks and recorded after each block (the displacements, the
+        // excitation and the evaluation count at each sample are kept), so that the stepping
+        // loop runs without the recorder's and the observer's work between its steps. The
+        // recorder and the observer see the same samples, in the same order, with the same
+        // values as when each sample is recorded before the next step, and an error of a step
+        // is returned after the samples before it are recorded, as it would be then. A block
+        // ends early once it has done a quarter of the work between observer calls; a costly
+        // contact law (whose force the recording shares with the next step's first evaluation)
+        // records sample by sample.
+        let block = if self.contact.evaluation_cost() > 1 {
+            1
+        } else {
+            BLOCK
+        };
+        let block_work = OBSERVE_WORK / 4 / (sys.dim().max(1) as u64);
+        // per sample: the rail's and the wheel's displacement, the excitation, the evaluations
+        let mut kept = [(0.0, 0.0, 0.0, 0u64); BLOCK];
+        let mut i = 0;
+        while i < total {
+            let mut m = (block as u64).min(total - i) as usize;
+            let mut failed = None;
+            let mut j = 0;
+            while j < m {
+                let ti = (i + j as u64) as f64 * dt;
+                let (x_r, x_w) = sys.outputs(ti, &y);
+                let work = self.integrator.stats(&ws).rhs_evaluations;
+                kept[j] = (x_r, x_w, sys.excitation_at(ti), work);
+                j += 1;
+                if work.saturating_sub(kept[0].3) > block_work {
+                    m = j;
+                }
+                // the block's last step is taken after its samples are recorded
+                if j < m {
+                    let t_next = (i + j as u64) as f64 * dt;
+                    if let Err(e) = self
+                        .integrator
+                        .advance(&sys, &plan, ti, t_next, &mut y, &mut ws)
+                    {
+                        failed = Some((j, e));
+                        break;
+                    }
+                }
             }
-            let sample = Sample::new(ti, f, d, x_w, x_r, r);
-            if recording {
-                recorder.record(&sample);
+            let recorded = failed.as_ref().map_or(m, |f| f.0);
+            for (j, &(x_r, x_w, r, work)) in kept[..recorded].iter().enumerate() {
+                let k = i + j as u64;
+                let tk = k as f64 * dt;
+                let (x_r, x_w, r, d, f) = sys.contact_from(tk, x_r, x_w, r);
+                if !f.is_finite() {
+                    return Err(Error::Diverged {
+                        time_s: tk,
+                        reason: "non-finite contact force",
+                    });
+                }
+                let sample = Sample::new(tk, f, d, x_w, x_r, r);
+                let recording = k >= n_settle;
+                if recording {
+                    recorder.record(&sample);
+                }
+                if cadence.due(work) {
+                    let (stage, done, of) = if recording {
+                        (Stage::Recording, k - n_settle, n_rec)
+                    } else {
+                        (Stage::Settling, k, n_settle)
+                    };
+                    observe::check(
+                        observer,
+                        "run",
+                        Progress::new(stage, done, of, Some(&sample)),
+                    )?;
+                }
             }
-            if cadence.due(self.integrator.stats(&ws).rhs_evaluations) {
-                let (stage, done, of) = if recording {
-                    (Stage::Recording, i - n_settle, n_rec)
-                } else {
-                    (Stage::Settling, i, n_settle)
-                };
-                observe::check(
-                    observer,
-                    "run",
-                    Progress::new(stage, done, of, Some(&sample)),
-                )?;
+            if let Some((_, e)) = failed {
+                return Err(e);
             }
-            if i + 1 < total {
+            i += m as u64;
+            if i < total {
+                let ti = (i - 1) as f64 * dt;
                 self.integrator
-                    .advance(&sys, &plan, ti, (i + 1) as f64 * dt, &mut y, &mut ws)?;
+                    .advance(&sys, &plan, ti, i as f64 * dt, &mut y, &mut ws)?;
             }
         }
         recorder.finish(&info, self.integrator.stats(&ws))
