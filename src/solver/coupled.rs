@@ -138,7 +138,8 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> Couple
     /// excitation `r = r(t)`.
     #[inline(always)]
     pub fn contact_from(&self, t: f64, x_r: f64, x_w: f64, r: f64) -> (f64, f64, f64, f64, f64) {
-        let d = x_w - x_r - r;
+        // the rail's displacement, the freshest of the three within a step, enters last
+        let d = (x_w - r) - x_r;
         let c = self.track.contact_compliance_at(t);
         // a NaN compression (a NaN excitation) must not pass as loss of contact
         let f = if d.is_nan() {

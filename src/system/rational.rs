@@ -224,7 +224,9 @@ impl Rational {
             *d0 = w0 * z1;
             *d1 = w0 * z2;
             *d2 = w0 * z3;
-            *d3 = w0 * (u - a4 * z0 - a3 * z1 - a2 * z2 - a1 * z3);
+            // the input (the contact force, the last value a step computes) enters last: two
+            // operations after it instead of five on the step's critical path
+            *d3 = w0 * (u - (a4 * z0 + a3 * z1 + a2 * z2 + a1 * z3));
             return;
         }
         let n = self.a_scaled.len();

@@ -21,6 +21,9 @@ use num_complex::Complex64;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigidWheel {
     mass_kg: f64,
+    /// `1/M`, 1/kg: the input gain of the realisation, so that the derivative multiplies (a
+    /// division's latency sat on the step's critical path) and matches the realisation bit for bit
+    inverse_mass: f64,
 }
 
 impl RigidWheel {
@@ -29,8 +32,10 @@ impl RigidWheel {
     /// # Errors
     /// A mass outside [`MASS_KG`](crate::limits::MASS_KG).
     pub fn new(mass_kg: f64) -> Result<Self> {
+        let mass_kg = validate::in_limits("mass_kg", mass_kg, &crate::limits::MASS_KG)?;
         Ok(Self {
-            mass_kg: validate::in_limits("mass_kg", mass_kg, &crate::limits::MASS_KG)?,
+            mass_kg,
+            inverse_mass: 1.0 / mass_kg,
         })
     }
 
@@ -43,7 +48,10 @@ impl RigidWheel {
 impl Default for RigidWheel {
     /// The half wheelset of 600 kg.
     fn default() -> Self {
-        Self { mass_kg: 600.0 }
+        Self {
+            mass_kg: 600.0,
+            inverse_mass: 1.0 / 600.0,
+        }
     }
 }
 
@@ -61,14 +69,14 @@ impl StateSpaceModel for RigidWheel {
     fn state_space(&self) -> Result<StateSpace> {
         StateSpace::new(
             dmatrix![0.0, 1.0; 0.0, 0.0],
-            dvector![0.0, 1.0 / self.mass_kg],
+            dvector![0.0, self.inverse_mass],
             dvector![1.0, 0.0],
         )
     }
     #[inline(always)]
     fn derivative(&self, x: &[f64], u: f64, dx: &mut [f64]) {
         dx[0] = x[1];
-        dx[1] = u / self.mass_kg;
+        dx[1] = u * self.inverse_mass;
     }
     #[inline(always)]
     fn output(&self, x: &[f64]) -> f64 {
