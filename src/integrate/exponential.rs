@@ -514,31 +514,36 @@ fn step<S: OdeSystem>(
     let u0 = n_start + f0 - k0 * d0 - k0 * r0;
     // the known part of y⁺ (everything but the end value of N's hold)
     let (g0, g1, g2) = (st.g[0].as_slice(), st.g[1].as_slice(), st.g[2].as_slice());
-    let phi = &st.phi;
     let ge = st.ge.as_slice();
     let n = y.len();
-    match pi.rest.as_ref().map(|r| r.as_slice()) {
+    let rest = pi.rest.as_ref().map(|r| r.as_slice());
+    // Φ y (or Φ δ) column by column, each row summed in the order of the columns: contiguous,
+    // and the same sums as row by row
+    let p = &mut p[..n];
+    p.fill(0.0);
+    for (j, column) in st.phi.as_slice().chunks_exact(n).enumerate() {
+        let yj = match rest {
+            Some(rest) => y[j] - rest[j],
+            None => y[j],
+        };
+        for (pv, a) in p.iter_mut().zip(column) {
+            *pv += a * yj;
+        }
+    }
+    match rest {
         // in the deviation from rest: δ⁺ = Φ δ + the held inputs less their resting value
         Some(rest) => {
-            for (i, pv) in p.iter_mut().enumerate().take(n) {
-                let mut acc = 0.0;
-                for (j, (yj, sj)) in y.iter().zip(rest).enumerate() {
-                    acc += phi[(i, j)] * (yj - sj);
-                }
-                *pv = rest[i] + acc + g0[i] * (n_start - k0 * r0)
+            for (i, pv) in p.iter_mut().enumerate() {
+                *pv = rest[i] + *pv + g0[i] * (n_start - k0 * r0)
                     - g1[i] * (n_start + k0 * r_lin)
                     - g2[i] * k0 * r_quad;
             }
         }
         None => {
-            for (i, pv) in p.iter_mut().enumerate().take(n) {
-                let mut acc = 0.0;
-                for (j, yj) in y.iter().enumerate() {
-                    acc += phi[(i, j)] * yj;
-                }
+            for (i, pv) in p.iter_mut().enumerate() {
                 // N held linearly from n_start to the unknown n_end: g1 carries n_end − n_start
                 *pv =
-                    acc + g0[i] * u0 + ge[i] - g1[i] * (n_start + k0 * r_lin) - g2[i] * k0 * r_quad;
+                    *pv + g0[i] * u0 + ge[i] - g1[i] * (n_start + k0 * r_lin) - g2[i] * k0 * r_quad;
             }
         }
     }
