@@ -4,8 +4,10 @@
 //! sweeps on 2 threads against 1 (results compared bit for bit).
 //!
 //! Run on an otherwise idle machine: `cargo run --release --features parallel,serde --example
-//! performance` (medians of repeated wall-clock timings; the criterion benches in `benches/` give
-//! the same quantities with confidence intervals).
+//! performance`. Each time is the fastest of repeated wall-clock runs, and the two sides of a
+//! ratio run alternately, so that a busy (virtual) machine, which only ever adds time, disturbs
+//! the ratios least; the criterion benches in `benches/` give the same quantities with
+//! confidence intervals.
 
 #[path = "../benches/common/hand_loop.rs"]
 mod hand_loop;
@@ -23,18 +25,23 @@ use wheelrail::solver::{InteractionSolver, PeakRecorder, RunSettings};
 use wheelrail::study::{RoughnessStudy, StudyCase, StudyConfig};
 use wheelrail::wheel::{MassSpringWheel, ModalWheel, RigidWheel, WheelModel};
 
-/// Median wall time of `reps` calls, s.
-fn median(reps: usize, mut f: impl FnMut()) -> f64 {
-    f(); // warm up
-    let mut t: Vec<f64> = (0..reps)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed().as_secs_f64()
-        })
-        .collect();
-    t.sort_by(f64::total_cmp);
-    t[reps / 2]
+/// The fastest wall time of `reps` calls of `a` and of `b`, taken alternately, s.
+fn fastest_pair(reps: usize, mut a: impl FnMut(), mut b: impl FnMut()) -> (f64, f64) {
+    let time = |f: &mut dyn FnMut()| {
+        let s = Instant::now();
+        f();
+        s.elapsed().as_secs_f64()
+    };
+    a(); // warm up
+    b();
+    (0..reps).fold((f64::INFINITY, f64::INFINITY), |(ta, tb), _| {
+        (ta.min(time(&mut a)), tb.min(time(&mut b)))
+    })
+}
+
+/// The fastest wall time of `reps` calls, s.
+fn fastest(reps: usize, f: impl FnMut()) -> f64 {
+    fastest_pair(reps, f, || {}).0
 }
 
 fn settings(fs: f64, duration: f64, settle: f64, load: f64) -> RunSettings {
@@ -47,11 +54,13 @@ fn settings(fs: f64, duration: f64, settle: f64, load: f64) -> RunSettings {
         .expect("valid settings")
 }
 
-fn per_sample<W: WheelModel + Clone, I: wheelrail::integrate::Integrator>(
+/// A run of `n` samples at 102.4 kHz under a 10 µm sinusoid at 800 Hz (the hand loop's model
+/// with `wheel`), as a closure.
+fn sample_run<W: WheelModel + Clone, I: wheelrail::integrate::Integrator>(
     wheel: &W,
     integrator: I,
     n: u64,
-) -> f64 {
+) -> impl FnMut() {
     let fs = 102_400.0;
     let st = settings(fs, n as f64 / fs, 0.0, 100e3);
     let solver = InteractionSolver::new(
@@ -61,16 +70,16 @@ fn per_sample<W: WheelModel + Clone, I: wheelrail::integrate::Integrator>(
         integrator,
     );
     let sine = Sinusoid::new(10e-6, 800.0).expect("valid");
-    median(7, || {
+    move || {
         std::hint::black_box(
             solver
                 .run_with(&sine, &st, PeakRecorder::default(), &mut Quiet)
                 .expect("run"),
         );
-    }) / n as f64
+    }
 }
 
-/// The median wall time of `reps` runs of `duration` s after `settle` s at 65.5 kHz, s: with a
+/// The fastest wall time of `reps` runs of `duration` s after `settle` s at 65.5 kHz, s: with a
 /// one-sample duration all set-up and no stepping, with 0.25 s + 0.1 s one Fig. 4 case.
 fn run_s<W: WheelModel + Clone>(
     wheel: &W,
@@ -87,7 +96,7 @@ fn run_s<W: WheelModel + Clone>(
         Rk4::default(),
     );
     let sine = Sinusoid::new(1e-6, 800.0)?;
-    Ok(median(reps, || {
+    Ok(fastest(reps, || {
         std::hint::black_box(
             solver
                 .run_with(&sine, &st, PeakRecorder::default(), &mut Quiet)
@@ -130,16 +139,38 @@ fn main() -> wheelrail::Result<()> {
         rows.push((what.into(), format!("{ratio:.3}"), target.into(), note));
     };
 
-    // 1. the generic RK4 path against the hand-specialised loop of the same model
-    let n = 102_400;
+    // 1. the generic RK4 path against the hand-specialised loop of the same model, in runs of
+    // 20 000 steps taken alternately
+    let n = 20_000;
     let hand = hand_loop::HandModel::standard(100e3);
-    let t_hand = median(7, || {
-        std::hint::black_box(hand.run(n, 102_400.0));
-    }) / n as f64;
-    let t_hand_rec = median(7, || {
-        std::hint::black_box(hand.run_recording(n, 102_400.0));
-    }) / n as f64;
-    let t_lib = per_sample(&RigidWheel::default(), Rk4::one_step_per_sample(), n);
+    let (t_lib, t_hand) = fastest_pair(
+        101,
+        sample_run(&RigidWheel::default(), Rk4::one_step_per_sample(), n),
+        || {
+            std::hint::black_box(
+                std::hint::black_box(&hand).run(std::hint::black_box(n), 102_400.0),
+            );
+        },
+    );
+    let (t_hand_rec, t_hand2) = fastest_pair(
+        101,
+        || {
+            std::hint::black_box(
+                std::hint::black_box(&hand).run_recording(std::hint::black_box(n), 102_400.0),
+            );
+        },
+        || {
+            std::hint::black_box(
+                std::hint::black_box(&hand).run(std::hint::black_box(n), 102_400.0),
+            );
+        },
+    );
+    let (t_lib, t_hand, t_hand_rec, t_hand2) = (
+        t_lib / n as f64,
+        t_hand / n as f64,
+        t_hand_rec / n as f64,
+        t_hand2 / n as f64,
+    );
     row(
         "RK4, rigid wheel: library / hand-specialised loop",
         t_lib / t_hand,
@@ -151,37 +182,55 @@ fn main() -> wheelrail::Result<()> {
             if t_lib / t_hand <= 1.05 {
                 "met"
             } else {
-                "not met: stack-held (const-generic) stage vectors made no measurable difference when tried, and recording the force costs the hand loop little (next row), so the rest is the generic path's bookkeeping (checks per output interval, the excitation and force caches, the models' calls through their traits)"
+                "not met. The step is latency-bound: its critical path runs through each stage's \
+                 compression, the Hertz law's square root and the track's derivative. The library \
+                 keeps that path as short as the hand loop's (the force enters each derivative \
+                 last) and records samples in blocks, after their steps; what remains is that its \
+                 stage vectors pass through memory between the integrator and the models (a store \
+                 and a load on the path at every stage), where the hand loop, inlined whole with \
+                 fixed sizes, keeps them in registers. Stack-held (const-generic) stage vectors \
+                 did not remove it when tried: the split between track and wheel states is known \
+                 only at run time"
             }
         ),
     );
     row(
         "hand loop keeping the force's peak and minimum / hand loop",
-        t_hand_rec / t_hand,
+        t_hand_rec / t_hand2,
         "—",
         format!(
             "{:.0} ns vs {:.0} ns per step: the hand loop also computing the force at each sample and keeping what the library's PeakRecorder keeps",
             1e9 * t_hand_rec,
-            1e9 * t_hand
+            1e9 * t_hand2
         ),
     );
 
     // 2. exponential against RK4 per output sample at 102.4 kHz
-    let wheels: [(&str, f64, f64); 3] = [
-        (
+    let per_sample = |name: &str, e: (f64, f64)| (name.to_string(), e.0 / n as f64, e.1 / n as f64);
+    let wheels = [
+        per_sample(
             "rigid",
-            per_sample(&RigidWheel::default(), Exponential::default(), n),
-            per_sample(&RigidWheel::default(), Rk4::default(), n),
+            fastest_pair(
+                21,
+                sample_run(&RigidWheel::default(), Exponential::default(), n),
+                sample_run(&RigidWheel::default(), Rk4::default(), n),
+            ),
         ),
-        (
+        per_sample(
             "mass–spring",
-            per_sample(&MassSpringWheel::default(), Exponential::default(), n),
-            per_sample(&MassSpringWheel::default(), Rk4::default(), n),
+            fastest_pair(
+                21,
+                sample_run(&MassSpringWheel::default(), Exponential::default(), n),
+                sample_run(&MassSpringWheel::default(), Rk4::default(), n),
+            ),
         ),
-        (
+        per_sample(
             "12-mode",
-            per_sample(&ModalWheel::synthetic_freight(), Exponential::default(), n),
-            per_sample(&ModalWheel::synthetic_freight(), Rk4::default(), n),
+            fastest_pair(
+                21,
+                sample_run(&ModalWheel::synthetic_freight(), Exponential::default(), n),
+                sample_run(&ModalWheel::synthetic_freight(), Rk4::default(), n),
+            ),
         ),
     ];
     for (name, e, r) in wheels {
@@ -193,6 +242,72 @@ fn main() -> wheelrail::Result<()> {
                 "{:.0} ns vs {:.0} ns (the exponential step is a dense n × n product; RK4 takes as many substeps as the stiffest mode needs)",
                 1e9 * e,
                 1e9 * r
+            ),
+        );
+    }
+
+    // the Fig. 4 quantity at half the study's rate: the exponential integrator at 32.768 kHz
+    // against RK4 at 65.536 kHz on the same roughness history (the check of
+    // tests/exponential.rs), its worst band difference and its time
+    {
+        use wheelrail::roughness::Synthesis;
+        use wheelrail::spectrum::{BandSet, BandSpectrum, Reference};
+        let (v, fs, load) = (100.0 / 3.6, 16_384.0, 100e3);
+        let history = PaperRoughness::Moderate.spectrum(v)?.synthesize(
+            &Synthesis::builder()
+                .speed_m_per_s(v)
+                .sample_rate_hz(fs)
+                .samples(16_384)
+                .seed(11)
+                .build()?,
+        )?;
+        let st = |rate: f64| settings(rate, 1.0, 0.25, load);
+        let (w, t, c) = (
+            MassSpringWheel::default(),
+            presets::standard_track_fit(),
+            presets::hertz(),
+        );
+        let exp = InteractionSolver::new(w, t.clone(), c, Exponential::default());
+        let rk4 = InteractionSolver::new(w, t, c, Rk4::default());
+        let (a, b) = (
+            exp.run(&history, &st(2.0 * fs))?,
+            rk4.run(&history, &st(4.0 * fs))?,
+        );
+        let spectrum = |f: Vec<f64>| -> wheelrail::Result<BandSpectrum> {
+            let fluct: Vec<f64> = f.iter().map(|x| x - load).collect();
+            BandSpectrum::from_signal(&fluct, fs, BandSet::rolling_noise(), Reference::Force)
+        };
+        let worst = spectrum(a.force_n().iter().step_by(2).copied().collect())?
+            .difference_db(&spectrum(b.force_n().iter().step_by(4).copied().collect())?)?
+            .iter()
+            .fold(0.0f64, |m, d| m.max(d.abs()));
+        let (t_exp, t_rk4) = fastest_pair(
+            5,
+            || {
+                let _ = std::hint::black_box(exp.run_with(
+                    &history,
+                    &st(2.0 * fs),
+                    PeakRecorder::default(),
+                    &mut Quiet,
+                ));
+            },
+            || {
+                let _ = std::hint::black_box(rk4.run_with(
+                    &history,
+                    &st(4.0 * fs),
+                    PeakRecorder::default(),
+                    &mut Quiet,
+                ));
+            },
+        );
+        row(
+            "Fig. 4 case (mass–spring wheel, moderate roughness, 100 kN, 1 s): exponential at 32.8 kHz / RK4 at 65.5 kHz",
+            t_exp / t_rk4,
+            "< 1",
+            format!(
+                "{:.1} ms vs {:.1} ms; force band levels 50–5000 Hz within {worst:.3} dB of RK4's (target 0.05 dB)",
+                1e3 * t_exp,
+                1e3 * t_rk4
             ),
         );
     }
@@ -226,12 +341,15 @@ fn main() -> wheelrail::Result<()> {
     };
     let converged = flat_run(false, 409_600.0)?;
     let (p_rk4, p_exp) = (flat_run(false, 102_400.0)?, flat_run(true, 6_400.0)?);
-    let t_rk4 = median(7, || {
-        let _ = flat_run(false, 102_400.0);
-    });
-    let t_exp = median(7, || {
-        let _ = flat_run(true, 6_400.0);
-    });
+    let (t_rk4, t_exp) = fastest_pair(
+        7,
+        || {
+            let _ = flat_run(false, 102_400.0);
+        },
+        || {
+            let _ = flat_run(true, 6_400.0);
+        },
+    );
     row(
         "2 mm flat, 30 km/h: exponential at 6.4 kHz / RK4 at 102.4 kHz",
         t_exp / t_rk4,
@@ -298,12 +416,15 @@ fn main() -> wheelrail::Result<()> {
         serial == parallel,
         "the study differs between 1 and 2 threads"
     );
-    let t1 = median(9, || {
-        let _ = one.install(|| study.sweep(&cases));
-    });
-    let t2 = median(9, || {
-        let _ = two.install(|| study.sweep(&cases));
-    });
+    let (t1, t2) = fastest_pair(
+        9,
+        || {
+            let _ = one.install(|| study.sweep(&cases));
+        },
+        || {
+            let _ = two.install(|| study.sweep(&cases));
+        },
+    );
     row(
         "Fig. 4 study (28 cases, 0.25 s each): 1 thread / 2 threads",
         t1 / t2,
@@ -327,12 +448,15 @@ fn main() -> wheelrail::Result<()> {
     let s1 = one.install(|| sweep.run_observed(&all, &Quiet))?;
     let s2 = two.install(|| sweep.run_observed(&all, &Quiet))?;
     assert!(s1 == s2, "the flat sweep differs between 1 and 2 threads");
-    let t1 = median(9, || {
-        let _ = one.install(|| sweep.run_observed(&all, &Quiet));
-    });
-    let t2 = median(9, || {
-        let _ = two.install(|| sweep.run_observed(&all, &Quiet));
-    });
+    let (t1, t2) = fastest_pair(
+        9,
+        || {
+            let _ = one.install(|| sweep.run_observed(&all, &Quiet));
+        },
+        || {
+            let _ = two.install(|| sweep.run_observed(&all, &Quiet));
+        },
+    );
     row(
         "Fig. 9 flat speed sweep (12 speeds): 1 thread / 2 threads",
         t1 / t2,
@@ -345,8 +469,9 @@ fn main() -> wheelrail::Result<()> {
     let _ = writeln!(
         page,
         "Measured by `cargo run --release --features parallel,serde --example performance`, which \
-         rewrites this page (medians of repeated wall-clock timings; the criterion benches in \
-         `benches/` measure the same quantities with confidence intervals). Machine: {}.\n",
+         rewrites this page (each time is the fastest of repeated wall-clock runs, the two sides of \
+         a ratio taken alternately; the criterion benches in `benches/` measure the same \
+         quantities with confidence intervals). Machine: {}.\n",
         machine()
     );
     let _ = writeln!(page, "| ratio | value | target | notes |");
