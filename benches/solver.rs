@@ -108,12 +108,12 @@ fn bench_hand_specialised(c: &mut Criterion) {
             p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11],
         );
         let xr = c1 * y[0] + c2 * y[1] + c3 * y[2] + c4 * y[3];
-        let d = y[4] - xr - r;
+        let d = (y[4] - r) - xr;
         let force = if d > 0.0 { c_h * d * d.sqrt() } else { 0.0 };
         dy[0] = w0 * y[1];
         dy[1] = w0 * y[2];
         dy[2] = w0 * y[3];
-        dy[3] = w0 * (force - a4 * y[0] - a3 * y[1] - a2 * y[2] - a1 * y[3]);
+        dy[3] = w0 * (force - (a4 * y[0] + a3 * y[1] + a2 * y[2] + a1 * y[3]));
         dy[4] = y[5];
         dy[5] = (w - force) / m;
     }

@@ -139,8 +139,8 @@ fn main() -> wheelrail::Result<()> {
         rows.push((what.into(), format!("{ratio:.3}"), target.into(), note));
     };
 
-    // 1. the generic RK4 path against the hand-specialised loop of the same model, in runs of
-    // 20 000 steps taken alternately
+    // 1. the generic RK4 path against the hand-specialised loop of the same model that keeps
+    // what the library's PeakRecorder keeps, in runs of 20 000 steps taken alternately
     let n = 20_000;
     let hand = hand_loop::HandModel::standard(100e3);
     let (t_lib, t_hand) = fastest_pair(
@@ -148,7 +148,7 @@ fn main() -> wheelrail::Result<()> {
         sample_run(&RigidWheel::default(), Rk4::one_step_per_sample(), n),
         || {
             std::hint::black_box(
-                std::hint::black_box(&hand).run(std::hint::black_box(n), 102_400.0),
+                std::hint::black_box(&hand).run_recording(std::hint::black_box(n), 102_400.0),
             );
         },
     );
@@ -165,6 +165,26 @@ fn main() -> wheelrail::Result<()> {
             );
         },
     );
+    // the same model: the hand loop's peak force is the library's
+    let lib_peak = InteractionSolver::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::one_step_per_sample(),
+    )
+    .run_with(
+        &Sinusoid::new(10e-6, 800.0)?,
+        &settings(102_400.0, n as f64 / 102_400.0, 0.0, 100e3),
+        PeakRecorder::default(),
+        &mut Quiet,
+    )?
+    .peak_force_n();
+    let hand_peak = hand.run_recording(n, 102_400.0).0;
+    let same = (hand_peak / lib_peak - 1.0).abs();
+    assert!(
+        same < 1e-9,
+        "the hand loop's peak {hand_peak} N is not the library's {lib_peak} N"
+    );
     let (t_lib, t_hand, t_hand_rec, t_hand2) = (
         t_lib / n as f64,
         t_hand / n as f64,
@@ -172,11 +192,11 @@ fn main() -> wheelrail::Result<()> {
         t_hand2 / n as f64,
     );
     row(
-        "RK4, rigid wheel: library / hand-specialised loop",
+        "RK4, rigid wheel, peak and minimum force kept: library / hand-specialised loop",
         t_lib / t_hand,
         "≤ 1.05",
         format!(
-            "{:.0} ns vs {:.0} ns per step, whole runs; {}",
+            "{:.0} ns vs {:.0} ns per step, whole runs (peak forces equal to {same:.1e} relative); {}",
             1e9 * t_lib,
             1e9 * t_hand,
             if t_lib / t_hand <= 1.05 {
@@ -185,21 +205,21 @@ fn main() -> wheelrail::Result<()> {
                 "not met. The step is latency-bound: its critical path runs through each stage's \
                  compression, the Hertz law's square root and the track's derivative. The library \
                  keeps that path as short as the hand loop's (the force enters each derivative \
-                 last) and records samples in blocks, after their steps; what remains is that its \
-                 stage vectors pass through memory between the integrator and the models (a store \
-                 and a load on the path at every stage), where the hand loop, inlined whole with \
-                 fixed sizes, keeps them in registers. Stack-held (const-generic) stage vectors \
-                 did not remove it when tried: the split between track and wheel states is known \
-                 only at run time"
+                 last in both) and records samples in blocks, after their steps; what remains is \
+                 that its stage vectors pass through memory between the integrator and the models \
+                 (a store and a load on the path at every stage), where the hand loop, inlined \
+                 whole with fixed sizes, keeps them in registers. Stack-held (const-generic) stage \
+                 vectors did not remove it when tried: the split between track and wheel states \
+                 is known only at run time"
             }
         ),
     );
     row(
-        "hand loop keeping the force's peak and minimum / hand loop",
+        "hand loop keeping the force's peak and minimum / hand loop keeping the wheel's",
         t_hand_rec / t_hand2,
         "—",
         format!(
-            "{:.0} ns vs {:.0} ns per step: the hand loop also computing the force at each sample and keeping what the library's PeakRecorder keeps",
+            "{:.0} ns vs {:.0} ns per step: the loop of the row above against the same loop keeping only the wheel's largest displacement (the work of recording is within the noise of code placement)",
             1e9 * t_hand_rec,
             1e9 * t_hand2
         ),

@@ -67,14 +67,15 @@ impl HandModel {
     pub fn initial_state(&self) -> [f64; 6] {
         let d0 = (self.preload_n / self.c_h).powf(2.0 / 3.0);
         let z0 = self.preload_n / self.a[3];
-        [z0, 0.0, 0.0, 0.0, self.c[3] * z0 + d0, 0.0]
+        // the rail under the contact is `c · z` = c[0] z0 at rest
+        [z0, 0.0, 0.0, 0.0, self.c[0] * z0 + d0, 0.0]
     }
 
     #[inline(always)]
     fn f(&self, y: &[f64; 6], r: f64) -> [f64; 6] {
         let (w0, a, c) = (self.w0, self.a, self.c);
         let xr = c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3];
-        let d = y[4] - xr - r;
+        let d = (y[4] - r) - xr;
         let force = if d > 0.0 {
             self.c_h * d * d.sqrt()
         } else {
@@ -84,7 +85,8 @@ impl HandModel {
             w0 * y[1],
             w0 * y[2],
             w0 * y[3],
-            w0 * (force - a[3] * y[0] - a[2] * y[1] - a[1] * y[2] - a[0] * y[3]),
+            // the force, the step's last value, enters last (as in the library)
+            w0 * (force - (a[3] * y[0] + a[2] * y[1] + a[1] * y[2] + a[0] * y[3])),
             y[5],
             (self.preload_n - force) / self.mass_kg,
         ]
@@ -145,7 +147,7 @@ impl HandModel {
         let (mut peak, mut min) = (f64::NEG_INFINITY, f64::INFINITY);
         for i in 0..n {
             let r = self.excitation(i as f64 * h, h);
-            let d = y[4] - (c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3]) - r.0;
+            let d = (y[4] - r.0) - (c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3]);
             let force = if d > 0.0 { c_h * d * d.sqrt() } else { 0.0 };
             peak = peak.max(force);
             min = min.min(force);
