@@ -143,28 +143,21 @@ fn main() -> wheelrail::Result<()> {
     // what the library's PeakRecorder keeps, in runs of 20 000 steps taken alternately
     let n = 20_000;
     let hand = hand_loop::HandModel::standard(100e3);
+    // the inputs pass through black_box, so that the runs are not hoisted out of the timing
+    let hand_recording = || {
+        std::hint::black_box(
+            std::hint::black_box(&hand).run_recording(std::hint::black_box(n), 102_400.0),
+        );
+    };
+    let hand_plain = || {
+        std::hint::black_box(std::hint::black_box(&hand).run(std::hint::black_box(n), 102_400.0));
+    };
     let (t_lib, t_hand) = fastest_pair(
         101,
         sample_run(&RigidWheel::default(), Rk4::one_step_per_sample(), n),
-        || {
-            std::hint::black_box(
-                std::hint::black_box(&hand).run_recording(std::hint::black_box(n), 102_400.0),
-            );
-        },
+        hand_recording,
     );
-    let (t_hand_rec, t_hand2) = fastest_pair(
-        101,
-        || {
-            std::hint::black_box(
-                std::hint::black_box(&hand).run_recording(std::hint::black_box(n), 102_400.0),
-            );
-        },
-        || {
-            std::hint::black_box(
-                std::hint::black_box(&hand).run(std::hint::black_box(n), 102_400.0),
-            );
-        },
-    );
+    let (t_hand_rec, t_hand2) = fastest_pair(101, hand_recording, hand_plain);
     // the same model: the hand loop's peak force is the library's
     let lib_peak = InteractionSolver::new(
         RigidWheel::default(),

@@ -422,7 +422,8 @@ impl<C: ContactLaw, I: Integrator, E: Excitation + ?Sized> System<'_, C, I, E> {
         );
         let u_rz = xv + e * xr;
         let u_ry = xl + h * xr;
-        let d = (u_wz - self.excitation.displacement_m(t)) - u_rz;
+        let d =
+            crate::solver::coupled::compression_m(u_wz, u_rz, self.excitation.displacement_m(t));
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
         // the rail's lateral velocity at the contact is g0 + g1 F_y
         let g0 = || dot(&self.ca_l, zl) + h * dot(&self.ca_r, zr);

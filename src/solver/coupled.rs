@@ -65,6 +65,15 @@ pub(crate) fn series_force<C: ContactLaw + ?Sized>(contact: &C, delta: f64, t: f
     f
 }
 
+/// The contact compression `d = x_w − x_r − r` (m) of every solver, formed as
+/// `(x_w − r) − x_r`: the rail's displacement, the freshest of the three within an integrator
+/// stage, enters last, one operation before the force instead of two. One function, so that the
+/// solvers round alike (a one-wheel set is bit-identical to the single-wheel run).
+#[inline(always)]
+pub(crate) fn compression_m(x_w: f64, x_r: f64, r: f64) -> f64 {
+    (x_w - r) - x_r
+}
+
 /// The realisation of a model, checked against its declared state count.
 pub(crate) fn checked_state_space<M: StateSpaceModel + ?Sized>(
     m: &M,
@@ -138,22 +147,21 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> Couple
     /// excitation `r = r(t)`.
     #[inline(always)]
     pub fn contact_from(&self, t: f64, x_r: f64, x_w: f64, r: f64) -> (f64, f64, f64, f64, f64) {
-        // the rail's displacement, the freshest of the three within a step, enters last
-        let d = (x_w - r) - x_r;
+        let d = compression_m(x_w, x_r, r);
         let c = self.track.contact_compliance_at(t);
         // a NaN compression (a NaN excitation) must not pass as loss of contact
         let f = if d.is_nan() {
             f64::NAN
+        } else if !self.cache_force {
+            series_force(self.contact, d, t, c)
         } else {
-            let (tc, dc, fc) = self.last_f.get();
-            if !self.cache_force {
-                series_force(self.contact, d, t, c)
-            } else if tc == t.to_bits() && dc == d.to_bits() {
-                fc
-            } else {
-                let f = series_force(self.contact, d, t, c);
-                self.last_f.set((t.to_bits(), d.to_bits(), f));
-                f
+            match self.last_f.get() {
+                (tc, dc, fc) if tc == t.to_bits() && dc == d.to_bits() => fc,
+                _ => {
+                    let f = series_force(self.contact, d, t, c);
+                    self.last_f.set((t.to_bits(), d.to_bits(), f));
+                    f
+                }
             }
         };
         if c > 0.0 {

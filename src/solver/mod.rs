@@ -308,11 +308,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
         // ends early once it has done a quarter of the work between observer calls; a costly
         // contact law (whose force the recording shares with the next step's first evaluation)
         // records sample by sample.
-        let block = if self.contact.evaluation_cost() > 1 {
-            1
-        } else {
-            BLOCK
-        };
+        let block = if sys.cache_force { 1 } else { BLOCK };
         let block_work = OBSERVE_WORK / 4 / (sys.dim().max(1) as u64);
         // per sample: the rail's and the wheel's displacement, the excitation, the evaluations
         let mut kept = [(0.0, 0.0, 0.0, 0u64); BLOCK];

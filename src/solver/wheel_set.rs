@@ -344,7 +344,11 @@ impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
             let x_w = self
                 .wheel
                 .output(&ws[i * self.n_wheel..(i + 1) * self.n_wheel]);
-            let d = (x_w - self.excitations[i].displacement_m(t)) - x_r;
+            let d = crate::solver::coupled::compression_m(
+                x_w,
+                x_r,
+                self.excitations[i].displacement_m(t),
+            );
             let c = self.rail.residual_compliance_m_per_n(x);
             *fi = if d.is_nan() {
                 f64::NAN

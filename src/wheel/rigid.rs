@@ -32,11 +32,15 @@ impl RigidWheel {
     /// # Errors
     /// A mass outside [`MASS_KG`](crate::limits::MASS_KG).
     pub fn new(mass_kg: f64) -> Result<Self> {
-        let mass_kg = validate::in_limits("mass_kg", mass_kg, &crate::limits::MASS_KG)?;
-        Ok(Self {
+        validate::in_limits("mass_kg", mass_kg, &crate::limits::MASS_KG).map(Self::of_valid_mass)
+    }
+
+    /// The wheel of a mass already checked.
+    fn of_valid_mass(mass_kg: f64) -> Self {
+        Self {
             mass_kg,
             inverse_mass: 1.0 / mass_kg,
-        })
+        }
     }
 
     /// The mass, kg.
@@ -48,10 +52,7 @@ impl RigidWheel {
 impl Default for RigidWheel {
     /// The half wheelset of 600 kg.
     fn default() -> Self {
-        Self {
-            mass_kg: 600.0,
-            inverse_mass: 1.0 / 600.0,
-        }
+        Self::of_valid_mass(600.0)
     }
 }
 
