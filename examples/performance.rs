@@ -23,7 +23,44 @@ use wheelrail::roughness::PaperRoughness;
 use wheelrail::scenario::Sweep;
 use wheelrail::solver::{InteractionSolver, PeakRecorder, RunSettings};
 use wheelrail::study::{RoughnessStudy, StudyCase, StudyConfig};
+use wheelrail::system::{Receptance, StateSpace, StateSpaceModel};
+use wheelrail::num_complex::Complex64;
 use wheelrail::wheel::{MassSpringWheel, ModalWheel, RigidWheel, WheelModel};
+
+/// A wheel as a user would write it: `wheel` with every method forwarded but `fixed_form`, so
+/// that the solver steps it in its generic loop (slices of a run-time length).
+#[derive(Clone)]
+struct UserWheel<W>(W);
+
+impl<W: Receptance> Receptance for UserWheel<W> {
+    fn receptance(&self, omega_rad_per_s: f64) -> Complex64 {
+        self.0.receptance(omega_rad_per_s)
+    }
+}
+impl<W: StateSpaceModel> StateSpaceModel for UserWheel<W> {
+    fn state_dim(&self) -> usize {
+        self.0.state_dim()
+    }
+    fn state_space(&self) -> wheelrail::Result<StateSpace> {
+        self.0.state_space()
+    }
+    #[inline]
+    fn derivative(&self, state: &[f64], input_n: f64, d_state: &mut [f64]) {
+        self.0.derivative(state, input_n, d_state)
+    }
+    #[inline]
+    fn output(&self, state: &[f64]) -> f64 {
+        self.0.output(state)
+    }
+}
+impl<W: WheelModel> WheelModel for UserWheel<W> {
+    fn rest_state(&self, x: f64, state: &mut [f64]) {
+        self.0.rest_state(x, state)
+    }
+    fn total_mass_kg(&self) -> f64 {
+        self.0.total_mass_kg()
+    }
+}
 
 /// The fastest wall time of `reps` calls of `a` and of `b`, taken alternately, s.
 fn fastest_pair(reps: usize, mut a: impl FnMut(), mut b: impl FnMut()) -> (f64, f64) {
@@ -193,17 +230,15 @@ fn main() -> wheelrail::Result<()> {
             1e9 * t_lib,
             1e9 * t_hand,
             if t_lib / t_hand <= 1.05 {
-                "met"
+                "met: the crate's own models (the rational track of order 4, the rigid and the \
+                 mass–spring wheel) are stepped in a fixed-size RK4 loop, their states in stack \
+                 arrays and the right-hand side inlined, bit-identical to the generic loop \
+                 (tests/fixed_loop.rs)"
             } else {
-                "not met. The step is latency-bound: its critical path runs through each stage's \
-                 compression, the Hertz law's square root and the track's derivative. The library \
-                 keeps that path as short as the hand loop's (the force enters each derivative \
-                 last in both) and records samples in blocks, after their steps; what remains is \
-                 that its stage vectors pass through memory between the integrator and the models \
-                 (a store and a load on the path at every stage), where the hand loop, inlined \
-                 whole with fixed sizes, keeps them in registers. Stack-held (const-generic) stage \
-                 vectors did not remove it when tried: the split between track and wheel states \
-                 is known only at run time"
+                "not met on this run. The crate's own models are stepped in a fixed-size RK4 \
+                 loop, their states in stack arrays and the right-hand side inlined, as in the \
+                 hand loop; the step is latency-bound (each stage's compression, the Hertz law's \
+                 square root and the track's derivative), so a busy machine moves this ratio"
             }
         ),
     );
@@ -215,6 +250,39 @@ fn main() -> wheelrail::Result<()> {
             "{:.0} ns vs {:.0} ns per step: the loop of the row above against the same loop keeping only the wheel's largest displacement (the work of recording is within the noise of code placement)",
             1e9 * t_hand_rec,
             1e9 * t_hand2
+        ),
+    );
+
+    // the generic loop, which a user's own model takes, against the fixed one
+    let (t_user, t_fixed) = fastest_pair(
+        101,
+        sample_run(&UserWheel(RigidWheel::default()), Rk4::one_step_per_sample(), n),
+        sample_run(&RigidWheel::default(), Rk4::one_step_per_sample(), n),
+    );
+    row(
+        "RK4, rigid wheel: a user's wheel (generic loop) / the crate's (fixed-size loop)",
+        t_user / t_fixed,
+        "—",
+        format!(
+            "{:.0} ns vs {:.0} ns per step: the same wheel behind a wrapper that forwards all but its fixed form, so that the solver steps slices of a run-time length (the results are bit-identical)",
+            1e9 * t_user / n as f64,
+            1e9 * t_fixed / n as f64
+        ),
+    );
+    let ms = MassSpringWheel::default();
+    let (t_user, t_fixed) = fastest_pair(
+        21,
+        sample_run(&UserWheel(ms), Rk4::default(), n),
+        sample_run(&ms, Rk4::default(), n),
+    );
+    row(
+        "RK4, mass–spring wheel: a user's wheel (generic loop) / the crate's (fixed-size loop)",
+        t_user / t_fixed,
+        "—",
+        format!(
+            "{:.0} ns vs {:.0} ns per sample at 102.4 kHz (automatic substeps)",
+            1e9 * t_user / n as f64,
+            1e9 * t_fixed / n as f64
         ),
     );
 

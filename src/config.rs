@@ -76,6 +76,9 @@ macro_rules! any_linear_model {
             fn output(&self, state: &[f64]) -> f64 {
                 match self { $( $name::$variant(m) => m.output(state), )* }
             }
+            fn fixed_form(&self) -> Option<crate::system::FixedForm> {
+                match self { $( $name::$variant(m) => m.fixed_form(), )* }
+            }
         }
     };
 }
@@ -285,6 +288,12 @@ impl Integrator for AnyIntegrator {
         match (self, plan) {
             (AnyIntegrator::Rk4(i), AnyPlan::Rk4(p)) => i.steps_per_output(p),
             (AnyIntegrator::Exponential(i), AnyPlan::Exponential(p)) => i.steps_per_output(p),
+            _ => None,
+        }
+    }
+    fn classical_rk4(&self, plan: &AnyPlan) -> Option<Rk4Plan> {
+        match (self, plan) {
+            (AnyIntegrator::Rk4(i), AnyPlan::Rk4(p)) => i.classical_rk4(p),
             _ => None,
         }
     }

@@ -252,6 +252,15 @@ pub trait Integrator: Send + Sync {
         None
     }
 
+    /// If this integrator is the classical RK4 method, its plan (`None` by default). The
+    /// [`InteractionSolver`](crate::solver::InteractionSolver) then steps models that have a
+    /// [`FixedForm`](crate::system::FixedForm) in its fixed-size loop of the same method, with
+    /// bit-identical results; an integrator that returns a plan must be exactly [`Rk4`]'s
+    /// `advance` with it.
+    fn classical_rk4(&self, _plan: &Self::Plan) -> Option<Rk4Plan> {
+        None
+    }
+
     /// Advances `y` from `t0` to `t1` (one output interval), in place.
     ///
     /// # Errors
@@ -285,6 +294,9 @@ impl<I: Integrator + ?Sized> Integrator for &I {
     }
     fn steps_per_output(&self, plan: &Self::Plan) -> Option<u64> {
         (**self).steps_per_output(plan)
+    }
+    fn classical_rk4(&self, plan: &Self::Plan) -> Option<Rk4Plan> {
+        (**self).classical_rk4(plan)
     }
     fn advance<S: OdeSystem>(
         &self,

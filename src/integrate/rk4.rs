@@ -232,6 +232,10 @@ impl Integrator for Rk4 {
         Some(plan.0 as u64)
     }
 
+    fn classical_rk4(&self, plan: &Rk4Plan) -> Option<Rk4Plan> {
+        Some(*plan)
+    }
+
     #[inline(always)]
     fn advance<S: OdeSystem>(
         &self,

@@ -12,6 +12,7 @@
 //!   [`MovingLoadRail`](crate::track::MovingLoadRail), each on its own contact.
 
 pub(crate) mod coupled;
+mod fixed;
 mod record;
 mod settings;
 mod wheel_set;
@@ -26,13 +27,14 @@ pub use wheel_set::{WheelSetRun, WheelSetSolver};
 use crate::contact::{ContactLaw, LinearContact};
 use crate::error::{Error, Result};
 use crate::excitation::{check_finite, Excitation};
-use crate::integrate::{Integrator, OdeSystem};
+use crate::integrate::{Integrator, OdeSystem, StepStats};
 use crate::limits::{MAX_STATES, MAX_TOTAL_STEPS};
 use crate::observe::{self, Observer, Progress, Quiet, Stage};
 use crate::system::StateSpace;
 use crate::track::TrackModel;
 use crate::wheel::WheelModel;
 use coupled::{checked_state_space, coupled_matrix, Coupled};
+use fixed::{Drive, Stepper};
 use nalgebra::DVector;
 use std::cell::Cell;
 
@@ -290,15 +292,94 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             cache_force: self.contact.evaluation_cost() > 1,
         };
         let plan = checked_plan(&self.integrator, &sys, settings)?;
-        let mut y = self.static_equilibrium(&sys, excitation)?;
-        let mut ws = self.integrator.workspace(sys.dim());
+        let y = self.static_equilibrium(&sys, excitation)?;
         let info = RunInfo::new(fs, w, n_rec, n_settle as f64 * dt);
         recorder.begin(&info)?;
         // the work of one evaluation: the states' derivatives and the contact force
-        let mut cadence = Cadence::new(
+        let cadence = Cadence::new(
             sys.dim()
                 .saturating_add(self.contact.evaluation_cost().min(1 << 30) as usize),
         );
+        let run = RunLoop {
+            sys: &sys,
+            recorder: &mut recorder,
+            observer,
+            cadence,
+            dt,
+            n_settle,
+            n_rec,
+        };
+        let stats = fixed::with_stepper(&sys, &self.integrator, plan, y, run)?;
+        recorder.finish(&info, stats)
+    }
+
+    /// The static state under `W`, checked to be an equilibrium of the models' own equations.
+    fn static_equilibrium<E: Excitation + ?Sized>(
+        &self,
+        sys: &Coupled<'_, W, T, C, E>,
+        excitation: &E,
+    ) -> Result<Vec<f64>> {
+        let w = sys.preload_n;
+        let nt = sys.n_track;
+        let mut y = vec![0.0; sys.dim()];
+        let d0 = self.contact.static_compression_at(w, 0.0)?;
+        let (z, wh) = y.split_at_mut(nt);
+        self.track.static_state(w, z);
+        // a compliance in series with the contact carries the preload too
+        let x_r0 = self.track.output(z) + self.track.contact_compliance_at(0.0) * w;
+        let x_w0 = x_r0 + d0 + excitation.displacement_m(0.0);
+        self.wheel.rest_state(x_w0, wh);
+        let (t_ss, w_ss) = &sys.structure;
+        at_rest(
+            t_ss,
+            z,
+            w,
+            "track",
+            "its static_state is not an equilibrium under the preload",
+        )?;
+        at_rest(w_ss, wh, 0.0, "wheel", "its rest_state is not at rest")?;
+        let x_w = self.wheel.output(wh);
+        if !((x_w - x_w0).abs() <= 1e-9 * x_w0.abs().max(d0)) {
+            return Err(Error::input(
+                "wheel",
+                format!("its rest_state gives a contact displacement of {x_w:e} m instead of the requested {x_w0:e} m"),
+            ));
+        }
+        Ok(y)
+    }
+}
+
+/// The sample loop of [`InteractionSolver::run_with`], over any [`Stepper`].
+struct RunLoop<'r, 's, 'a, W, T, C, E: ?Sized, R, O: ?Sized> {
+    sys: &'s Coupled<'a, W, T, C, E>,
+    recorder: &'r mut R,
+    observer: &'r mut O,
+    cadence: Cadence,
+    dt: f64,
+    n_settle: u64,
+    n_rec: u64,
+}
+
+impl<W, T, C, E, R, O> Drive for RunLoop<'_, '_, '_, W, T, C, E, R, O>
+where
+    W: WheelModel,
+    T: TrackModel,
+    C: ContactLaw,
+    E: Excitation + ?Sized,
+    R: Recorder,
+    O: Observer + ?Sized,
+{
+    fn drive<S: Stepper>(self, mut st: S) -> Result<StepStats> {
+        let RunLoop {
+            sys,
+            recorder,
+            observer,
+            mut cadence,
+            dt,
+            n_settle,
+            n_rec,
+        } = self;
+        let total = n_settle + n_rec;
         // Samples are stepped in blocks and recorded after each block (the displacements, the
         // excitation and the evaluation count at each sample are kept), so that the stepping
         // loop runs without the recorder's and the observer's work between its steps. The
@@ -319,8 +400,8 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             let mut j = 0;
             while j < m {
                 let ti = (i + j as u64) as f64 * dt;
-                let (x_r, x_w) = sys.outputs(ti, &y);
-                let work = self.integrator.stats(&ws).rhs_evaluations;
+                let (x_r, x_w) = st.outputs(ti);
+                let work = st.stats().rhs_evaluations;
                 kept[j] = (x_r, x_w, sys.excitation_at(ti), work);
                 j += 1;
                 if work.saturating_sub(kept[0].3) > block_work {
@@ -329,10 +410,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
                 // the block's last step is taken after its samples are recorded
                 if j < m {
                     let t_next = (i + j as u64) as f64 * dt;
-                    if let Err(e) = self
-                        .integrator
-                        .advance(&sys, &plan, ti, t_next, &mut y, &mut ws)
-                    {
+                    if let Err(e) = st.advance(ti, t_next) {
                         failed = Some((j, e));
                         break;
                     }
@@ -373,46 +451,10 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             i += m as u64;
             if i < total {
                 let ti = (i - 1) as f64 * dt;
-                self.integrator
-                    .advance(&sys, &plan, ti, i as f64 * dt, &mut y, &mut ws)?;
+                st.advance(ti, i as f64 * dt)?;
             }
         }
-        recorder.finish(&info, self.integrator.stats(&ws))
-    }
-
-    /// The static state under `W`, checked to be an equilibrium of the models' own equations.
-    fn static_equilibrium<E: Excitation + ?Sized>(
-        &self,
-        sys: &Coupled<'_, W, T, C, E>,
-        excitation: &E,
-    ) -> Result<Vec<f64>> {
-        let w = sys.preload_n;
-        let nt = sys.n_track;
-        let mut y = vec![0.0; sys.dim()];
-        let d0 = self.contact.static_compression_at(w, 0.0)?;
-        let (z, wh) = y.split_at_mut(nt);
-        self.track.static_state(w, z);
-        // a compliance in series with the contact carries the preload too
-        let x_r0 = self.track.output(z) + self.track.contact_compliance_at(0.0) * w;
-        let x_w0 = x_r0 + d0 + excitation.displacement_m(0.0);
-        self.wheel.rest_state(x_w0, wh);
-        let (t_ss, w_ss) = &sys.structure;
-        at_rest(
-            t_ss,
-            z,
-            w,
-            "track",
-            "its static_state is not an equilibrium under the preload",
-        )?;
-        at_rest(w_ss, wh, 0.0, "wheel", "its rest_state is not at rest")?;
-        let x_w = self.wheel.output(wh);
-        if !((x_w - x_w0).abs() <= 1e-9 * x_w0.abs().max(d0)) {
-            return Err(Error::input(
-                "wheel",
-                format!("its rest_state gives a contact displacement of {x_w:e} m instead of the requested {x_w0:e} m"),
-            ));
-        }
-        Ok(y)
+        Ok(st.stats())
     }
 }
 

@@ -11,9 +11,12 @@
 //! [`Rational`] is a strictly proper rational receptance of any order (the paper's eq. 4): the
 //! form a rational fit produces and a [`RationalTrack`](crate::track::RationalTrack) runs.
 
+mod fixed;
 mod rational;
 mod state_space;
 
+pub use fixed::FixedForm;
+pub(crate) use fixed::Form;
 pub use rational::{FrequencyInterval, Passivity, Rational};
 pub use state_space::StateSpace;
 pub(crate) use state_space::{coupled_max_rate, eigenvalues};
@@ -83,6 +86,15 @@ pub trait StateSpaceModel: Receptance {
 
     /// The output `y = C x`: downward displacement at the contact, m.
     fn output(&self, state: &[f64]) -> f64;
+
+    /// The model's equations in a fixed-size form that the solver's specialised RK4 loop
+    /// evaluates inline, or `None` (the default) for the generic loop over `derivative` and
+    /// `output`. Both loops give bit-identical results: a fixed form repeats the model's own
+    /// arithmetic, operation for operation. [`FixedForm`] is opaque, so only the crate's own
+    /// models (and wrappers that forward to them) have one.
+    fn fixed_form(&self) -> Option<FixedForm> {
+        None
+    }
 }
 
 impl<M: StateSpaceModel + ?Sized> StateSpaceModel for &M {
@@ -100,6 +112,9 @@ impl<M: StateSpaceModel + ?Sized> StateSpaceModel for &M {
     #[inline]
     fn output(&self, state: &[f64]) -> f64 {
         (**self).output(state)
+    }
+    fn fixed_form(&self) -> Option<FixedForm> {
+        (**self).fixed_form()
     }
 }
 

@@ -243,6 +243,18 @@ impl Rational {
         dz[n - 1] = w0 * acc;
     }
 
+    /// The order-4 form of [`Rational::derivative`] and [`Rational::output`].
+    pub(crate) fn fixed_form(&self) -> Option<super::FixedForm> {
+        match (self.a_scaled.as_slice(), self.c_scaled.as_slice()) {
+            (&[a1, a2, a3, a4], &[c0, c1, c2, c3]) => Some(super::FixedForm(super::Form::Chain4 {
+                omega0: self.omega0,
+                a: [a1, a2, a3, a4],
+                c: [c0, c1, c2, c3],
+            })),
+            _ => None,
+        }
+    }
+
     /// `y = C' z`.
     #[inline(always)]
     pub(crate) fn output(&self, z: &[f64]) -> f64 {

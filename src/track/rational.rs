@@ -1,6 +1,6 @@
 use super::TrackModel;
 use crate::error::{Error, Result};
-use crate::system::{Rational, Receptance, StateSpace, StateSpaceModel};
+use crate::system::{FixedForm, Rational, Receptance, StateSpace, StateSpaceModel};
 use num_complex::Complex64;
 
 /// The paper's equivalent track (eqs. 4–5): a strictly proper, stable and passive rational
@@ -101,6 +101,9 @@ impl StateSpaceModel for RationalTrack {
     #[inline(always)]
     fn output(&self, z: &[f64]) -> f64 {
         self.h.output(z)
+    }
+    fn fixed_form(&self) -> Option<FixedForm> {
+        self.h.fixed_form()
     }
 }
 

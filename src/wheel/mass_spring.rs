@@ -1,6 +1,6 @@
 use super::WheelModel;
 use crate::error::{validate, Error, Result};
-use crate::system::{Receptance, StateSpace, StateSpaceModel};
+use crate::system::{FixedForm, Form, Receptance, StateSpace, StateSpaceModel};
 use nalgebra::{dmatrix, dvector};
 use num_complex::Complex64;
 
@@ -181,6 +181,15 @@ impl StateSpaceModel for MassSpringWheel {
     #[inline(always)]
     fn output(&self, x: &[f64]) -> f64 {
         x[0]
+    }
+    fn fixed_form(&self) -> Option<FixedForm> {
+        let p = &self.p;
+        Some(FixedForm(Form::MassSpring {
+            stiffness: p.stiffness_n_per_m,
+            damping: p.damping_n_s_per_m,
+            contact_mass: p.contact_mass_kg,
+            mass: p.mass_kg,
+        }))
     }
 }
 

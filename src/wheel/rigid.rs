@@ -1,6 +1,6 @@
 use super::WheelModel;
 use crate::error::{validate, Error, Result};
-use crate::system::{Receptance, StateSpace, StateSpaceModel};
+use crate::system::{FixedForm, Form, Receptance, StateSpace, StateSpaceModel};
 use nalgebra::{dmatrix, dvector};
 use num_complex::Complex64;
 
@@ -82,6 +82,11 @@ impl StateSpaceModel for RigidWheel {
     #[inline(always)]
     fn output(&self, x: &[f64]) -> f64 {
         x[0]
+    }
+    fn fixed_form(&self) -> Option<FixedForm> {
+        Some(FixedForm(Form::Rigid {
+            inverse_mass: self.inverse_mass,
+        }))
     }
 }
 
