@@ -17,6 +17,7 @@ use std::time::Instant;
 use wheelrail::defect::{Passage, WheelFlat};
 use wheelrail::excitation::Sinusoid;
 use wheelrail::integrate::{Exponential, Rk4};
+use wheelrail::num_complex::Complex64;
 use wheelrail::observe::Quiet;
 use wheelrail::presets;
 use wheelrail::roughness::PaperRoughness;
@@ -24,7 +25,6 @@ use wheelrail::scenario::Sweep;
 use wheelrail::solver::{InteractionSolver, PeakRecorder, RunSettings};
 use wheelrail::study::{RoughnessStudy, StudyCase, StudyConfig};
 use wheelrail::system::{Receptance, StateSpace, StateSpaceModel};
-use wheelrail::num_complex::Complex64;
 use wheelrail::wheel::{MassSpringWheel, ModalWheel, RigidWheel, WheelModel};
 
 /// A wheel as a user would write it: `wheel` with every method forwarded but `fixed_form`, so
@@ -256,7 +256,11 @@ fn main() -> wheelrail::Result<()> {
     // the generic loop, which a user's own model takes, against the fixed one
     let (t_user, t_fixed) = fastest_pair(
         101,
-        sample_run(&UserWheel(RigidWheel::default()), Rk4::one_step_per_sample(), n),
+        sample_run(
+            &UserWheel(RigidWheel::default()),
+            Rk4::one_step_per_sample(),
+            n,
+        ),
         sample_run(&RigidWheel::default(), Rk4::one_step_per_sample(), n),
     );
     row(

@@ -89,6 +89,12 @@ impl Cadence {
 /// algorithm. Everything is monomorphised; the models are immutable and the mutable state lives
 /// in the run. Borrowed models work too (`InteractionSolver::new(&wheel, &track, …)`).
 ///
+/// With [`Rk4`](crate::integrate::Rk4), a point contact law and models that have a
+/// [`FixedForm`](crate::system::FixedForm) (today the rational track of order 4 with the rigid
+/// or the mass–spring wheel), a run is stepped in a fixed-size loop: the states in stack arrays,
+/// the right-hand side inlined. Any other combination, a user's own model included, takes the
+/// generic loop over slices; the two loops give bit-identical results.
+///
 /// # Model
 /// ```text
 /// d = x_w − x_r − r(t),   F = contact.force(d)                       (eq. 1 or eq. 2)
