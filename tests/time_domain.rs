@@ -271,6 +271,36 @@ fn dormand_prince_matches_tiny_step_reference() {
 }
 
 #[test]
+fn dormand_prince_at_rest_does_not_chase_rounding_noise() {
+    // A constant excitation leaves the system at rest. Its velocities are zero, so without a
+    // floor only `atol` (1e-16 in each state's unit) would bound their error, and the rounding
+    // noise of the derivatives (grown with the offset, through `x_w - r`) set the step: an
+    // offset of 0.1 m took 900 times the work of no offset (3.2e6 evaluations for 20 ms).
+    let settings = settings(100e3, 25_600.0, 0.02);
+    let work = |offset: f64| {
+        let sim = InteractionSolver::new(
+            RigidWheel::default(),
+            presets::standard_track_fit(),
+            presets::hertz(),
+            DormandPrince::default(),
+        )
+        .run(&FnExcitation(move |_t: f64| offset), &settings)
+        .unwrap();
+        // at rest: the force stays at the preload
+        for f in sim.force_n() {
+            assert!((f / 100e3 - 1.0).abs() < 1e-9, "offset {offset}: force {f}");
+        }
+        sim.stats().rhs_evaluations
+    };
+    let still = work(0.0);
+    for offset in [-0.01, 0.1, 0.5] {
+        let w = work(offset);
+        eprintln!("offset {offset} m: {w} evaluations, {still} without offset");
+        assert!(w < 10 * still, "offset {offset} m: {w} evaluations against {still}");
+    }
+}
+
+#[test]
 fn too_coarse_steps_and_bad_settings_are_refused() {
     let solver = InteractionSolver::new(
         MassSpringWheel::default(),

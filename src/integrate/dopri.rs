@@ -10,7 +10,10 @@ use crate::error::{validate, Error, Result};
 /// Each step computes a fifth-order solution and a fourth-order embedded estimate; the
 /// difference `e` is measured per state against `atol + rtol · s_i`, where `s_i` is the largest
 /// `|y_i|` seen so far in the run (states of a wheel/rail model differ by many orders of
-/// magnitude, so a common absolute tolerance would not do). A step is accepted when the RMS of
+/// magnitude, so a common absolute tolerance would not do), plus `h` times the rounding noise of
+/// the state's derivative at the run's start when the system exposes its
+/// [linear structure](OdeSystem::linear_structure) (an error below rounding noise cannot be
+/// reduced by shorter steps; at rest it would otherwise set the step). A step is accepted when the RMS of
 /// these ratios is ≤ 1, and the next step is `h · clamp(0.9 err^{-1/5}, 0.2, 5)`.
 ///
 /// Steps never cross an output sample: results are delivered exactly on the user's grid.
@@ -133,6 +136,8 @@ pub struct DopriWorkspace {
     tmp: Vec<f64>,
     y_new: Vec<f64>,
     scale: Vec<f64>,
+    /// The rounding noise of each state's derivative at the run's start, per second.
+    noise: Vec<f64>,
     h: f64,
     stats: StepStats,
 }
@@ -209,10 +214,49 @@ impl DormandPrince {
         let mut err = 0.0;
         for j in 0..n {
             let e: f64 = (0..7).map(|s| E[s] * ws.k[s][j]).sum::<f64>() * h;
-            let sc = self.p.atol + self.p.rtol * ws.scale[j].max(y[j].abs()).max(ws.y_new[j].abs());
+            let sc = self.p.atol
+                + self.p.rtol * ws.scale[j].max(y[j].abs()).max(ws.y_new[j].abs())
+                + h * ws.noise[j];
             err += (e / sc).powi(2);
         }
         (err / n as f64).sqrt()
+    }
+}
+
+/// The rounding noise of each state's derivative at `(t, y)`, per second: `ε` times the sum of
+/// the magnitudes of the terms of `A y + b_F F + e`, the force's own rounding through the
+/// contact's tangent stiffness included (`|F| + k₀ (Σ |c_k y_k| + |r|)`). An error below it
+/// cannot be reduced by shorter steps, so it floors each state's tolerance: at rest, where the
+/// velocities are zero and only `atol` would remain, the step controller would otherwise chase
+/// the noise. Zero for a system without a linear structure.
+fn rounding_noise<S: OdeSystem>(sys: &S, t: f64, y: &[f64], noise: &mut [f64]) {
+    noise.fill(0.0);
+    let Some(ls) = sys.linear_structure() else {
+        return;
+    };
+    let n = y.len();
+    let a = ls.a();
+    if a.nrows() != n || a.ncols() != n || noise.len() != n {
+        return;
+    }
+    let (k0, _, f0) = ls.operating_point();
+    let r = sys.excitation_m(t);
+    let d = ls
+        .compression_output()
+        .iter()
+        .zip(y)
+        .map(|(c, y)| (c * y).abs())
+        .sum::<f64>()
+        + r.abs();
+    let f = f0.abs() + k0.abs() * d;
+    for (i, v) in noise.iter_mut().enumerate() {
+        let terms = (0..n).map(|k| (a[(i, k)] * y[k]).abs()).sum::<f64>()
+            + ls.constant_input()[i].abs()
+            + ls.force_input()[i].abs() * f;
+        *v = f64::EPSILON * terms;
+    }
+    if !noise.iter().all(|v| v.is_finite()) {
+        noise.fill(0.0);
     }
 }
 
@@ -239,6 +283,7 @@ impl Integrator for DormandPrince {
             tmp: vec![0.0; dim],
             y_new: vec![0.0; dim],
             scale: vec![0.0; dim],
+            noise: vec![0.0; dim],
             h: 0.0,
             stats: StepStats::default(),
         }
@@ -269,6 +314,7 @@ impl Integrator for DormandPrince {
             for (s, v) in ws.scale.iter_mut().zip(y.iter()) {
                 *s = v.abs();
             }
+            rounding_noise(sys, t0, y, &mut ws.noise);
         }
         let h_event = self.p.event_resolution * (t1 - t0);
         let mut t = t0;
