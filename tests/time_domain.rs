@@ -296,7 +296,10 @@ fn dormand_prince_at_rest_does_not_chase_rounding_noise() {
     for offset in [-0.01, 0.1, 0.5] {
         let w = work(offset);
         eprintln!("offset {offset} m: {w} evaluations, {still} without offset");
-        assert!(w < 10 * still, "offset {offset} m: {w} evaluations against {still}");
+        assert!(
+            w < 10 * still,
+            "offset {offset} m: {w} evaluations against {still}"
+        );
     }
 }
 

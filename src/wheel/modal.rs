@@ -257,16 +257,26 @@ impl StateSpaceModel for ModalWheel {
             .zip(dx.chunks_exact_mut(2))
         {
             dx[0] = x[1];
-            dx[1] = k.psi * u - k.omega_sq * x[0] - k.two_zeta_omega * x[1];
+            // the input (the contact force, the last value a step computes) enters last
+            dx[1] = k.psi * u - (k.omega_sq * x[0] + k.two_zeta_omega * x[1]);
         }
     }
     #[inline(always)]
     fn output(&self, x: &[f64]) -> f64 {
-        self.coefficients
-            .iter()
-            .zip(x.chunks_exact(2))
-            .map(|(k, x)| k.psi * x[0])
-            .sum()
+        // four running sums instead of one: the output lies on the step's critical path, and
+        // a single sum over n modes is a chain of n dependent additions
+        let mut acc = [0.0; 4];
+        let (k4, k_rest) = self.coefficients.as_chunks::<4>();
+        let (x8, x_rest) = x.as_chunks::<8>();
+        for (k, x) in k4.iter().zip(x8) {
+            for i in 0..4 {
+                acc[i] += k[i].psi * x[2 * i];
+            }
+        }
+        for (i, (k, x)) in k_rest.iter().zip(x_rest.chunks_exact(2)).enumerate() {
+            acc[i] += k.psi * x[0];
+        }
+        (acc[0] + acc[1]) + (acc[2] + acc[3])
     }
 }
 
