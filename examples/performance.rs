@@ -238,7 +238,8 @@ fn main() -> wheelrail::Result<()> {
                 "not met on this run. The crate's own models are stepped in a fixed-size RK4 \
                  loop, their states in stack arrays and the right-hand side inlined, as in the \
                  hand loop; the step is latency-bound (each stage's compression, the Hertz law's \
-                 square root and the track's derivative), so a busy machine moves this ratio"
+                 square root and the track's derivative), and the ratio moves with the code \
+                 placement of the binary it is measured in and with the machine's load"
             }
         ),
     );

@@ -255,8 +255,9 @@ pub trait Integrator: Send + Sync {
     /// If this integrator is the classical RK4 method, its plan (`None` by default). The
     /// [`InteractionSolver`](crate::solver::InteractionSolver) then steps models that have a
     /// [`FixedForm`](crate::system::FixedForm) in its fixed-size loop of the same method, with
-    /// bit-identical results; an integrator that returns a plan must be exactly [`Rk4`]'s
-    /// `advance` with it.
+    /// bit-identical results, without calling this integrator's `advance`. An integrator (or a
+    /// wrapper) may return a plan only if its `advance` is exactly [`Rk4`]'s with it; one that
+    /// does anything else in `advance` (logs, counts, changes the method) must keep `None`.
     fn classical_rk4(&self, _plan: &Self::Plan) -> Option<Rk4Plan> {
         None
     }

@@ -91,7 +91,13 @@ pub trait StateSpaceModel: Receptance {
     /// evaluates inline, or `None` (the default) for the generic loop over `derivative` and
     /// `output`. Both loops give bit-identical results: a fixed form repeats the model's own
     /// arithmetic, operation for operation. [`FixedForm`] is opaque, so only the crate's own
-    /// models (and wrappers that forward to them) have one.
+    /// models have one.
+    ///
+    /// The solver uses the form *instead of* the model's methods. A wrapper may forward
+    /// `fixed_form` only if it forwards the equations unchanged (`derivative`, `output`, and
+    /// for a track `derivative_at`, `output_at` and `contact_compliance_at`); a wrapper that
+    /// changes them (adds damping, a time-varying output, …) must keep the default `None`, or
+    /// its changes are silently not simulated.
     fn fixed_form(&self) -> Option<FixedForm> {
         None
     }
