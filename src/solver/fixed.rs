@@ -273,8 +273,9 @@ where
     }
 }
 
-/// Runs `drive` with the fixed-size loop if the integrator is RK4 and the models have fixed
-/// forms the loop knows, else with `generic()`.
+/// Runs `drive` with the fixed-size loop if the integrator is RK4, the contact a point law, the
+/// track time-invariant without a series compliance, and the models have fixed forms the loop
+/// knows; else with the [`Generic`] stepper over the integrator's own `advance`.
 pub(crate) fn with_stepper<W, T, C, E, I, D>(
     sys: &Coupled<'_, W, T, C, E>,
     integrator: &I,
