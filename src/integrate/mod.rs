@@ -31,7 +31,13 @@ pub use rk4::{Rk4, Rk4Plan, Rk4Spec, Rk4Workspace, Substeps};
 /// The checks every built-in integrator makes before stepping: a state of the system's size that
 /// fits the workspace, and a finite, forward time interval.
 #[inline]
-fn check_advance<S: OdeSystem>(sys: &S, t0: f64, t1: f64, n: usize, capacity: usize) -> Result<()> {
+pub(crate) fn check_advance<S: OdeSystem>(
+    sys: &S,
+    t0: f64,
+    t1: f64,
+    n: usize,
+    capacity: usize,
+) -> Result<()> {
     // the common case in one branch; the messages only when something is wrong
     if n == capacity && t0.is_finite() && t1.is_finite() && t1 > t0 && n == sys.dim() {
         return Ok(());

@@ -165,6 +165,24 @@ impl Rk4Plan {
     pub fn output_step_s(&self) -> f64 {
         self.1
     }
+
+    /// Refuses a step from `t0` to `t1` longer than the plan was made for.
+    #[inline]
+    pub(crate) fn check_step(&self, t0: f64, t1: f64) -> Result<()> {
+        // times are i·dt: their difference carries the rounding of t1
+        if t1 - t0 > self.1 * (1.0 + 1e-9) + 4.0 * f64::EPSILON * t1.abs() {
+            return Err(Error::param(
+                "t1",
+                t1,
+                format!(
+                    "makes a step of {:e} s; the plan was made for steps of at most {:e} s",
+                    t1 - t0,
+                    self.1
+                ),
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl Integrator for Rk4 {
@@ -249,18 +267,7 @@ impl Integrator for Rk4 {
         let substeps = &plan.0;
         let n = y.len();
         super::check_advance(sys, t0, t1, n, ws.k1.len())?;
-        // times are i·dt: their difference carries the rounding of t1
-        if t1 - t0 > plan.1 * (1.0 + 1e-9) + 4.0 * f64::EPSILON * t1.abs() {
-            return Err(Error::param(
-                "t1",
-                t1,
-                format!(
-                    "makes a step of {:e} s; the plan was made for steps of at most {:e} s",
-                    t1 - t0,
-                    plan.1
-                ),
-            ));
-        }
+        plan.check_step(t0, t1)?;
         let h = (t1 - t0) / *substeps as f64;
         let ws_ = &mut *ws;
         let (k1, k2, k3, k4, tmp) = (

@@ -128,6 +128,24 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> Couple
         r
     }
 
+    /// The contact force (N) at the compression `d` (m) through the series compliance `c`
+    /// (m/N), not cached. A NaN compression (a NaN excitation) gives a NaN force: it must not
+    /// pass as loss of contact.
+    #[inline(always)]
+    pub fn point_force(&self, t: f64, d: f64, c: f64) -> f64 {
+        if d.is_nan() {
+            return f64::NAN;
+        }
+        series_force(self.contact, d, t, c)
+    }
+
+    /// Whether the track is time-invariant and has no series compliance: then the system is
+    /// the one [`OdeSystem::linear_structure`] describes (and the fixed-size loop steps).
+    #[inline]
+    pub fn is_plain(&self) -> bool {
+        !self.track.is_time_varying() && self.track.contact_compliance_at(0.0) == 0.0
+    }
+
     /// `(x_r, x_w, r, d, F)` at time `t`.
     #[inline(always)]
     pub fn contact_state(&self, t: f64, y: &[f64]) -> (f64, f64, f64, f64, f64) {
@@ -149,16 +167,13 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> Couple
     pub fn contact_from(&self, t: f64, x_r: f64, x_w: f64, r: f64) -> (f64, f64, f64, f64, f64) {
         let d = compression_m(x_w, x_r, r);
         let c = self.track.contact_compliance_at(t);
-        // a NaN compression (a NaN excitation) must not pass as loss of contact
-        let f = if d.is_nan() {
-            f64::NAN
-        } else if !self.cache_force {
-            series_force(self.contact, d, t, c)
+        let f = if !self.cache_force || d.is_nan() {
+            self.point_force(t, d, c)
         } else {
             match self.last_f.get() {
                 (tc, dc, fc) if tc == t.to_bits() && dc == d.to_bits() => fc,
                 _ => {
-                    let f = series_force(self.contact, d, t, c);
+                    let f = self.point_force(t, d, c);
                     self.last_f.set((t.to_bits(), d.to_bits(), f));
                     f
                 }
@@ -199,7 +214,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> OdeSys
     }
 
     fn linear_structure(&self) -> Option<LinearStructure> {
-        if self.track.is_time_varying() || self.track.contact_compliance_at(0.0) != 0.0 {
+        if !self.is_plain() {
             return None;
         }
         let (t, w) = (&self.structure.0, &self.structure.1);

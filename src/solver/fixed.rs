@@ -9,12 +9,12 @@
 // Index loops over the stage arrays read like the method's formulas.
 #![allow(clippy::needless_range_loop)]
 
-use super::coupled::{compression_m, series_force, Coupled};
+use super::coupled::{compression_m, Coupled};
 use crate::contact::ContactLaw;
 use crate::error::{Error, Result};
 use crate::excitation::Excitation;
-use crate::integrate::{Integrator, OdeSystem, Rk4Plan, StepStats};
-use crate::system::Form;
+use crate::integrate::{check_advance, Integrator, OdeSystem, Rk4Plan, StepStats};
+use crate::system::{Form, Part};
 use crate::track::TrackModel;
 use crate::wheel::WheelModel;
 
@@ -57,75 +57,6 @@ where
     #[inline(always)]
     fn stats(&self) -> StepStats {
         self.integrator.stats(&self.ws)
-    }
-}
-
-/// A model's `derivative` and `output` on arrays of its state count.
-pub(crate) trait Part<const N: usize> {
-    fn output(&self, x: &[f64; N]) -> f64;
-    fn derivative(&self, x: &[f64; N], u: f64, dx: &mut [f64; N]);
-}
-
-/// [`Form::Chain4`]: `Rational::derivative` and `Rational::output` of order 4.
-pub(crate) struct Chain4 {
-    omega0: f64,
-    a: [f64; 4],
-    c: [f64; 4],
-}
-
-impl Part<4> for Chain4 {
-    #[inline(always)]
-    fn output(&self, z: &[f64; 4]) -> f64 {
-        let c = &self.c;
-        c[0] * z[0] + c[1] * z[1] + c[2] * z[2] + c[3] * z[3]
-    }
-    #[inline(always)]
-    fn derivative(&self, z: &[f64; 4], u: f64, dz: &mut [f64; 4]) {
-        let (w0, [a1, a2, a3, a4]) = (self.omega0, self.a);
-        dz[0] = w0 * z[1];
-        dz[1] = w0 * z[2];
-        dz[2] = w0 * z[3];
-        dz[3] = w0 * (u - (a4 * z[0] + a3 * z[1] + a2 * z[2] + a1 * z[3]));
-    }
-}
-
-/// [`Form::Rigid`]: `RigidWheel`'s equations.
-pub(crate) struct Rigid {
-    inverse_mass: f64,
-}
-
-impl Part<2> for Rigid {
-    #[inline(always)]
-    fn output(&self, x: &[f64; 2]) -> f64 {
-        x[0]
-    }
-    #[inline(always)]
-    fn derivative(&self, x: &[f64; 2], u: f64, dx: &mut [f64; 2]) {
-        dx[0] = x[1];
-        dx[1] = u * self.inverse_mass;
-    }
-}
-
-/// [`Form::MassSpring`]: `MassSpringWheel`'s equations.
-pub(crate) struct MassSpring {
-    stiffness: f64,
-    damping: f64,
-    contact_mass: f64,
-    mass: f64,
-}
-
-impl Part<4> for MassSpring {
-    #[inline(always)]
-    fn output(&self, x: &[f64; 4]) -> f64 {
-        x[0]
-    }
-    #[inline(always)]
-    fn derivative(&self, x: &[f64; 4], u: f64, dx: &mut [f64; 4]) {
-        let spring = self.stiffness * (x[2] - x[0]) + self.damping * (x[3] - x[1]);
-        dx[0] = x[1];
-        dx[1] = (spring + u) / self.contact_mass;
-        dx[2] = x[3];
-        dx[3] = -spring / self.mass;
     }
 }
 
@@ -178,13 +109,7 @@ where
     fn rhs(&self, t: f64, z: &[f64; NT], w: &[f64; NW], dz: &mut [f64; NT], dw: &mut [f64; NW]) {
         let sys = self.sys;
         let (x_r, x_w) = (self.track.output(z), self.wheel.output(w));
-        let d = compression_m(x_w, x_r, sys.excitation_at(t));
-        // a NaN compression (a NaN excitation) must not pass as loss of contact
-        let f = if d.is_nan() {
-            f64::NAN
-        } else {
-            series_force(sys.contact, d, t, 0.0)
-        };
+        let f = sys.point_force(t, compression_m(x_w, x_r, sys.excitation_at(t)), 0.0);
         self.track.derivative(z, f, dz);
         self.wheel.derivative(w, sys.preload_n - f, dw);
     }
@@ -208,9 +133,8 @@ where
     /// `Rk4::advance`.
     #[inline(always)]
     fn advance(&mut self, t0: f64, t1: f64) -> Result<()> {
-        if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
-            return Err(Error::input("t1", "must be finite and after t0"));
-        }
+        check_advance(self.sys, t0, t1, NT + NW, NT + NW)?;
+        self.plan.check_step(t0, t1)?;
         let substeps = self.plan.substeps();
         let h = (t1 - t0) / substeps as f64;
         let (mut z, mut w) = (self.z, self.w);
@@ -291,39 +215,23 @@ where
     I: Integrator,
     D: Drive,
 {
-    let fixed = (!sys.cache_force
-        && !sys.track.is_time_varying()
-        && sys.track.contact_compliance_at(0.0) == 0.0)
+    let fixed = (!sys.cache_force && sys.is_plain())
         .then(|| integrator.classical_rk4(&plan))
         .flatten();
     if let (Some(rk4), Some(tf), Some(wf)) = (fixed, sys.track.fixed_form(), sys.wheel.fixed_form())
     {
-        if let Form::Chain4 { omega0, a, c } = tf.0 {
-            let track = Chain4 { omega0, a, c };
-            match wf.0 {
-                Form::Rigid { inverse_mass } => {
-                    if let Some(s) = FixedRk4::new(sys, track, Rigid { inverse_mass }, &y, rk4) {
-                        return drive.drive(s);
-                    }
+        match (tf.0, wf.0) {
+            (Form::Chain4(track), Form::Rigid(wheel)) => {
+                if let Some(s) = FixedRk4::new(sys, track, wheel, &y, rk4) {
+                    return drive.drive(s);
                 }
-                Form::MassSpring {
-                    stiffness,
-                    damping,
-                    contact_mass,
-                    mass,
-                } => {
-                    let wheel = MassSpring {
-                        stiffness,
-                        damping,
-                        contact_mass,
-                        mass,
-                    };
-                    if let Some(s) = FixedRk4::new(sys, track, wheel, &y, rk4) {
-                        return drive.drive(s);
-                    }
-                }
-                Form::Chain4 { .. } => {}
             }
+            (Form::Chain4(track), Form::MassSpring(wheel)) => {
+                if let Some(s) = FixedRk4::new(sys, track, wheel, &y, rk4) {
+                    return drive.drive(s);
+                }
+            }
+            _ => {}
         }
     }
     let ws = integrator.workspace(sys.dim());

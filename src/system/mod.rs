@@ -16,7 +16,7 @@ mod rational;
 mod state_space;
 
 pub use fixed::FixedForm;
-pub(crate) use fixed::Form;
+pub(crate) use fixed::{states, states_mut, Form, MassSpring, Part, Rigid};
 pub use rational::{FrequencyInterval, Passivity, Rational};
 pub use state_space::StateSpace;
 pub(crate) use state_space::{coupled_max_rate, eigenvalues};

@@ -1,5 +1,6 @@
 //! A strictly proper rational receptance (the paper's eq. 4, any order).
 
+use super::fixed::{states, states_mut, Chain4, Part};
 use super::{eigenvalues, Receptance, StateSpace};
 use crate::error::{validate, Error, Result};
 use crate::fit::poly;
@@ -216,20 +217,11 @@ impl Rational {
     /// `ż` for input `u` (allocation-free; slices of length `n`).
     #[inline(always)]
     pub(crate) fn derivative(&self, z: &[f64], u: f64, dz: &mut [f64]) {
-        let w0 = self.omega0;
-        if let ([a1, a2, a3, a4], [z0, z1, z2, z3], [d0, d1, d2, d3]) =
-            (self.a_scaled.as_slice(), z, &mut *dz)
-        {
+        if let Some(k) = self.chain4() {
             // the paper's fourth-order track, unrolled
-            *d0 = w0 * z1;
-            *d1 = w0 * z2;
-            *d2 = w0 * z3;
-            // the input (the contact force, the last value a step computes) enters last: two
-            // operations after it instead of five on the step's critical path
-            *d3 = w0 * (u - (a4 * z0 + a3 * z1 + a2 * z2 + a1 * z3));
-            return;
+            return k.derivative(states(z), u, states_mut(dz));
         }
-        let n = self.a_scaled.len();
+        let (w0, n) = (self.omega0, self.a_scaled.len());
         let acc = u - self
             .a_scaled
             .iter()
@@ -243,23 +235,30 @@ impl Rational {
         dz[n - 1] = w0 * acc;
     }
 
-    /// The order-4 form of [`Rational::derivative`] and [`Rational::output`].
-    pub(crate) fn fixed_form(&self) -> Option<super::FixedForm> {
+    /// The order-4 kernel of [`Rational::derivative`] and [`Rational::output`].
+    #[inline(always)]
+    fn chain4(&self) -> Option<Chain4> {
         match (self.a_scaled.as_slice(), self.c_scaled.as_slice()) {
-            (&[a1, a2, a3, a4], &[c0, c1, c2, c3]) => Some(super::FixedForm(super::Form::Chain4 {
+            (&[a1, a2, a3, a4], &[c0, c1, c2, c3]) => Some(Chain4 {
                 omega0: self.omega0,
                 a: [a1, a2, a3, a4],
                 c: [c0, c1, c2, c3],
-            })),
+            }),
             _ => None,
         }
+    }
+
+    /// The order-4 form.
+    pub(crate) fn fixed_form(&self) -> Option<super::FixedForm> {
+        self.chain4()
+            .map(|k| super::FixedForm(super::Form::Chain4(k)))
     }
 
     /// `y = C' z`.
     #[inline(always)]
     pub(crate) fn output(&self, z: &[f64]) -> f64 {
-        if let ([c0, c1, c2, c3], [z0, z1, z2, z3]) = (self.c_scaled.as_slice(), z) {
-            return c0 * z0 + c1 * z1 + c2 * z2 + c3 * z3;
+        if let Some(k) = self.chain4() {
+            return k.output(states(z));
         }
         self.c_scaled.iter().zip(z).map(|(c, z)| c * z).sum()
     }

@@ -1,6 +1,8 @@
 use super::WheelModel;
 use crate::error::{validate, Error, Result};
-use crate::system::{FixedForm, Form, Receptance, StateSpace, StateSpaceModel};
+use crate::system::{
+    states, states_mut, FixedForm, Form, MassSpring, Part, Receptance, StateSpace, StateSpaceModel,
+};
 use nalgebra::{dmatrix, dvector};
 use num_complex::Complex64;
 
@@ -126,6 +128,18 @@ impl MassSpringWheel {
     pub fn contact_mass_kg(&self) -> f64 {
         self.p.contact_mass_kg
     }
+
+    /// The equations, the one copy both run loops call.
+    #[inline(always)]
+    fn kernel(&self) -> MassSpring {
+        let p = &self.p;
+        MassSpring {
+            stiffness: p.stiffness_n_per_m,
+            damping: p.damping_n_s_per_m,
+            contact_mass: p.contact_mass_kg,
+            mass: p.mass_kg,
+        }
+    }
 }
 
 impl Default for MassSpringWheel {
@@ -171,25 +185,14 @@ impl StateSpaceModel for MassSpringWheel {
     }
     #[inline(always)]
     fn derivative(&self, x: &[f64], u: f64, dx: &mut [f64]) {
-        let p = &self.p;
-        let spring = p.stiffness_n_per_m * (x[2] - x[0]) + p.damping_n_s_per_m * (x[3] - x[1]);
-        dx[0] = x[1];
-        dx[1] = (spring + u) / p.contact_mass_kg;
-        dx[2] = x[3];
-        dx[3] = -spring / p.mass_kg;
+        self.kernel().derivative(states(x), u, states_mut(dx))
     }
     #[inline(always)]
     fn output(&self, x: &[f64]) -> f64 {
-        x[0]
+        self.kernel().output(states(x))
     }
     fn fixed_form(&self) -> Option<FixedForm> {
-        let p = &self.p;
-        Some(FixedForm(Form::MassSpring {
-            stiffness: p.stiffness_n_per_m,
-            damping: p.damping_n_s_per_m,
-            contact_mass: p.contact_mass_kg,
-            mass: p.mass_kg,
-        }))
+        Some(FixedForm(Form::MassSpring(self.kernel())))
     }
 }
 

@@ -1,6 +1,8 @@
 use super::WheelModel;
 use crate::error::{validate, Error, Result};
-use crate::system::{FixedForm, Form, Receptance, StateSpace, StateSpaceModel};
+use crate::system::{
+    states, states_mut, FixedForm, Form, Part, Receptance, Rigid, StateSpace, StateSpaceModel,
+};
 use nalgebra::{dmatrix, dvector};
 use num_complex::Complex64;
 
@@ -47,6 +49,14 @@ impl RigidWheel {
     pub fn mass_kg(&self) -> f64 {
         self.mass_kg
     }
+
+    /// The equations, the one copy both run loops call.
+    #[inline(always)]
+    fn kernel(&self) -> Rigid {
+        Rigid {
+            inverse_mass: self.inverse_mass,
+        }
+    }
 }
 
 impl Default for RigidWheel {
@@ -76,17 +86,14 @@ impl StateSpaceModel for RigidWheel {
     }
     #[inline(always)]
     fn derivative(&self, x: &[f64], u: f64, dx: &mut [f64]) {
-        dx[0] = x[1];
-        dx[1] = u * self.inverse_mass;
+        self.kernel().derivative(states(x), u, states_mut(dx))
     }
     #[inline(always)]
     fn output(&self, x: &[f64]) -> f64 {
-        x[0]
+        self.kernel().output(states(x))
     }
     fn fixed_form(&self) -> Option<FixedForm> {
-        Some(FixedForm(Form::Rigid {
-            inverse_mass: self.inverse_mass,
-        }))
+        Some(FixedForm(Form::Rigid(self.kernel())))
     }
 }
 
