@@ -447,9 +447,10 @@ fn main() -> wheelrail::Result<()> {
         ),
     );
 
-    // what reusing a workspace across sweep points could save: the set-up of a run (the models'
-    // realisations, the coupled eigenvalues, the static state, the workspace) against one case
-    // of the Fig. 4 study (0.35 s at 65.5 kHz)
+    // what a sweep point's set-up costs beside its run: the set-up of a run (the models'
+    // realisations, the coupled eigenvalues, the static state, the workspace), which depends
+    // on the point's load, against one case of the Fig. 4 study (0.35 s at 65.5 kHz); the
+    // record buffers and FFT plans are what a thread's points reuse
     for (name, setup, case) in [
         (
             "rigid",
@@ -467,7 +468,7 @@ fn main() -> wheelrail::Result<()> {
             setup / case,
             "—",
             format!(
-                "{:.0} µs vs {:.1} ms: the most that reusing a workspace across a thread's sweep points could save (not done)",
+                "{:.0} µs vs {:.1} ms: a run's set-up (it depends on the point's load, and is made per point; a thread's points reuse their record buffers and FFT plans)",
                 1e6 * setup,
                 1e3 * case
             ),

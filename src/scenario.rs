@@ -1630,6 +1630,16 @@ impl Scenario {
     /// # Errors
     /// As [`Scenario::run`]; [`Error::Cancelled`].
     pub fn run_observed<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<ScenarioOutput> {
+        self.run_on_track(observer, None)
+    }
+
+    /// [`Scenario::run_observed`], on `track` (the track this scenario's config builds) if
+    /// given: a sweep's points share one fit.
+    fn run_on_track<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+        track: Option<&(AnyTrack, Option<FitReport>)>,
+    ) -> Result<ScenarioOutput> {
         if self.s.wheels.is_some() {
             return Err(Error::input(
                 "wheels",
@@ -1647,10 +1657,13 @@ impl Scenario {
                 let rail = moving_load_rail(b, self.s.speed_m_per_s)?;
                 self.run_on(&rail, None, observer)
             }
-            t => {
-                let (track, report) = t.build_with_report_observed(observer)?;
-                self.run_on(&track, report, observer)
-            }
+            t => match track {
+                Some((track, report)) => self.run_on(track, report.clone(), observer),
+                None => {
+                    let (track, report) = t.build_with_report_observed(observer)?;
+                    self.run_on(&track, report, observer)
+                }
+            },
         }
     }
 
@@ -2031,6 +2044,9 @@ pub struct SweepSpec {
     pub seeds: Vec<u64>,
 }
 
+/// The track of a sweep's points, built (fitted) by the first point that needs it.
+type SharedTrack = std::sync::OnceLock<Result<(AnyTrack, Option<FitReport>)>>;
+
 /// A validated sweep: point `i` is speed `i / (loads · seeds)`, load `(i / seeds) % loads`,
 /// seed `i % seeds`, so that any machine computes any point alone and a sweep split into shards
 /// (`i % n == k`) and merged equals the whole sweep bit for bit.
@@ -2300,10 +2316,30 @@ impl Sweep {
         index: usize,
         observer: &mut O,
     ) -> Result<SweepRow> {
+        self.run_point_on(index, observer, None)
+    }
+
+    /// [`Sweep::run_point_observed`], on the track of `shared` (built once for all points on
+    /// its first use) unless the track is a moving-load rail (built at each point's speed).
+    fn run_point_on<O: Observer + ?Sized>(
+        &self,
+        index: usize,
+        observer: &mut O,
+        shared: Option<&SharedTrack>,
+    ) -> Result<SweepRow> {
         let (sc, seed) = self.scenario_at(index)?;
-        let o = sc
-            .run_observed(observer)
-            .map_err(|e| e.within(&format!("points[{index}]")))?;
+        let o = match (shared, &sc.s.track) {
+            (Some(shared), t) if !matches!(t, TrackConfig::MovingLoadRail(_)) => {
+                // the points differ in speed, load and seed, never in their track
+                let built = shared.get_or_init(|| t.build_with_report_observed(observer));
+                built
+                    .as_ref()
+                    .map_err(Clone::clone)
+                    .and_then(|track| sc.run_on_track(observer, Some(track)))
+            }
+            _ => sc.run_observed(observer),
+        }
+        .map_err(|e| e.within(&format!("points[{index}]")))?;
         Ok(SweepRow {
             index,
             speed_m_per_s: sc.s.speed_m_per_s,
@@ -2335,9 +2371,13 @@ impl Sweep {
             crate::limits::MAX_SWEEP_POINTS,
             "points",
         )?;
-        crate::study::sweep_points(indices.len(), observer, |j| {
-            self.run_point_observed(indices[j], &mut PollSweep(observer))
-        })
+        let shared = SharedTrack::new();
+        crate::study::sweep_points(
+            indices.len(),
+            observer,
+            || (),
+            |(), j| self.run_point_on(indices[j], &mut PollSweep(observer), Some(&shared)),
+        )
     }
 
     /// Reads a JSON sweep file; relative file paths in its scenario are taken from its folder.

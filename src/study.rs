@@ -9,7 +9,7 @@ use crate::limits::{MAX_SEEDS, MAX_SWEEP_POINTS, MAX_SYNTHESIS_SAMPLES};
 use crate::observe::{self, Observer, PollSweep, Progress, Quiet, Stage, SweepObserver};
 use crate::roughness::{RoughnessSpectrum, Synthesis};
 use crate::solver::{ForceRecorder, InteractionSolver, RunSettings};
-use crate::spectrum::{check_bands_resolved, BandSet, BandSpectrum, Reference};
+use crate::spectrum::{check_bands_resolved, BandSet, BandSpectrum, Reference, SpectrumScratch};
 use crate::track::TrackModel;
 use crate::wheel::WheelModel;
 use std::ops::ControlFlow;
@@ -354,6 +354,18 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> RoughnessStudy<
         index: usize,
         observer: &mut O,
     ) -> Result<StudyResult> {
+        self.run_case_with(case, index, observer, &mut PointScratch::default())
+    }
+
+    /// [`RoughnessStudy::run_case_observed`] in the FFT plans and buffers of the points before
+    /// it on this thread.
+    fn run_case_with<O: Observer + ?Sized>(
+        &self,
+        case: &StudyCase,
+        index: usize,
+        observer: &mut O,
+        scratch: &mut PointScratch,
+    ) -> Result<StudyResult> {
         let c = &self.config.p;
         let n = self.config.samples;
         let (w, v) = (case.preload_n, case.speed_m_per_s);
@@ -376,24 +388,27 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> RoughnessStudy<
         let mut acc = Accumulator::new(c.bands.len());
         let runs = 2 * c.seeds as u64;
         for s in 0..c.seeds {
-            let r = case
-                .spectrum
-                .synthesize(&synthesis.with_seed(derive_seed(point_seed, s as u64)))?;
+            let r = case.spectrum.synthesize_with(
+                &synthesis.with_seed(derive_seed(point_seed, s as u64)),
+                &mut scratch.spectra,
+                std::mem::take(&mut scratch.roughness),
+            )?;
             observe::check(
                 observer,
                 "study",
                 Progress::new(Stage::Study, 2 * s as u64, runs, None),
             )?;
-            let a = nl.run_with(&r, &settings, ForceRecorder::default(), observer)?;
+            let record = |buffer: &mut Vec<f64>| ForceRecorder::reusing(std::mem::take(buffer));
+            let a = nl.run_with(&r, &settings, record(&mut scratch.forces[0]), observer)?;
             observe::check(
                 observer,
                 "study",
                 Progress::new(Stage::Study, 2 * s as u64 + 1, runs, None),
             )?;
-            let b = lin.run_with(&r, &settings, ForceRecorder::default(), observer)?;
+            let b = lin.run_with(&r, &settings, record(&mut scratch.forces[1]), observer)?;
             let (fa, fb) = (
-                a.force_band_spectrum(c.bands)?,
-                b.force_band_spectrum(c.bands)?,
+                a.force_band_spectrum_with(c.bands, &mut scratch.spectra)?,
+                b.force_band_spectrum_with(c.bands, &mut scratch.spectra)?,
             );
             acc.add(
                 &fa,
@@ -401,6 +416,8 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> RoughnessStudy<
                 a.summary().contact_loss_fraction(),
                 a.summary().peak_force_n() / w,
             )?;
+            scratch.roughness = r.into_samples();
+            scratch.forces = [a.into_force(), b.into_force()];
         }
         acc.finish(
             c.bands,
@@ -418,10 +435,11 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> RoughnessStudy<
     /// The first failing point's error; more than [`MAX_SWEEP_POINTS`] cases.
     pub fn sweep_serial(&self, cases: &[StudyCase]) -> Result<Vec<StudyResult>> {
         crate::limits::check("cases", cases.len(), MAX_SWEEP_POINTS, "points")?;
+        let mut scratch = PointScratch::default();
         cases
             .iter()
             .enumerate()
-            .map(|(i, c)| self.run_case(c, i))
+            .map(|(i, c)| self.run_case_with(c, i, &mut Quiet, &mut scratch))
             .collect()
     }
 
@@ -458,28 +476,36 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> RoughnessStudy<
         I: Sync,
     {
         crate::limits::check("cases", cases.len(), MAX_SWEEP_POINTS, "points")?;
-        sweep_points(cases.len(), observer, |i| {
-            self.run_case_observed(&cases[i], i, &mut PollSweep(observer))
-        })
+        sweep_points(
+            cases.len(),
+            observer,
+            PointScratch::default,
+            |scratch, i| self.run_case_with(&cases[i], i, &mut PollSweep(observer), scratch),
+        )
     }
 }
 
 /// Runs `point(i)` for `i < n` (in parallel with the `parallel` feature) and returns the results
 /// in order, or the error of the lowest failing index — the same as a serial loop. A point is
 /// skipped only when a lower index has already failed, so the lowest failure always runs.
-pub(crate) fn sweep_points<R: Send, S: SweepObserver + ?Sized>(
+///
+/// `init` makes a scratch value for each run of consecutive points a thread takes (the serial
+/// loop makes one for all), handed to each of them in turn, so that the points reuse one
+/// another's allocations. A point's result must not depend on the scratch's earlier contents.
+pub(crate) fn sweep_points<R: Send, S: SweepObserver + ?Sized, X>(
     n: usize,
     observer: &S,
-    point: impl Fn(usize) -> Result<R> + Sync,
+    init: impl Fn() -> X + Sync + Send,
+    point: impl Fn(&mut X, usize) -> Result<R> + Sync,
 ) -> Result<Vec<R>> {
     use std::sync::atomic::{AtomicUsize, Ordering};
     let lowest_failure = AtomicUsize::new(usize::MAX);
     let done = AtomicUsize::new(0);
-    let run = |i: usize| -> Option<Result<R>> {
+    let run = |x: &mut X, i: usize| -> Option<Result<R>> {
         if i > lowest_failure.load(Ordering::Acquire) {
             return None;
         }
-        let r = point(i);
+        let r = point(x, i);
         let stop = match &r {
             Err(_) => true,
             Ok(_) => {
@@ -502,10 +528,13 @@ pub(crate) fn sweep_points<R: Send, S: SweepObserver + ?Sized>(
     #[cfg(feature = "parallel")]
     let results: Vec<Option<Result<R>>> = {
         use rayon::prelude::*;
-        (0..n).into_par_iter().map(run).collect()
+        (0..n).into_par_iter().map_init(init, run).collect()
     };
     #[cfg(not(feature = "parallel"))]
-    let results: Vec<Option<Result<R>>> = (0..n).map(run).collect();
+    let results: Vec<Option<Result<R>>> = {
+        let mut x = init();
+        (0..n).map(|i| run(&mut x, i)).collect()
+    };
     let mut out = Vec::with_capacity(n);
     for r in results {
         match r {
@@ -523,6 +552,15 @@ pub(crate) fn sweep_points<R: Send, S: SweepObserver + ?Sized>(
             "points were skipped without a failure",
         ))
     }
+}
+
+/// What a thread's study points reuse: the FFT plans and buffers of the roughness synthesis
+/// and the force spectra, the roughness history's and the two force records' allocations.
+#[derive(Default)]
+struct PointScratch {
+    spectra: SpectrumScratch,
+    roughness: Vec<f64>,
+    forces: [Vec<f64>; 2],
 }
 
 /// Energy averages over the seeds of one point.
@@ -620,19 +658,24 @@ mod tests {
     #[test]
     fn sweeps_return_the_lowest_failing_index() {
         for _ in 0..20 {
-            let r = sweep_points(64, &Quiet, |i| {
-                if i % 7 == 3 {
-                    Err(Error::param("point", i as f64, "fails"))
-                } else {
-                    Ok(i)
-                }
-            });
+            let r = sweep_points(
+                64,
+                &Quiet,
+                || (),
+                |(), i| {
+                    if i % 7 == 3 {
+                        Err(Error::param("point", i as f64, "fails"))
+                    } else {
+                        Ok(i)
+                    }
+                },
+            );
             match r {
                 Err(Error::InvalidParameter { value, .. }) => assert_eq!(value, 3.0),
                 other => panic!("{other:?}"),
             }
         }
-        let ok = sweep_points(10, &Quiet, Ok).unwrap();
+        let ok = sweep_points(10, &Quiet, || (), |(), i| Ok(i)).unwrap();
         assert_eq!(ok, (0..10).collect::<Vec<_>>());
     }
 }

@@ -19,9 +19,13 @@ thread_local! {
     static CALLS: Cell<u64> = const { Cell::new(0) };
     static LIVE: Cell<i64> = const { Cell::new(0) };
     static PEAK: Cell<i64> = const { Cell::new(0) };
+    static BYTES: Cell<u64> = const { Cell::new(0) };
 }
 
 fn note(bytes: i64, call: bool) {
+    if bytes > 0 {
+        let _ = BYTES.try_with(|b| b.set(b.get() + bytes as u64));
+    }
     // `try_with`: the thread-locals may be gone while a thread shuts down
     let _ = CALLS.try_with(|c| {
         if call {
@@ -59,6 +63,54 @@ fn measure(f: impl FnOnce()) -> (u64, i64) {
     PEAK.with(|p| p.set(l0));
     f();
     (CALLS.with(Cell::get) - c0, PEAK.with(Cell::get) - l0)
+}
+
+/// Bytes allocated by `f` in all (freed or not).
+fn allocated_bytes(f: impl FnOnce()) -> u64 {
+    let b0 = BYTES.with(Cell::get);
+    f();
+    BYTES.with(Cell::get) - b0
+}
+
+/// A serial study sweep's points reuse the first point's record-length buffers (the roughness
+/// history, the force records, the FFT plans and buffers of the spectra): each further point
+/// allocates less than one record of its length.
+#[test]
+fn study_points_reuse_their_buffers() {
+    use wheelrail::integrate::Rk4;
+    use wheelrail::roughness::PaperRoughness;
+    use wheelrail::study::{RoughnessStudy, StudyCase, StudyConfig};
+    use wheelrail::wheel::RigidWheel;
+    let config = StudyConfig::builder()
+        .duration_s(0.5)
+        .settle_s(0.1)
+        .build()
+        .unwrap();
+    let record_bytes = (8 * config.samples()) as u64;
+    let study = RoughnessStudy::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+        config,
+    );
+    let v = 100.0 / 3.6;
+    let case = StudyCase::new(PaperRoughness::Corrugated.spectrum(v).unwrap(), 1e5, v).unwrap();
+    // the preset fit is made once per process: not part of what is counted
+    let _ = study.sweep_serial(std::slice::from_ref(&case)).unwrap();
+    let one = allocated_bytes(|| {
+        study.sweep_serial(std::slice::from_ref(&case)).unwrap();
+    });
+    let five = allocated_bytes(|| {
+        study.sweep_serial(&vec![case.clone(); 5]).unwrap();
+    });
+    // the first point allocates its buffers: several records' worth
+    assert!(one > 4 * record_bytes, "{one} B for one point");
+    let further = (five - one) / 4;
+    assert!(
+        further < record_bytes,
+        "each further point allocates {further} B, a record is {record_bytes} B (one point: {one} B)"
+    );
 }
 
 #[test]

@@ -886,3 +886,34 @@ fn coupled_offset_contact_has_a_creep_force_that_vanishes_without_contact() {
     assert_eq!(row[4], r.wheel_lateral_m()[2000]);
     assert_eq!(row[5], r.rail_lateral_m()[2000]);
 }
+
+/// A sweep fits its track once, on its first point, and shares it: every row equals the point run
+/// alone (which fits the track itself).
+#[test]
+fn a_sweep_shares_its_fitted_track_and_rows_equal_lone_points() {
+    use wheelrail::scenario::Sweep;
+    let scenario = SAMPLE
+        .replace(
+            "\"track\": \"standard_fit\"",
+            r#""track": { "fit": { "target": { "timoshenko": {} } } }"#,
+        )
+        .replace("\"duration_s\": 0.5", "\"duration_s\": 0.1");
+    let sweep: Sweep = from_json_str(&format!(
+        r#"{{"scenario": {scenario}, "speeds_m_per_s": [10.0, 20.0], "loads_n": [5e4, 1e5]}}"#
+    ))
+    .unwrap();
+    let all: Vec<usize> = (0..sweep.len()).collect();
+    let rows = sweep
+        .run_observed(&all, &wheelrail::observe::Quiet)
+        .unwrap();
+    assert_eq!(rows.len(), 4);
+    for (i, row) in rows.iter().enumerate() {
+        assert_eq!(
+            *row,
+            sweep
+                .run_point_observed(i, &mut wheelrail::observe::Quiet)
+                .unwrap(),
+            "point {i}"
+        );
+    }
+}

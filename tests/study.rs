@@ -149,7 +149,12 @@ fn parallel_equals_serial() {
     let v = 100.0 / 3.6;
     let cs: Vec<StudyCase> = cases(v).into_iter().step_by(5).map(|c| c.1).collect();
     let s = study(2);
-    assert_eq!(s.sweep(&cs).unwrap(), s.sweep_serial(&cs).unwrap());
+    let serial = s.sweep_serial(&cs).unwrap();
+    assert_eq!(s.sweep(&cs).unwrap(), serial);
+    // the sweeps' points reuse one another's buffers and FFT plans; a point run alone has its own
+    for (i, (c, r)) in cs.iter().zip(&serial).enumerate() {
+        assert_eq!(s.run_case(c, i).unwrap(), *r, "point {i}");
+    }
 }
 
 /// At small roughness the non-linear force maps back to the input roughness (hybrid method).

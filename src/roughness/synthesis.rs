@@ -3,11 +3,12 @@
 use super::RoughnessSpectrum;
 use crate::error::{validate, Error, Result};
 use crate::limits::{MAX_BAND_INDEX, MAX_SYNTHESIS_SAMPLES, MIN_BAND_INDEX};
-use crate::spectrum::{band_index_of, BandSet, BandSpectrum, Reference, ThirdOctaveBand};
+use crate::spectrum::{
+    band_index_of, BandSet, BandSpectrum, Reference, SpectrumScratch, ThirdOctaveBand,
+};
 use num_complex::Complex64;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use realfft::RealFftPlanner;
 
 /// Settings of a roughness synthesis: speed, sample rate, number of samples, seed, and
 /// optionally the bands to synthesise.
@@ -242,6 +243,11 @@ impl RoughnessHistory {
         self.samples[i] + frac * (self.samples[j] - self.samples[i])
     }
 
+    /// The samples' allocation, for the next synthesis of a sweep.
+    pub(crate) fn into_samples(self) -> Vec<f64> {
+        self.samples
+    }
+
     /// One-third-octave band spectrum of the history, dB re 1 µm.
     ///
     /// # Errors
@@ -267,6 +273,17 @@ impl RoughnessSpectrum {
     /// # Errors
     /// A synthesis too short to hold a whole band; a history beyond ±1 m.
     pub fn synthesize(&self, s: &Synthesis) -> Result<RoughnessHistory> {
+        self.synthesize_with(s, &mut SpectrumScratch::default(), Vec::new())
+    }
+
+    /// [`RoughnessSpectrum::synthesize`] with a thread's FFT plans and buffers, into `out`'s
+    /// allocation.
+    pub(crate) fn synthesize_with(
+        &self,
+        s: &Synthesis,
+        scratch: &mut SpectrumScratch,
+        mut out: Vec<f64>,
+    ) -> Result<RoughnessHistory> {
         let n = s.samples();
         let df = s.sample_rate_hz() / n as f64;
         let bands = s.bands()?;
@@ -284,9 +301,10 @@ impl RoughnessSpectrum {
         };
         let target = self.to_frequency_bands(s.speed_m_per_s(), bands)?;
         let mut rng = ChaCha8Rng::seed_from_u64(s.seed());
-        let mut planner = RealFftPlanner::<f64>::new();
-        let ifft = planner.plan_fft_inverse(n);
-        let mut spectrum = ifft.make_input_vec();
+        let ifft = scratch.planner.plan_fft_inverse(n);
+        let spectrum = &mut scratch.spectrum;
+        spectrum.clear();
+        spectrum.resize(n / 2 + 1, Complex64::default());
         for (k, x) in spectrum.iter_mut().enumerate().take(n_lines).skip(1) {
             // draw a phase for every line so that the phases do not depend on the band choice
             let phase = 2.0 * std::f64::consts::PI * rng.random::<f64>();
@@ -298,8 +316,11 @@ impl RoughnessSpectrum {
             let amplitude = (2.0 * target.mean_squares()[b] / per_band[b] as f64).sqrt();
             *x = Complex64::from_polar(amplitude / 2.0, phase);
         }
-        let mut out = ifft.make_output_vec();
-        ifft.process(&mut spectrum, &mut out)
+        out.clear();
+        out.resize(n, 0.0);
+        let fft_scratch = &mut scratch.fft_scratch;
+        fft_scratch.resize(ifft.get_scratch_len(), Complex64::default());
+        ifft.process_with_scratch(spectrum, &mut out, fft_scratch)
             .map_err(|e| Error::input("synthesis", e.to_string()))?;
         RoughnessHistory::new(s.sample_rate_hz(), out)
     }

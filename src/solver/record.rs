@@ -11,7 +11,9 @@
 use crate::error::{validate, Error, Result};
 use crate::integrate::StepStats;
 use crate::limits::MAX_RECORDED_SAMPLES;
-use crate::spectrum::{band_index_of, check_bands_resolved, BandSet, BandSpectrum, Reference};
+use crate::spectrum::{
+    band_index_of, check_bands_resolved, BandSet, BandSpectrum, Reference, SpectrumScratch,
+};
 use num_complex::Complex64;
 use realfft::{RealFftPlanner, RealToComplex};
 use std::sync::Arc;
@@ -439,8 +441,20 @@ impl Simulation {
 }
 
 fn force_spectrum(force: &[f64], fs: f64, preload: f64, bands: BandSet) -> Result<BandSpectrum> {
-    let fluct: Vec<f64> = force.iter().map(|f| f - preload).collect();
-    BandSpectrum::from_signal(&fluct, fs, bands, Reference::Force)
+    force_spectrum_with(force, fs, preload, bands, &mut SpectrumScratch::default())
+}
+
+/// [`force_spectrum`] with a thread's FFT plans and buffers.
+fn force_spectrum_with(
+    force: &[f64],
+    fs: f64,
+    preload: f64,
+    bands: BandSet,
+    scratch: &mut SpectrumScratch,
+) -> Result<BandSpectrum> {
+    scratch.input.clear();
+    scratch.input.extend(force.iter().map(|f| f - preload));
+    scratch.band_spectrum(fs, bands, Reference::Force)
 }
 
 /// Keeps the contact force only ([`ForceHistory`]).
@@ -448,6 +462,17 @@ fn force_spectrum(force: &[f64], fs: f64, preload: f64, bands: BandSet) -> Resul
 pub struct ForceRecorder {
     force: Vec<f64>,
     peaks: Peaks,
+}
+
+impl ForceRecorder {
+    /// A recorder that records into `buffer`'s allocation (a sweep's previous record).
+    pub(crate) fn reusing(mut buffer: Vec<f64>) -> Self {
+        buffer.clear();
+        Self {
+            force: buffer,
+            peaks: Peaks::default(),
+        }
+    }
 }
 
 impl Recorder for ForceRecorder {
@@ -501,12 +526,27 @@ impl ForceHistory {
     /// # Errors
     /// As [`Simulation::force_band_spectrum`].
     pub fn force_band_spectrum(&self, bands: BandSet) -> Result<BandSpectrum> {
-        force_spectrum(
+        self.force_band_spectrum_with(bands, &mut SpectrumScratch::default())
+    }
+
+    /// [`ForceHistory::force_band_spectrum`] with a thread's FFT plans and buffers.
+    pub(crate) fn force_band_spectrum_with(
+        &self,
+        bands: BandSet,
+        scratch: &mut SpectrumScratch,
+    ) -> Result<BandSpectrum> {
+        force_spectrum_with(
             &self.force_n,
             self.summary.sample_rate_hz,
             self.summary.preload_n,
             bands,
+            scratch,
         )
+    }
+
+    /// The force's allocation, for the next record of a sweep.
+    pub(crate) fn into_force(self) -> Vec<f64> {
+        self.force_n
     }
 }
 

@@ -2,6 +2,7 @@
 
 use super::{band_index_of, BandSet, BandSpectrum, Reference, ThirdOctaveBand};
 use crate::error::{validate, Error, Result};
+use num_complex::Complex64;
 use realfft::RealFftPlanner;
 
 /// One-sided narrow-band mean-square spectrum of a real record.
@@ -28,35 +29,82 @@ pub fn narrowband_mean_squares(
     signal: &[f64],
     sample_rate_hz: f64,
 ) -> Result<(Vec<f64>, Vec<f64>)> {
+    // checked before the copy: an absurd length is refused without allocating for it
+    check_signal(signal, sample_rate_hz)?;
+    let mut scratch = SpectrumScratch::default();
+    scratch.input.extend_from_slice(signal);
+    scratch.narrowband(sample_rate_hz)?;
+    Ok((scratch.frequencies_hz, scratch.mean_squares))
+}
+
+/// The checks of [`narrowband_mean_squares`] on its arguments.
+fn check_signal(signal: &[f64], sample_rate_hz: f64) -> Result<()> {
     validate::positive("sample_rate_hz", sample_rate_hz)?;
     validate::finite_slice("signal", signal)?;
-    crate::limits::check_fft_len("signal", signal.len())?;
-    let n = signal.len();
-    let mut planner = RealFftPlanner::<f64>::new();
-    let fft = planner.plan_fft_forward(n);
-    let mut input = signal.to_vec();
-    let mut spectrum = fft.make_output_vec();
-    fft.process(&mut input, &mut spectrum)
-        .map_err(|e| Error::input("signal", e.to_string()))?;
-    let df = sample_rate_hz / n as f64;
-    let last = spectrum.len() - 1;
-    let p: Vec<f64> = spectrum
-        .iter()
-        .enumerate()
-        .map(|(k, x)| {
-            let single = k == 0 || (n.is_multiple_of(2) && k == last);
-            let factor = if single { 1.0 } else { 2.0 };
-            factor * (x.norm() / n as f64).powi(2)
-        })
-        .collect();
-    if p.iter().any(|v| !v.is_finite()) {
-        return Err(Error::input(
-            "signal",
-            "is too large: its mean square overflows",
-        ));
+    crate::limits::check_fft_len("signal", signal.len()).map(drop)
+}
+
+/// The FFT plans (cached by length) and the buffers of a spectrum, kept by a thread that
+/// analyses many records (a sweep's points), so that each record allocates and plans nothing
+/// the previous one had. The results are those of fresh buffers, bit for bit: a plan depends
+/// on the length alone.
+#[derive(Default)]
+pub(crate) struct SpectrumScratch {
+    pub(crate) planner: RealFftPlanner<f64>,
+    /// The record to analyse (overwritten by the FFT).
+    pub(crate) input: Vec<f64>,
+    pub(crate) spectrum: Vec<Complex64>,
+    pub(crate) fft_scratch: Vec<Complex64>,
+    frequencies_hz: Vec<f64>,
+    mean_squares: Vec<f64>,
+}
+
+impl SpectrumScratch {
+    /// [`narrowband_mean_squares`] of the record in `input`, into `frequencies_hz` and
+    /// `mean_squares`.
+    fn narrowband(&mut self, sample_rate_hz: f64) -> Result<()> {
+        check_signal(&self.input, sample_rate_hz)?;
+        let n = self.input.len();
+        let fft = self.planner.plan_fft_forward(n);
+        self.spectrum.clear();
+        self.spectrum.resize(n / 2 + 1, Complex64::default());
+        self.fft_scratch
+            .resize(fft.get_scratch_len(), Complex64::default());
+        fft.process_with_scratch(&mut self.input, &mut self.spectrum, &mut self.fft_scratch)
+            .map_err(|e| Error::input("signal", e.to_string()))?;
+        let df = sample_rate_hz / n as f64;
+        let last = self.spectrum.len() - 1;
+        self.mean_squares.clear();
+        self.mean_squares
+            .extend(self.spectrum.iter().enumerate().map(|(k, x)| {
+                let single = k == 0 || (n.is_multiple_of(2) && k == last);
+                let factor = if single { 1.0 } else { 2.0 };
+                factor * (x.norm() / n as f64).powi(2)
+            }));
+        if self.mean_squares.iter().any(|v| !v.is_finite()) {
+            return Err(Error::input(
+                "signal",
+                "is too large: its mean square overflows",
+            ));
+        }
+        self.frequencies_hz.clear();
+        self.frequencies_hz
+            .extend((0..self.spectrum.len()).map(|k| k as f64 * df));
+        Ok(())
     }
-    let f = (0..spectrum.len()).map(|k| k as f64 * df).collect();
-    Ok((f, p))
+
+    /// [`BandSpectrum::from_signal`] of the record in `input`.
+    pub(crate) fn band_spectrum(
+        &mut self,
+        sample_rate_hz: f64,
+        bands: BandSet,
+        reference: Reference,
+    ) -> Result<BandSpectrum> {
+        check_bands_resolved(self.input.len(), sample_rate_hz, bands)?;
+        self.narrowband(sample_rate_hz)?;
+        let sums = band_sums(&self.frequencies_hz, &self.mean_squares, bands)?;
+        BandSpectrum::from_mean_squares(bands, sums, reference)
+    }
 }
 
 /// Sums narrow-band lines `(frequencies_hz[k], mean_squares[k])` into one-third-octave bands: each
@@ -167,9 +215,10 @@ impl BandSpectrum {
         reference: Reference,
     ) -> Result<Self> {
         check_bands_resolved(signal.len(), sample_rate_hz, bands)?;
-        let (f, p) = narrowband_mean_squares(signal, sample_rate_hz)?;
-        let sums = band_sums(&f, &p, bands)?;
-        BandSpectrum::from_mean_squares(bands, sums, reference)
+        check_signal(signal, sample_rate_hz)?;
+        let mut scratch = SpectrumScratch::default();
+        scratch.input.extend_from_slice(signal);
+        scratch.band_spectrum(sample_rate_hz, bands, reference)
     }
 
     /// One-third-octave band spectrum from narrow-band lines (frequency, mean square).

@@ -11,6 +11,7 @@ mod band_spectrum;
 mod bands;
 mod weighting;
 
+pub(crate) use analysis::SpectrumScratch;
 pub use analysis::{band_sums, check_bands_resolved, lines_per_band, narrowband_mean_squares};
 pub use band_spectrum::{BandSpectrum, BandSpectrumSpec, EmptyBands, Reference};
 pub(crate) use bands::band_index_of;
