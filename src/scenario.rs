@@ -2044,8 +2044,8 @@ pub struct SweepSpec {
     pub seeds: Vec<u64>,
 }
 
-/// The track of a sweep's points, built (fitted) by the first point that needs it.
-type SharedTrack = std::sync::OnceLock<Result<(AnyTrack, Option<FitReport>)>>;
+/// The track of a sweep's points (with its fit's report), built (fitted) once before they run.
+type SharedTrack = Result<(AnyTrack, Option<FitReport>)>;
 
 /// A validated sweep: point `i` is speed `i / (loads · seeds)`, load `(i / seeds) % loads`,
 /// seed `i % seeds`, so that any machine computes any point alone and a sweep split into shards
@@ -2319,8 +2319,8 @@ impl Sweep {
         self.run_point_on(index, observer, None)
     }
 
-    /// [`Sweep::run_point_observed`], on the track of `shared` (built once for all points on
-    /// its first use) unless the track is a moving-load rail (built at each point's speed).
+    /// [`Sweep::run_point_observed`], on the track of `shared` (built once for all points)
+    /// unless the track is a moving-load rail (built at each point's speed).
     fn run_point_on<O: Observer + ?Sized>(
         &self,
         index: usize,
@@ -2329,14 +2329,11 @@ impl Sweep {
     ) -> Result<SweepRow> {
         let (sc, seed) = self.scenario_at(index)?;
         let o = match (shared, &sc.s.track) {
-            (Some(shared), t) if !matches!(t, TrackConfig::MovingLoadRail(_)) => {
-                // the points differ in speed, load and seed, never in their track
-                let built = shared.get_or_init(|| t.build_with_report_observed(observer));
-                built
-                    .as_ref()
-                    .map_err(Clone::clone)
-                    .and_then(|track| sc.run_on_track(observer, Some(track)))
-            }
+            // the points differ in speed, load and seed, never in their track
+            (Some(built), t) if !matches!(t, TrackConfig::MovingLoadRail(_)) => built
+                .as_ref()
+                .map_err(Clone::clone)
+                .and_then(|track| sc.run_on_track(observer, Some(track))),
             _ => sc.run_observed(observer),
         }
         .map_err(|e| e.within(&format!("points[{index}]")))?;
@@ -2356,7 +2353,9 @@ impl Sweep {
     /// Runs the points `indices` (e.g. a [`Sweep::shard`]), on a rayon pool with the
     /// `parallel` feature (serially otherwise), reporting each finished point to `observer`
     /// (which may stop the sweep). The rows are in the order of `indices` and equal a serial
-    /// run's bit for bit; an error is that of the first failing point in that order.
+    /// run's bit for bit; an error is that of the first failing point in that order. The track
+    /// is built (fitted) once, before the points run, and shared by all (a moving-load rail is
+    /// built at each point's speed); a failed or cancelled fit is every point's error.
     ///
     /// # Errors
     /// As [`Sweep::run_point_observed`]; [`Error::Cancelled`].
@@ -2371,12 +2370,18 @@ impl Sweep {
             crate::limits::MAX_SWEEP_POINTS,
             "points",
         )?;
-        let shared = SharedTrack::new();
+        // built before the points run, not lazily by the first of them: a thread waiting for
+        // a lazy fit could take up another point that waits for it too
+        let shared = match &self.s.scenario.s.track {
+            TrackConfig::MovingLoadRail(_) => None,
+            _ if indices.is_empty() => None,
+            t => Some(t.build_with_report_observed(&mut PollSweep(observer))),
+        };
         crate::study::sweep_points(
             indices.len(),
             observer,
             || (),
-            |(), j| self.run_point_on(indices[j], &mut PollSweep(observer), Some(&shared)),
+            |(), j| self.run_point_on(indices[j], &mut PollSweep(observer), shared.as_ref()),
         )
     }
 

@@ -429,7 +429,8 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> RoughnessStudy<
         )
     }
 
-    /// Runs every case serially, point `i` with index `i`.
+    /// Runs every case serially, point `i` with index `i`. The points reuse one another's FFT
+    /// plans and record buffers (a point's result is that of [`RoughnessStudy::run_case`]).
     ///
     /// # Errors
     /// The first failing point's error; more than [`MAX_SWEEP_POINTS`] cases.
@@ -445,7 +446,8 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> RoughnessStudy<
 
     /// Runs every case, on a rayon pool with the `parallel` feature (serially otherwise); the
     /// results equal [`RoughnessStudy::sweep_serial`]'s exactly, and so does the error: that of
-    /// the lowest failing index.
+    /// the lowest failing index. The points a thread runs reuse one another's FFT plans and
+    /// record buffers.
     ///
     /// # Errors
     /// As [`RoughnessStudy::sweep_serial`].
