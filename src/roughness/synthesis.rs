@@ -232,7 +232,15 @@ impl RoughnessHistory {
         let mut pos = t_s * self.sample_rate_hz;
         if !(0.0..n as f64).contains(&pos) {
             // wrap the time first: `t × fs` overflows for huge finite times
-            pos = t_s.rem_euclid(self.period_s()) * self.sample_rate_hz;
+            let p = self.period_s();
+            // within the first repetition `t − p` is exact (Sterbenz) and is `t mod p`, bit for
+            // bit, without the remainder's cost (a run's settling makes it longer than one period)
+            let wrapped = if t_s >= p && t_s < p + p {
+                t_s - p
+            } else {
+                t_s.rem_euclid(p)
+            };
+            pos = wrapped * self.sample_rate_hz;
             if !(0.0..n as f64).contains(&pos) {
                 pos = pos.rem_euclid(n as f64);
             }
@@ -380,6 +388,28 @@ mod tests {
     use super::*;
     use crate::roughness::PaperRoughness;
     use crate::spectrum::lines_per_band;
+
+    /// `value_at`'s shortcut for the first repetition is the remainder, bit for bit.
+    #[test]
+    fn first_repetition_shortcut_is_the_remainder() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..100_000 {
+            let p = 10f64.powf(rng.random_range(-4.0..4.0));
+            let t = p * rng.random_range(1.0..2.0);
+            let t = if t < p + p { t } else { p };
+            assert_eq!(
+                (t - p).to_bits(),
+                t.rem_euclid(p).to_bits(),
+                "t {t:e} p {p:e}"
+            );
+        }
+        // the edges: t = p, the float below 2p
+        let p = 0.25f64;
+        let below = f64::from_bits((p + p).to_bits() - 1);
+        for t in [p, below] {
+            assert_eq!((t - p).to_bits(), t.rem_euclid(p).to_bits());
+        }
+    }
 
     fn synth(v: f64, fs: f64, n: usize, seed: u64) -> Result<Synthesis> {
         Synthesis::builder()
