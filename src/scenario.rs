@@ -2370,8 +2370,9 @@ impl Sweep {
             crate::limits::MAX_SWEEP_POINTS,
             "points",
         )?;
-        // built before the points run, not lazily by the first of them: a thread waiting for
-        // a lazy fit could take up another point that waits for it too
+        // built before the points run, not lazily by the first of them: a thread running a
+        // lazy fit whose observer enters rayon could take up another point, which would wait
+        // for that same fit on the same thread
         let shared = match &self.s.scenario.s.track {
             TrackConfig::MovingLoadRail(_) => None,
             _ if indices.is_empty() => None,

@@ -9,7 +9,7 @@ use crate::limits::{MAX_SEEDS, MAX_SWEEP_POINTS, MAX_SYNTHESIS_SAMPLES};
 use crate::observe::{self, Observer, PollSweep, Progress, Quiet, Stage, SweepObserver};
 use crate::roughness::{RoughnessSpectrum, Synthesis};
 use crate::solver::{ForceRecorder, InteractionSolver, RunSettings};
-use crate::spectrum::{check_bands_resolved, BandSet, BandSpectrum, Reference, SpectrumScratch};
+use crate::spectrum::{check_bands_resolved_as, BandSet, BandSpectrum, Reference, SpectrumScratch};
 use crate::track::TrackModel;
 use crate::wheel::WheelModel;
 use std::ops::ControlFlow;
@@ -102,13 +102,20 @@ impl StudyConfigBuilder {
                 format!("gives {n} samples, a length with a prime factor above 13 that the FFT handles slowly (more than 2^21); round the duration"),
             )
         })?;
-        check_bands_resolved(n.max(1), self.sample_rate_hz, self.bands)?;
+        check_bands_resolved_as("duration_s", n.max(1), self.sample_rate_hz, self.bands)?;
         if self.synthesis_bands.upper_hz() > self.sample_rate_hz / 2.0 {
             return Err(Error::input(
                 "synthesis_bands",
                 "reach above the Nyquist frequency",
             ));
         }
+        // a synthesis band without a line would silently lose its energy
+        check_bands_resolved_as(
+            "duration_s",
+            n.max(1),
+            self.sample_rate_hz,
+            self.synthesis_bands,
+        )?;
         if self.seeds == 0 {
             return Err(Error::param("seeds", 0.0, "must be at least 1"));
         }

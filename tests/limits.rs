@@ -218,3 +218,34 @@ fn hand_driven_integrators_check_sizes_and_times() {
         .unwrap();
     assert!((y[0] - (-0.01f64).exp()).abs() < 1e-12);
 }
+
+/// Spectra of records refuse a sample rate whose line spacing underflows, and a level out of
+/// range is blamed on the signal.
+#[test]
+fn spectra_name_what_is_wrong_with_the_record() {
+    use wheelrail::spectrum::{narrowband_mean_squares, BandSpectrum, Reference};
+    let name = |e: Error| match e {
+        Error::InvalidInput { name, .. } | Error::InvalidParameter { name, .. } => name,
+        e => panic!("{e}"),
+    };
+    let x: Vec<f64> = (1..=8).map(f64::from).collect();
+    // 5e-324 / 8 underflows to 0: every line would sit at 0 Hz
+    assert_eq!(
+        name(narrowband_mean_squares(&x, 5e-324).unwrap_err()),
+        "sample_rate_hz"
+    );
+    assert!(narrowband_mean_squares(&x, 1e-300).is_ok());
+    // a tone of 1e153 (about 3000 dB re 1 N) is the signal's fault, not an internal name's
+    let fs = 8192.0;
+    let tone: Vec<f64> = (0..8192)
+        .map(|n| 1e153 * (2.0 * std::f64::consts::PI * 1000.0 * f64::from(n) / fs).cos())
+        .collect();
+    let e = BandSpectrum::from_signal(
+        &tone,
+        fs,
+        BandSet::new(800.0, 1250.0).unwrap(),
+        Reference::Force,
+    )
+    .unwrap_err();
+    assert_eq!(name(e), "signal");
+}

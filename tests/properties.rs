@@ -95,3 +95,50 @@ proptest! {
         prop_assert!(db.abs() < 0.1, "{f} Hz: {got} N vs eq. 3 {expect} N ({db} dB)");
     }
 }
+
+/// Every model of the crate reads and writes exactly its state count: a shorter slice panics
+/// (as an index out of range does), entries beyond are neither read nor written.
+#[test]
+fn models_use_exactly_their_state_count() {
+    use wheelrail::system::StateSpaceModel;
+    use wheelrail::track::RationalTrack;
+    use wheelrail::wheel::{MassSpringWheel, ModalWheel, RigidWheel};
+    fn check<M: StateSpaceModel + std::panic::RefUnwindSafe>(name: &str, m: &M) {
+        let n = m.state_dim();
+        let x: Vec<f64> = (0..n).map(|i| 1e-6 * (i as f64 + 1.0)).collect();
+        let mut dx = vec![0.0; n];
+        m.derivative(&x, 1e3, &mut dx);
+        let y = m.output(&x);
+        // longer slices: the extra entries are ignored and left as they were
+        let mut long_x = x.clone();
+        long_x.extend([f64::NAN, f64::NAN]);
+        let mut long_dx = vec![f64::NAN; n + 2];
+        m.derivative(&long_x, 1e3, &mut long_dx);
+        assert_eq!(&long_dx[..n], &dx[..], "{name}");
+        assert!(long_dx[n..].iter().all(|v| v.is_nan()), "{name}");
+        assert_eq!(m.output(&long_x).to_bits(), y.to_bits(), "{name}");
+        // shorter ones panic
+        let short =
+            |f: &dyn Fn()| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).is_err();
+        assert!(
+            short(&|| m.derivative(&x[..n - 1], 1e3, &mut vec![0.0; n])),
+            "{name}"
+        );
+        assert!(
+            short(&|| m.derivative(&x, 1e3, &mut vec![0.0; n - 1])),
+            "{name}"
+        );
+        assert!(
+            short(&|| {
+                m.output(&x[..n - 1]);
+            }),
+            "{name}"
+        );
+    }
+    check("rigid", &RigidWheel::default());
+    check("mass-spring", &MassSpringWheel::default());
+    check("modal", &ModalWheel::synthetic_freight());
+    check("order-4 track", &presets::standard_track_fit());
+    let order2 = RationalTrack::new(vec![0.0, 1e-8], vec![100.0, 1e6]).unwrap();
+    check("order-2 track", &order2);
+}

@@ -185,11 +185,54 @@ fn equivalent_roughness_equals_input_at_small_roughness() {
 
 #[test]
 fn unresolvable_bands_are_refused() {
+    use wheelrail::roughness::Synthesis;
+    use wheelrail::spectrum::BandSet;
+    use wheelrail::Error;
+    let name = |e: Error| match e {
+        Error::InvalidInput { name, .. } | Error::InvalidParameter { name, .. } => name,
+        e => panic!("{e}"),
+    };
     let e = StudyConfig::builder()
         .sample_rate_hz(8000.0)
         .build()
         .unwrap_err();
     assert!(e.to_string().contains("Nyquist"), "{e}");
+    // a record too short for the 50 Hz band: the duration is what to change
+    let e = StudyConfig::builder()
+        .sample_rate_hz(32768.0)
+        .duration_s(1e-3)
+        .build()
+        .unwrap_err();
+    assert_eq!(name(e), "duration_s");
+    // a synthesis band that the record gives no line would lose its energy
+    let e = StudyConfig::builder()
+        .duration_s(0.25)
+        .synthesis_bands(BandSet::new(1.0, 5000.0).unwrap())
+        .build()
+        .unwrap_err();
+    assert_eq!(name(e), "duration_s");
+    // the same for a synthesis of its own: 16 samples at 20.48 kHz hold lines 1280 Hz apart
+    let e = Synthesis::builder()
+        .speed_m_per_s(30.0)
+        .sample_rate_hz(20480.0)
+        .samples(16)
+        .bands(BandSet::new(50.0, 5000.0).unwrap())
+        .build()
+        .unwrap_err();
+    assert_eq!(name(e), "samples");
+    // the default bands start at the first line and synthesise
+    let s = Synthesis::builder()
+        .speed_m_per_s(30.0)
+        .sample_rate_hz(20480.0)
+        .samples(16)
+        .build()
+        .unwrap();
+    let r = PaperRoughness::Corrugated
+        .spectrum(30.0)
+        .unwrap()
+        .synthesize(&s)
+        .unwrap();
+    assert!(r.rms_m() > 0.0);
 }
 
 /// A sweep returns the error of its lowest failing point, in parallel as serially.

@@ -4,7 +4,8 @@ use super::RoughnessSpectrum;
 use crate::error::{validate, Error, Result};
 use crate::limits::{MAX_BAND_INDEX, MAX_SYNTHESIS_SAMPLES, MIN_BAND_INDEX};
 use crate::spectrum::{
-    band_index_of, BandSet, BandSpectrum, Reference, SpectrumScratch, ThirdOctaveBand,
+    band_index_of, check_bands_resolved_as, BandSet, BandSpectrum, Reference, SpectrumScratch,
+    ThirdOctaveBand,
 };
 use num_complex::Complex64;
 use rand::{Rng, SeedableRng};
@@ -66,8 +67,9 @@ impl SynthesisBuilder {
         seed: u64,
     }
 
-    /// Synthesise only `bands` (default: every band that lies wholly below the Nyquist frequency
-    /// and holds at least one FFT line).
+    /// Synthesise only `bands` (default: every band from the one holding the first FFT line up
+    /// to the highest that lies wholly below the Nyquist frequency; those among them too narrow
+    /// to hold a line stay empty). Each band given must hold a line below the Nyquist frequency.
     #[must_use]
     pub fn bands(mut self, bands: BandSet) -> Self {
         self.bands = Some(bands);
@@ -80,7 +82,7 @@ impl SynthesisBuilder {
     /// A speed outside [`SPEED_M_PER_S`](crate::limits::SPEED_M_PER_S), a sample rate outside
     /// `(0, 1 GHz]`, fewer than 2 or more than [`MAX_SYNTHESIS_SAMPLES`] samples (or
     /// [`MAX_FFT_SAMPLES_OTHER`](crate::limits::MAX_FFT_SAMPLES_OTHER) for a count with a prime
-    /// factor above 13), bands above the Nyquist frequency.
+    /// factor above 13), bands above the Nyquist frequency or holding no FFT line.
     pub fn build(self) -> Result<Synthesis> {
         validate::in_limits(
             "speed_m_per_s",
@@ -108,6 +110,8 @@ impl SynthesisBuilder {
                     ),
                 ));
             }
+            // a band without a line would silently lose its energy
+            check_bands_resolved_as("samples", self.samples, self.sample_rate_hz, b)?;
         }
         Ok(Synthesis { p: self })
     }
@@ -279,7 +283,8 @@ impl RoughnessSpectrum {
     /// The same settings and seed always give the same history.
     ///
     /// # Errors
-    /// A synthesis too short to hold a whole band; a history beyond ±1 m.
+    /// A synthesis too short to hold a whole band, or a band asked for that holds no line below
+    /// the Nyquist frequency; a history beyond ±1 m.
     pub fn synthesize(&self, s: &Synthesis) -> Result<RoughnessHistory> {
         self.synthesize_with(s, &mut SpectrumScratch::default(), Vec::new())
     }
@@ -307,6 +312,21 @@ impl RoughnessSpectrum {
             }
             counts
         };
+        // bands asked for must each get a line, or their energy is silently lost (the
+        // settings' check counts the Nyquist line too, which a synthesis leaves empty); the
+        // default bands start at the first line, and those of them too narrow for a line stay
+        // empty
+        let empty = bands.bands().zip(&per_band).find(|(_, c)| **c == 0);
+        if let (Some((b, _)), Some(_)) = (empty, s.p.bands) {
+            return Err(Error::input(
+                "samples",
+                format!(
+                    "{n} samples at {:e} Hz give no line below the Nyquist frequency in the {} Hz band",
+                    s.sample_rate_hz(),
+                    b.nominal_hz()
+                ),
+            ));
+        }
         let target = self.to_frequency_bands(s.speed_m_per_s(), bands)?;
         let mut rng = ChaCha8Rng::seed_from_u64(s.seed());
         let ifft = scratch.planner.plan_fft_inverse(n);

@@ -41,6 +41,17 @@ pub fn narrowband_mean_squares(
 fn check_signal(signal: &[f64], sample_rate_hz: f64) -> Result<()> {
     validate::positive("sample_rate_hz", sample_rate_hz)?;
     validate::finite_slice("signal", signal)?;
+    // a line spacing that underflows would put every line at 0 Hz
+    if !(sample_rate_hz / signal.len() as f64).is_normal() {
+        return Err(Error::param(
+            "sample_rate_hz",
+            sample_rate_hz,
+            format!(
+                "gives a line spacing f_s/N (N = {}) below the smallest normal number",
+                signal.len()
+            ),
+        ));
+    }
     crate::limits::check_fft_len("signal", signal.len()).map(drop)
 }
 
@@ -103,7 +114,9 @@ impl SpectrumScratch {
         check_bands_resolved(self.input.len(), sample_rate_hz, bands)?;
         self.narrowband(sample_rate_hz)?;
         let sums = band_sums(&self.frequencies_hz, &self.mean_squares, bands)?;
+        // the signal is what a level out of range comes from
         BandSpectrum::from_mean_squares(bands, sums, reference)
+            .map_err(|e| Error::input("signal", format!("gives band levels out of range: {e}")))
     }
 }
 
@@ -242,9 +255,20 @@ impl BandSpectrum {
 /// # Errors
 /// [`Error::InvalidInput`] naming the band and the minimum sample rate or record length needed.
 pub fn check_bands_resolved(n_samples: usize, sample_rate_hz: f64, bands: BandSet) -> Result<()> {
+    check_bands_resolved_as("signal", n_samples, sample_rate_hz, bands)
+}
+
+/// [`check_bands_resolved`], its errors about the record's length naming `record` (the
+/// parameter that sets it: `duration_s`, `samples`, …).
+pub(crate) fn check_bands_resolved_as(
+    record: &str,
+    n_samples: usize,
+    sample_rate_hz: f64,
+    bands: BandSet,
+) -> Result<()> {
     validate::positive("sample_rate_hz", sample_rate_hz)?;
     if n_samples == 0 {
-        return Err(Error::input("signal", "must not be empty"));
+        return Err(Error::input(record, "must not be empty"));
     }
     if bands.upper_hz() > sample_rate_hz / 2.0 {
         return Err(Error::input(
@@ -261,7 +285,7 @@ pub fn check_bands_resolved(n_samples: usize, sample_rate_hz: f64, bands: BandSe
     let lines = lines_per_band(n_samples, sample_rate_hz, bands)?;
     if let Some((b, _)) = bands.bands().zip(&lines).find(|(_, n)| **n == 0) {
         return Err(Error::input(
-            "signal",
+            record,
             format!(
                 "record of {:e} s holds no FFT line in the {} Hz band; it must last at least {:e} s",
                 n_samples as f64 / sample_rate_hz,

@@ -11,8 +11,8 @@ mod band_spectrum;
 mod bands;
 mod weighting;
 
-pub(crate) use analysis::SpectrumScratch;
 pub use analysis::{band_sums, check_bands_resolved, lines_per_band, narrowband_mean_squares};
+pub(crate) use analysis::{check_bands_resolved_as, SpectrumScratch};
 pub use band_spectrum::{BandSpectrum, BandSpectrumSpec, EmptyBands, Reference};
 pub(crate) use bands::band_index_of;
 pub use bands::{BandSet, BandSetSpec, ThirdOctaveBand};

@@ -81,10 +81,18 @@ pub trait StateSpaceModel: Receptance {
     fn state_space(&self) -> Result<StateSpace>;
 
     /// Writes `ẋ = A x + B u` into `d_state` for the input force `input_n` (N, downward at the
-    /// contact).
+    /// contact). The slices hold [`state_dim`](Self::state_dim) states; entries beyond are
+    /// neither read nor written.
+    ///
+    /// # Panics
+    /// The crate's models panic on a slice shorter than `state_dim()`, as an index out of range
+    /// does.
     fn derivative(&self, state: &[f64], input_n: f64, d_state: &mut [f64]);
 
     /// The output `y = C x`: downward displacement at the contact, m.
+    ///
+    /// # Panics
+    /// As [`derivative`](Self::derivative), on a slice shorter than `state_dim()`.
     fn output(&self, state: &[f64]) -> f64;
 
     /// The model's equations in a fixed-size form that the solver's specialised RK4 loop

@@ -222,6 +222,8 @@ impl Rational {
             return k.derivative(states(z), u, states_mut(dz));
         }
         let (w0, n) = (self.omega0, self.a_scaled.len());
+        // a slice shorter than the order panics here, as the order-4 kernel's does
+        let (z, dz) = (&z[..n], &mut dz[..n]);
         let acc = u - self
             .a_scaled
             .iter()
@@ -260,7 +262,11 @@ impl Rational {
         if let Some(k) = self.chain4() {
             return k.output(states(z));
         }
-        self.c_scaled.iter().zip(z).map(|(c, z)| c * z).sum()
+        self.c_scaled
+            .iter()
+            .zip(&z[..self.c_scaled.len()])
+            .map(|(c, z)| c * z)
+            .sum()
     }
 
     /// The state at rest under a constant input `u`.

@@ -250,6 +250,9 @@ impl StateSpaceModel for ModalWheel {
     }
     #[inline(always)]
     fn derivative(&self, x: &[f64], u: f64, dx: &mut [f64]) {
+        // a slice shorter than the state count panics here instead of being silently truncated
+        let n = 2 * self.coefficients.len();
+        let (x, dx) = (&x[..n], &mut dx[..n]);
         for ((k, x), dx) in self
             .coefficients
             .iter()
@@ -266,6 +269,7 @@ impl StateSpaceModel for ModalWheel {
         // four running sums instead of one: the output lies on the step's critical path, and
         // a single sum over n modes is a chain of n dependent additions
         let mut acc = [0.0; 4];
+        let x = &x[..2 * self.coefficients.len()];
         let (k4, k_rest) = self.coefficients.as_chunks::<4>();
         let (x8, x_rest) = x.as_chunks::<8>();
         for (k, x) in k4.iter().zip(x8) {
