@@ -1630,6 +1630,16 @@ impl Scenario {
     /// # Errors
     /// As [`Scenario::run`]; [`Error::Cancelled`].
     pub fn run_observed<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<ScenarioOutput> {
+        self.run_on_track(observer, None)
+    }
+
+    /// [`Scenario::run_observed`], on `track` (the track this scenario's config builds) if
+    /// given: a sweep's points share one fit.
+    fn run_on_track<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+        track: Option<&(AnyTrack, Option<FitReport>)>,
+    ) -> Result<ScenarioOutput> {
         if self.s.wheels.is_some() {
             return Err(Error::input(
                 "wheels",
@@ -1647,10 +1657,13 @@ impl Scenario {
                 let rail = moving_load_rail(b, self.s.speed_m_per_s)?;
                 self.run_on(&rail, None, observer)
             }
-            t => {
-                let (track, report) = t.build_with_report_observed(observer)?;
-                self.run_on(&track, report, observer)
-            }
+            t => match track {
+                Some((track, report)) => self.run_on(track, report.clone(), observer),
+                None => {
+                    let (track, report) = t.build_with_report_observed(observer)?;
+                    self.run_on(&track, report, observer)
+                }
+            },
         }
     }
 
@@ -2031,6 +2044,9 @@ pub struct SweepSpec {
     pub seeds: Vec<u64>,
 }
 
+/// The track of a sweep's points (with its fit's report), built (fitted) once before they run.
+type SharedTrack = Result<(AnyTrack, Option<FitReport>)>;
+
 /// A validated sweep: point `i` is speed `i / (loads · seeds)`, load `(i / seeds) % loads`,
 /// seed `i % seeds`, so that any machine computes any point alone and a sweep split into shards
 /// (`i % n == k`) and merged equals the whole sweep bit for bit.
@@ -2300,10 +2316,27 @@ impl Sweep {
         index: usize,
         observer: &mut O,
     ) -> Result<SweepRow> {
+        self.run_point_on(index, observer, None)
+    }
+
+    /// [`Sweep::run_point_observed`], on the track of `shared` (built once for all points)
+    /// unless the track is a moving-load rail (built at each point's speed).
+    fn run_point_on<O: Observer + ?Sized>(
+        &self,
+        index: usize,
+        observer: &mut O,
+        shared: Option<&SharedTrack>,
+    ) -> Result<SweepRow> {
         let (sc, seed) = self.scenario_at(index)?;
-        let o = sc
-            .run_observed(observer)
-            .map_err(|e| e.within(&format!("points[{index}]")))?;
+        let o = match (shared, &sc.s.track) {
+            // the points differ in speed, load and seed, never in their track
+            (Some(built), t) if !matches!(t, TrackConfig::MovingLoadRail(_)) => built
+                .as_ref()
+                .map_err(Clone::clone)
+                .and_then(|track| sc.run_on_track(observer, Some(track))),
+            _ => sc.run_observed(observer),
+        }
+        .map_err(|e| e.within(&format!("points[{index}]")))?;
         Ok(SweepRow {
             index,
             speed_m_per_s: sc.s.speed_m_per_s,
@@ -2320,7 +2353,9 @@ impl Sweep {
     /// Runs the points `indices` (e.g. a [`Sweep::shard`]), on a rayon pool with the
     /// `parallel` feature (serially otherwise), reporting each finished point to `observer`
     /// (which may stop the sweep). The rows are in the order of `indices` and equal a serial
-    /// run's bit for bit; an error is that of the first failing point in that order.
+    /// run's bit for bit; an error is that of the first failing point in that order. The track
+    /// is built (fitted) once, before the points run, and shared by all (a moving-load rail is
+    /// built at each point's speed); a failed or cancelled fit is every point's error.
     ///
     /// # Errors
     /// As [`Sweep::run_point_observed`]; [`Error::Cancelled`].
@@ -2335,9 +2370,20 @@ impl Sweep {
             crate::limits::MAX_SWEEP_POINTS,
             "points",
         )?;
-        crate::study::sweep_points(indices.len(), observer, |j| {
-            self.run_point_observed(indices[j], &mut PollSweep(observer))
-        })
+        // built before the points run, not lazily by the first of them: a thread running a
+        // lazy fit whose observer enters rayon could take up another point, which would wait
+        // for that same fit on the same thread
+        let shared = match &self.s.scenario.s.track {
+            TrackConfig::MovingLoadRail(_) => None,
+            _ if indices.is_empty() => None,
+            t => Some(t.build_with_report_observed(&mut PollSweep(observer))),
+        };
+        crate::study::sweep_points(
+            indices.len(),
+            observer,
+            || (),
+            |(), j| self.run_point_on(indices[j], &mut PollSweep(observer), shared.as_ref()),
+        )
     }
 
     /// Reads a JSON sweep file; relative file paths in its scenario are taken from its folder.

@@ -3,11 +3,13 @@
 use super::RoughnessSpectrum;
 use crate::error::{validate, Error, Result};
 use crate::limits::{MAX_BAND_INDEX, MAX_SYNTHESIS_SAMPLES, MIN_BAND_INDEX};
-use crate::spectrum::{band_index_of, BandSet, BandSpectrum, Reference, ThirdOctaveBand};
+use crate::spectrum::{
+    band_index_of, check_bands_resolved_as, BandSet, BandSpectrum, Reference, SpectrumScratch,
+    ThirdOctaveBand,
+};
 use num_complex::Complex64;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use realfft::RealFftPlanner;
 
 /// Settings of a roughness synthesis: speed, sample rate, number of samples, seed, and
 /// optionally the bands to synthesise.
@@ -65,8 +67,9 @@ impl SynthesisBuilder {
         seed: u64,
     }
 
-    /// Synthesise only `bands` (default: every band that lies wholly below the Nyquist frequency
-    /// and holds at least one FFT line).
+    /// Synthesise only `bands` (default: every band from the one holding the first FFT line up
+    /// to the highest that lies wholly below the Nyquist frequency; those among them too narrow
+    /// to hold a line stay empty). Each band given must hold a line below the Nyquist frequency.
     #[must_use]
     pub fn bands(mut self, bands: BandSet) -> Self {
         self.bands = Some(bands);
@@ -79,7 +82,7 @@ impl SynthesisBuilder {
     /// A speed outside [`SPEED_M_PER_S`](crate::limits::SPEED_M_PER_S), a sample rate outside
     /// `(0, 1 GHz]`, fewer than 2 or more than [`MAX_SYNTHESIS_SAMPLES`] samples (or
     /// [`MAX_FFT_SAMPLES_OTHER`](crate::limits::MAX_FFT_SAMPLES_OTHER) for a count with a prime
-    /// factor above 13), bands above the Nyquist frequency.
+    /// factor above 13), bands above the Nyquist frequency or holding no FFT line.
     pub fn build(self) -> Result<Synthesis> {
         validate::in_limits(
             "speed_m_per_s",
@@ -107,6 +110,8 @@ impl SynthesisBuilder {
                     ),
                 ));
             }
+            // a band without a line would silently lose its energy
+            check_bands_resolved_as("samples", self.samples, self.sample_rate_hz, b)?;
         }
         Ok(Synthesis { p: self })
     }
@@ -231,7 +236,15 @@ impl RoughnessHistory {
         let mut pos = t_s * self.sample_rate_hz;
         if !(0.0..n as f64).contains(&pos) {
             // wrap the time first: `t × fs` overflows for huge finite times
-            pos = t_s.rem_euclid(self.period_s()) * self.sample_rate_hz;
+            let p = self.period_s();
+            // within the first repetition `t − p` is exact (Sterbenz) and is `t mod p`, bit for
+            // bit, without the remainder's cost (a run's settling makes it longer than one period)
+            let wrapped = if t_s >= p && t_s < p + p {
+                t_s - p
+            } else {
+                t_s.rem_euclid(p)
+            };
+            pos = wrapped * self.sample_rate_hz;
             if !(0.0..n as f64).contains(&pos) {
                 pos = pos.rem_euclid(n as f64);
             }
@@ -240,6 +253,11 @@ impl RoughnessHistory {
         let frac = pos - i as f64;
         let j = if i + 1 == n { 0 } else { i + 1 };
         self.samples[i] + frac * (self.samples[j] - self.samples[i])
+    }
+
+    /// The samples' allocation, for the next synthesis of a sweep.
+    pub(crate) fn into_samples(self) -> Vec<f64> {
+        self.samples
     }
 
     /// One-third-octave band spectrum of the history, dB re 1 µm.
@@ -265,8 +283,20 @@ impl RoughnessSpectrum {
     /// The same settings and seed always give the same history.
     ///
     /// # Errors
-    /// A synthesis too short to hold a whole band; a history beyond ±1 m.
+    /// A synthesis too short to hold a whole band, or a band asked for that holds no line below
+    /// the Nyquist frequency; a history beyond ±1 m.
     pub fn synthesize(&self, s: &Synthesis) -> Result<RoughnessHistory> {
+        self.synthesize_with(s, &mut SpectrumScratch::default(), Vec::new())
+    }
+
+    /// [`RoughnessSpectrum::synthesize`] with a thread's FFT plans and buffers, into `out`'s
+    /// allocation.
+    pub(crate) fn synthesize_with(
+        &self,
+        s: &Synthesis,
+        scratch: &mut SpectrumScratch,
+        mut out: Vec<f64>,
+    ) -> Result<RoughnessHistory> {
         let n = s.samples();
         let df = s.sample_rate_hz() / n as f64;
         let bands = s.bands()?;
@@ -282,11 +312,27 @@ impl RoughnessSpectrum {
             }
             counts
         };
+        // bands asked for must each get a line, or their energy is silently lost (the
+        // settings' check counts the Nyquist line too, which a synthesis leaves empty); the
+        // default bands start at the first line, and those of them too narrow for a line stay
+        // empty
+        let empty = bands.bands().zip(&per_band).find(|(_, c)| **c == 0);
+        if let (Some((b, _)), Some(_)) = (empty, s.p.bands) {
+            return Err(Error::input(
+                "samples",
+                format!(
+                    "{n} samples at {:e} Hz give no line below the Nyquist frequency in the {} Hz band",
+                    s.sample_rate_hz(),
+                    b.nominal_hz()
+                ),
+            ));
+        }
         let target = self.to_frequency_bands(s.speed_m_per_s(), bands)?;
         let mut rng = ChaCha8Rng::seed_from_u64(s.seed());
-        let mut planner = RealFftPlanner::<f64>::new();
-        let ifft = planner.plan_fft_inverse(n);
-        let mut spectrum = ifft.make_input_vec();
+        let ifft = scratch.planner.plan_fft_inverse(n);
+        let spectrum = &mut scratch.spectrum;
+        spectrum.clear();
+        spectrum.resize(n / 2 + 1, Complex64::default());
         for (k, x) in spectrum.iter_mut().enumerate().take(n_lines).skip(1) {
             // draw a phase for every line so that the phases do not depend on the band choice
             let phase = 2.0 * std::f64::consts::PI * rng.random::<f64>();
@@ -298,8 +344,11 @@ impl RoughnessSpectrum {
             let amplitude = (2.0 * target.mean_squares()[b] / per_band[b] as f64).sqrt();
             *x = Complex64::from_polar(amplitude / 2.0, phase);
         }
-        let mut out = ifft.make_output_vec();
-        ifft.process(&mut spectrum, &mut out)
+        out.clear();
+        out.resize(n, 0.0);
+        let fft_scratch = &mut scratch.fft_scratch;
+        fft_scratch.resize(ifft.get_scratch_len(), Complex64::default());
+        ifft.process_with_scratch(spectrum, &mut out, fft_scratch)
             .map_err(|e| Error::input("synthesis", e.to_string()))?;
         RoughnessHistory::new(s.sample_rate_hz(), out)
     }
@@ -359,6 +408,28 @@ mod tests {
     use super::*;
     use crate::roughness::PaperRoughness;
     use crate::spectrum::lines_per_band;
+
+    /// `value_at`'s shortcut for the first repetition is the remainder, bit for bit.
+    #[test]
+    fn first_repetition_shortcut_is_the_remainder() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..100_000 {
+            let p = 10f64.powf(rng.random_range(-4.0..4.0));
+            let t = p * rng.random_range(1.0..2.0);
+            let t = if t < p + p { t } else { p };
+            assert_eq!(
+                (t - p).to_bits(),
+                t.rem_euclid(p).to_bits(),
+                "t {t:e} p {p:e}"
+            );
+        }
+        // the edges: t = p, the float below 2p
+        let p = 0.25f64;
+        let below = f64::from_bits((p + p).to_bits() - 1);
+        for t in [p, below] {
+            assert_eq!((t - p).to_bits(), t.rem_euclid(p).to_bits());
+        }
+    }
 
     fn synth(v: f64, fs: f64, n: usize, seed: u64) -> Result<Synthesis> {
         Synthesis::builder()
