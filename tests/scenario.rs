@@ -887,7 +887,7 @@ fn coupled_offset_contact_has_a_creep_force_that_vanishes_without_contact() {
     assert_eq!(row[5], r.rail_lateral_m()[2000]);
 }
 
-/// A sweep fits its track once, on its first point, and shares it: every row equals the point run
+/// A sweep fits its track once, before its points, and shares it: every row equals the point run
 /// alone (which fits the track itself).
 #[test]
 fn a_sweep_shares_its_fitted_track_and_rows_equal_lone_points() {

@@ -167,7 +167,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> Couple
     pub fn contact_from(&self, t: f64, x_r: f64, x_w: f64, r: f64) -> (f64, f64, f64, f64, f64) {
         let d = compression_m(x_w, x_r, r);
         let c = self.track.contact_compliance_at(t);
-        let f = if !self.cache_force || d.is_nan() {
+        let f = if !self.cache_force {
             self.point_force(t, d, c)
         } else {
             match self.last_f.get() {

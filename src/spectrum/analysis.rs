@@ -29,10 +29,7 @@ pub fn narrowband_mean_squares(
     signal: &[f64],
     sample_rate_hz: f64,
 ) -> Result<(Vec<f64>, Vec<f64>)> {
-    // checked before the copy: an absurd length is refused without allocating for it
-    check_signal(signal, sample_rate_hz)?;
-    let mut scratch = SpectrumScratch::default();
-    scratch.input.extend_from_slice(signal);
+    let mut scratch = SpectrumScratch::of(signal, sample_rate_hz)?;
     scratch.narrowband(sample_rate_hz)?;
     Ok((scratch.frequencies_hz, scratch.mean_squares))
 }
@@ -71,6 +68,15 @@ pub(crate) struct SpectrumScratch {
 }
 
 impl SpectrumScratch {
+    /// A fresh scratch holding a copy of `signal`, checked before the copy: an absurd length is
+    /// refused without allocating for it.
+    fn of(signal: &[f64], sample_rate_hz: f64) -> Result<Self> {
+        check_signal(signal, sample_rate_hz)?;
+        let mut scratch = Self::default();
+        scratch.input.extend_from_slice(signal);
+        Ok(scratch)
+    }
+
     /// [`narrowband_mean_squares`] of the record in `input`, into `frequencies_hz` and
     /// `mean_squares`.
     fn narrowband(&mut self, sample_rate_hz: f64) -> Result<()> {
@@ -228,10 +234,7 @@ impl BandSpectrum {
         reference: Reference,
     ) -> Result<Self> {
         check_bands_resolved(signal.len(), sample_rate_hz, bands)?;
-        check_signal(signal, sample_rate_hz)?;
-        let mut scratch = SpectrumScratch::default();
-        scratch.input.extend_from_slice(signal);
-        scratch.band_spectrum(sample_rate_hz, bands, reference)
+        SpectrumScratch::of(signal, sample_rate_hz)?.band_spectrum(sample_rate_hz, bands, reference)
     }
 
     /// One-third-octave band spectrum from narrow-band lines (frequency, mean square).
