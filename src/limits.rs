@@ -16,8 +16,8 @@
 //! | [`MAX_TOTAL_STEPS`] | 2³⁶ ≈ 6.9e10 | integrator steps of one run |
 //! | [`MAX_SUBSTEPS`] | 10⁴ | RK4 substeps per output sample |
 //! | [`MAX_SYNTHESIS_SAMPLES`] | 2²³ ≈ 8.4e6 | samples of a synthesised roughness history (82 s at 102.4 kHz) |
-//! | [`MAX_FFT_SAMPLES`] | 2²³ ≈ 8.4e6 | length of one FFT (synthesis, band analysis of a record) whose prime factors are ≤ 13 |
-//! | [`MAX_FFT_SAMPLES_OTHER`] | 2²¹ ≈ 2.1e6 | length of one FFT with a larger prime factor (Bluestein's algorithm, several times slower) |
+//! | [`MAX_FFT_SAMPLES`] | 2²³ ≈ 8.4e6 | length of one FFT (synthesis, band analysis of a record) whose prime factors are ≤ 7 |
+//! | [`MAX_FFT_SAMPLES_OTHER`] | 2²¹ ≈ 2.1e6 | length of one FFT with a larger prime factor (radix-11 and -13 passes, or Bluestein's algorithm for larger primes: several times slower per sample) |
 //! | [`MAX_PROFILE_SAMPLES`] | 2²² ≈ 4.2e6 | samples of a defect or measured profile (420 m at 0.1 mm) |
 //! | [`MIN_BAND_INDEX`], [`MAX_BAND_INDEX`] | −60, 60 | one-third-octave bands from 1 mHz to 1 GHz |
 //! | [`MAX_SPECTRUM_ENTRIES`] | 10⁴ | entries of a roughness spectrum or a receptance table |
@@ -100,10 +100,11 @@ pub const MAX_SUBSTEPS: usize = 10_000;
 /// Samples of a synthesised roughness time history or profile.
 pub const MAX_SYNTHESIS_SAMPLES: usize = MAX_FFT_SAMPLES;
 /// Length of one Fourier transform (a synthesis, a band analysis of a record) whose prime factors
-/// are all at most 13 — the lengths the FFT handles directly.
+/// are all at most 7 — the lengths the FFT handles fastest.
 pub const MAX_FFT_SAMPLES: usize = 1 << 23;
-/// Length of one Fourier transform with a larger prime factor, which the FFT reaches through
-/// Bluestein's algorithm at several times the cost.
+/// Length of one Fourier transform with a prime factor above 7: the FFT's radix-11 and -13
+/// passes, and Bluestein's algorithm for larger primes, cost several times more per sample (a
+/// length of 13⁶ ≈ 4.8e6 takes longer than one of 2²³).
 pub const MAX_FFT_SAMPLES_OTHER: usize = 1 << 21;
 /// Samples of a defect or measured profile, and of the excitations built from them.
 pub const MAX_PROFILE_SAMPLES: usize = 1 << 22;
@@ -180,9 +181,9 @@ pub(crate) fn count_usize(
 }
 
 /// The length of one FFT, checked against [`MAX_FFT_SAMPLES`] or, for a length with a prime
-/// factor above 13, [`MAX_FFT_SAMPLES_OTHER`].
+/// factor above 7, [`MAX_FFT_SAMPLES_OTHER`].
 pub(crate) fn check_fft_len(name: &str, n: usize) -> Result<usize> {
-    let limit = if largest_prime_factor_at_most(n, 13) {
+    let limit = if largest_prime_factor_at_most(n, 7) {
         MAX_FFT_SAMPLES
     } else {
         MAX_FFT_SAMPLES_OTHER
@@ -191,7 +192,7 @@ pub(crate) fn check_fft_len(name: &str, n: usize) -> Result<usize> {
         name,
         n,
         limit,
-        "samples of one FFT (lengths with a prime factor above 13 are limited to 2^21)",
+        "samples of one FFT (lengths with a prime factor above 7 are limited to 2^21)",
     )
 }
 
@@ -229,12 +230,18 @@ mod tests {
     #[test]
     fn fft_lengths_are_checked_by_their_cost() {
         assert!(check_fft_len("n", 1 << 23).is_ok());
-        assert!(check_fft_len("n", (1 << 22) * 3 / 2 * 13 / 13).is_ok());
+        assert!(check_fft_len("n", (1 << 22) * 3 / 2).is_ok());
+        assert!(check_fft_len("n", 7usize.pow(8)).is_ok());
         assert!(check_fft_len("n", (1 << 23) + 1).is_err());
+        // radix-11 and -13 passes are slow: 13^6 ≈ 4.8e6 is refused, 13^5·5 ≈ 1.9e6 is not
+        assert!(check_fft_len("n", 13usize.pow(6)).is_err());
+        assert!(check_fft_len("n", 13usize.pow(5) * 5).is_ok());
+        assert!(check_fft_len("n", 11 * (1 << 18)).is_err());
         // 4194301 is prime: Bluestein's algorithm, limited to 2^21
         assert!(check_fft_len("n", 4_194_301).is_err());
         assert!(check_fft_len("n", 2_097_143).is_ok());
         assert!(largest_prime_factor_at_most(2 * 3 * 5 * 7 * 11 * 13, 13));
+        assert!(!largest_prime_factor_at_most(2 * 3 * 5 * 7 * 11, 7));
         assert!(!largest_prime_factor_at_most(17, 13));
     }
 

@@ -99,7 +99,7 @@ impl StudyConfigBuilder {
             Error::param(
                 "duration_s",
                 self.duration_s,
-                format!("gives {n} samples, a length with a prime factor above 13 that the FFT handles slowly (more than 2^21); round the duration"),
+                format!("gives {n} samples, a length with a prime factor above 7 that the FFT handles slowly (more than 2^21); round the duration"),
             )
         })?;
         check_bands_resolved_as("duration_s", n.max(1), self.sample_rate_hz, self.bands)?;

@@ -149,14 +149,27 @@ fn periodic_and_weighting_evaluations_are_finite_for_huge_arguments() {
     }
 }
 
-/// FFT lengths are limited by cost: a prime length is slow, so it is limited more tightly.
+/// FFT lengths are limited by cost: a length with a prime factor above 7 (a prime length, or
+/// 13⁶, whose radix-13 passes took longer than the 2²³ samples of the limit) is limited more
+/// tightly.
 #[test]
 fn slow_fft_lengths_are_refused() {
+    for n in [4_194_301, 13usize.pow(6)] {
+        let s = Synthesis::builder()
+            .speed_m_per_s(30.0)
+            .sample_rate_hz(102_400.0)
+            .samples(n); // a prime; 13⁶
+        too_large(s.build());
+        match wheelrail::spectrum::narrowband_mean_squares(&vec![0.0; n], 1000.0) {
+            Err(Error::TooLarge { name, .. }) => assert_eq!(name, "signal"),
+            other => panic!("{n} samples: {other:?}"),
+        }
+    }
     let s = Synthesis::builder()
         .speed_m_per_s(30.0)
         .sample_rate_hz(102_400.0)
-        .samples(4_194_301); // prime
-    too_large(s.build());
+        .samples(7usize.pow(8));
+    assert!(s.build().is_ok());
     let s = Synthesis::builder()
         .speed_m_per_s(30.0)
         .sample_rate_hz(102_400.0)

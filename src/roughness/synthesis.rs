@@ -82,7 +82,7 @@ impl SynthesisBuilder {
     /// A speed outside [`SPEED_M_PER_S`](crate::limits::SPEED_M_PER_S), a sample rate outside
     /// `(0, 1 GHz]`, fewer than 2 or more than [`MAX_SYNTHESIS_SAMPLES`] samples (or
     /// [`MAX_FFT_SAMPLES_OTHER`](crate::limits::MAX_FFT_SAMPLES_OTHER) for a count with a prime
-    /// factor above 13), bands above the Nyquist frequency or holding no FFT line.
+    /// factor above 7), bands above the Nyquist frequency or holding no FFT line.
     pub fn build(self) -> Result<Synthesis> {
         validate::in_limits(
             "speed_m_per_s",

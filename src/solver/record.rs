@@ -630,7 +630,7 @@ impl BandRecorder {
     /// # Errors
     /// A segment of fewer than 16 or more than [`MAX_FFT_SAMPLES`](crate::limits::MAX_FFT_SAMPLES)
     /// samples ([`MAX_FFT_SAMPLES_OTHER`](crate::limits::MAX_FFT_SAMPLES_OTHER) for a length with a
-    /// prime factor above 13).
+    /// prime factor above 7).
     pub fn new(bands: BandSet, segment_samples: usize) -> Result<Self> {
         if segment_samples < 16 {
             return Err(Error::param(

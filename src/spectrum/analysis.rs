@@ -24,7 +24,7 @@ use realfft::RealFftPlanner;
 /// Empty or non-finite signal, or one longer than one FFT may be
 /// ([`MAX_FFT_SAMPLES`](crate::limits::MAX_FFT_SAMPLES), or
 /// [`MAX_FFT_SAMPLES_OTHER`](crate::limits::MAX_FFT_SAMPLES_OTHER) for a length with a prime
-/// factor above 13), or so large that its mean square overflows; non-positive sample rate.
+/// factor above 7), or so large that its mean square overflows; non-positive sample rate.
 pub fn narrowband_mean_squares(
     signal: &[f64],
     sample_rate_hz: f64,
