@@ -8,7 +8,9 @@ use crate::roughness::RoughnessHistory;
 /// A relative displacement input `r(t)`, m (positive for an indentation).
 ///
 /// Evaluated on the integrator's hot path (at intermediate stage times too): cheap, no
-/// allocation. The solver checks it for finite values before and during a run.
+/// allocation. A function of time alone: the solver evaluates each time once and uses the
+/// value for every stage at that time, in an order of its choosing. It checks the excitation
+/// for finite values before and during a run.
 pub trait Excitation: Send + Sync {
     /// `r(t)` at time `t_s`, m.
     fn displacement_m(&self, t_s: f64) -> f64;

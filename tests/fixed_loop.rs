@@ -237,6 +237,97 @@ fn a_cancelled_run_stops_alike() {
     }
 }
 
+/// A sinusoid that is NaN halfway between two samples (where RK4's midpoint stages evaluate it)
+/// from `nan_from_s` on, and finite at the samples, where the solver checks it before a run:
+/// the state goes non-finite in the step after the last good sample.
+struct Breaks {
+    sine: Sinusoid,
+    dt: f64,
+    nan_from_s: f64,
+}
+
+impl Excitation for Breaks {
+    fn displacement_m(&self, t_s: f64) -> f64 {
+        let x = t_s / self.dt;
+        if t_s >= self.nan_from_s && ((x - x.floor()) - 0.5).abs() < 1e-6 {
+            f64::NAN
+        } else {
+            self.sine.displacement_m(t_s)
+        }
+    }
+}
+
+#[test]
+fn a_diverging_run_fails_alike() {
+    // 1 000 samples, so that the solver's check of the excitation (on a grid of 1 001 times)
+    // sees only sample times
+    let fs = 50_000.0;
+    let st = RunSettings::builder()
+        .preload_n(100e3)
+        .sample_rate_hz(fs)
+        .duration_s(0.018)
+        .settle_s(0.002)
+        .build()
+        .unwrap();
+    let dt = 1.0 / fs;
+    // in the first step (the first sample is recorded, and the observer called on it, before
+    // the error), within the first block, in a later one, and in the step after a block
+    for nan_from_s in [0.0, 30.0 * dt, 500.0 * dt, 63.2 * dt] {
+        let e = Breaks {
+            sine: Sinusoid::new(10e-6, 800.0).unwrap(),
+            dt,
+            nan_from_s,
+        };
+        for rk4 in [Rk4::one_step_per_sample(), Rk4::with_substeps(3).unwrap()] {
+            let run = InteractionSolver::new(
+                RigidWheel::default(),
+                presets::standard_track_fit(),
+                presets::hertz(),
+                rk4,
+            )
+            .run(&e, &st);
+            match run {
+                Err(wheelrail::Error::Diverged { time_s, .. }) => {
+                    assert!(
+                        time_s > nan_from_s && time_s <= nan_from_s + 1.01 * dt,
+                        "{time_s}"
+                    )
+                }
+                other => panic!("{nan_from_s}: {:?}", other.err()),
+            }
+            assert!(!same(
+                RigidWheel::default(),
+                presets::standard_track_fit(),
+                presets::hertz(),
+                rk4,
+                &e,
+                &st,
+                usize::MAX,
+            ));
+        }
+    }
+}
+
+#[test]
+fn blocks_that_end_early_on_work_are_stepped_alike() {
+    // 2 000 substeps per sample: a block ends on its work after a few samples, and the
+    // observer is called on work, not on samples
+    let e = Sinusoid::new(10e-6, 800.0).unwrap();
+    let st = settings(51_200.0, 0.004, 100e3);
+    for stop in [usize::MAX, 3] {
+        let ok = same(
+            MassSpringWheel::default(),
+            presets::standard_track_fit(),
+            presets::hertz(),
+            Rk4::with_substeps(2000).unwrap(),
+            &e,
+            &st,
+            stop,
+        );
+        assert_eq!(ok, stop == usize::MAX);
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
     #[test]

@@ -386,9 +386,10 @@ where
             n_rec,
         } = self;
         let total = n_settle + n_rec;
-        // Samples are stepped in blocks and recorded after each block (the displacements, the
-        // excitation and the evaluation count at each sample are kept), so that the stepping
-        // loop runs without the recorder's and the observer's work between its steps. The
+        // Samples are stepped in blocks and recorded after each block (each sample's contact
+        // state and evaluation count are kept; the fixed-size loop takes the contact force of a
+        // sample from the first stage of the step after it), so that the stepping loop runs
+        // without the recorder's and the observer's work between its steps. The
         // recorder and the observer see the same samples, in the same order, with the same
         // values as when each sample is recorded before the next step, and an error of a step
         // is returned after the samples before it are recorded, as it would be then. A block
@@ -397,36 +398,15 @@ where
         // records sample by sample.
         let block = if sys.cache_force { 1 } else { BLOCK };
         let block_work = OBSERVE_WORK / 4 / (sys.dim().max(1) as u64);
-        // per sample: the rail's and the wheel's displacement, the excitation, the evaluations
-        let mut kept = [(0.0, 0.0, 0.0, 0u64); BLOCK];
+        // per sample: the contact state and the evaluations before it
+        let mut kept = [((0.0, 0.0, 0.0, 0.0, 0.0), 0u64); BLOCK];
         let mut i = 0;
         while i < total {
-            let mut m = (block as u64).min(total - i) as usize;
-            let mut failed = None;
-            let mut j = 0;
-            while j < m {
-                let ti = (i + j as u64) as f64 * dt;
-                let (x_r, x_w) = st.outputs(ti);
-                let work = st.stats().rhs_evaluations;
-                kept[j] = (x_r, x_w, sys.excitation_at(ti), work);
-                j += 1;
-                if work.saturating_sub(kept[0].3) > block_work {
-                    m = j;
-                }
-                // the block's last step is taken after its samples are recorded
-                if j < m {
-                    let t_next = (i + j as u64) as f64 * dt;
-                    if let Err(e) = st.advance(ti, t_next) {
-                        failed = Some((j, e));
-                        break;
-                    }
-                }
-            }
-            let recorded = failed.as_ref().map_or(m, |f| f.0);
-            for (j, &(x_r, x_w, r, work)) in kept[..recorded].iter().enumerate() {
+            let m = (block as u64).min(total - i) as usize;
+            let (m, failed) = st.step_block(i, dt, block_work, &mut kept[..m]);
+            for (j, &((x_r, x_w, r, d, f), work)) in kept[..m].iter().enumerate() {
                 let k = i + j as u64;
                 let tk = k as f64 * dt;
-                let (x_r, x_w, r, d, f) = sys.contact_from(tk, x_r, x_w, r);
                 if !f.is_finite() {
                     return Err(Error::Diverged {
                         time_s: tk,
@@ -451,10 +431,11 @@ where
                     )?;
                 }
             }
-            if let Some((_, e)) = failed {
+            if let Some(e) = failed {
                 return Err(e);
             }
             i += m as u64;
+            // the block's last step, taken after its samples are recorded
             if i < total {
                 let ti = (i - 1) as f64 * dt;
                 st.advance(ti, i as f64 * dt)?;
