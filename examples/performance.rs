@@ -231,15 +231,16 @@ fn main() -> wheelrail::Result<()> {
             1e9 * t_hand,
             if t_lib / t_hand <= 1.05 {
                 "met: the crate's own models (the rational track of order 4, the rigid and the \
-                 mass–spring wheel) are stepped in a fixed-size RK4 loop, their states in stack \
-                 arrays and the right-hand side inlined, bit-identical to the generic loop \
-                 (tests/fixed_loop.rs)"
+                 mass–spring wheel) are stepped a block of samples at a time in a fixed-size RK4 \
+                 loop, their states in stack arrays and the right-hand side inlined, \
+                 bit-identical to the generic loop (tests/fixed_loop.rs)"
             } else {
-                "not met on this run. The crate's own models are stepped in a fixed-size RK4 \
-                 loop, their states in stack arrays and the right-hand side inlined, as in the \
-                 hand loop; the step is latency-bound (each stage's compression, the Hertz law's \
-                 square root and the track's derivative), and the ratio moves with the code \
-                 placement of the binary it is measured in and with the machine's load"
+                "not met on this run. The crate's own models are stepped a block of samples at a \
+                 time in a fixed-size RK4 loop, their states in stack arrays and the right-hand \
+                 side inlined, as in the hand loop; what is left is work per sample that the \
+                 hand loop does not do (the observer's cadence, the recorder's finite checks, \
+                 the excitation's phase-range test), and the ratio moves with the machine's load \
+                 and the code placement of the binary it is measured in"
             }
         ),
     );
