@@ -382,21 +382,33 @@ pub(crate) fn check_finite<E: Excitation + ?Sized>(
 ) -> Result<()> {
     for i in 0..=n {
         let t = t0 + (t1 - t0) * i as f64 / n.max(1) as f64;
-        let r = e.displacement_m(t);
-        if !r.is_finite() {
-            return Err(Error::input(
-                "excitation",
-                format!("r({t:e} s) = {r:e}, must be finite"),
-            ));
-        }
-        if r.abs() > 1.0 {
-            return Err(Error::input(
-                "excitation",
-                format!("r({t:e} s) = {r:e} m: an input beyond ±1 m is not a roughness or defect"),
-            ));
-        }
+        check_value(t, e.displacement_m(t))?;
     }
     Ok(())
+}
+
+/// Checks one value `r = r(t)` of an excitation: finite and within ±1 m.
+#[inline]
+pub(crate) fn check_value(t: f64, r: f64) -> Result<()> {
+    if r.abs() <= 1.0 {
+        return Ok(());
+    }
+    excitation_out_of_range(t, r)
+}
+
+#[cold]
+#[inline(never)]
+fn excitation_out_of_range(t: f64, r: f64) -> Result<()> {
+    if !r.is_finite() {
+        return Err(Error::input(
+            "excitation",
+            format!("r({t:e} s) = {r:e}, must be finite"),
+        ));
+    }
+    Err(Error::input(
+        "excitation",
+        format!("r({t:e} s) = {r:e} m: an input beyond ±1 m is not a roughness or defect"),
+    ))
 }
 
 #[cfg(test)]

@@ -262,3 +262,43 @@ fn spectra_name_what_is_wrong_with_the_record() {
     .unwrap_err();
     assert_eq!(name(e), "signal");
 }
+
+/// An excitation out of range at a sample the check before the run does not see is refused
+/// when the sample is reached, naming the excitation (an outside check found +1e300 m and 2 m
+/// there recorded silently).
+#[test]
+fn excitations_are_checked_at_every_sample() {
+    use wheelrail::excitation::FnExcitation;
+    let fs = 102_400.0;
+    let st = RunSettings::builder()
+        .preload_n(100e3)
+        .sample_rate_hz(fs)
+        .duration_s(64.0 / fs)
+        .build()
+        .unwrap();
+    let sine = Sinusoid::new(10e-6, 800.0).unwrap();
+    for bad in [1e300, 2.0, -2.0, f64::INFINITY] {
+        let e = FnExcitation(move |t: f64| {
+            if (t * fs - 30.0).abs() < 1e-9 {
+                bad
+            } else {
+                wheelrail::excitation::Excitation::displacement_m(&sine, t)
+            }
+        });
+        for rk4 in [Rk4::one_step_per_sample(), Rk4::with_substeps(3).unwrap()] {
+            let solver = InteractionSolver::new(
+                RigidWheel::default(),
+                presets::standard_track_fit(),
+                presets::hertz(),
+                rk4,
+            );
+            match solver.run(&e, &st) {
+                Err(Error::InvalidInput { name, reason }) => {
+                    assert_eq!(name, "excitation");
+                    assert!(reason.contains("2.9296875e-4 s"), "{reason}");
+                }
+                other => panic!("{bad}: {:?}", other.map(|s| s.len())),
+            }
+        }
+    }
+}

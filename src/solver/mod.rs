@@ -253,7 +253,9 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
     /// # Errors
     /// A preload the contact cannot carry; invalid or inconsistent models (a realisation of the
     /// wrong size, a static state that is not an equilibrium); an excitation that is not finite
-    /// or beyond ±1 m; a step too coarse for the models ([`Error::SampleRateTooLow`]); more than
+    /// or beyond ±1 m, on a grid of times before the run and at every sample during it (at the
+    /// integrator's stage times between samples it is not checked: a non-finite value there
+    /// makes the run diverge); a step too coarse for the models ([`Error::SampleRateTooLow`]); more than
     /// [`MAX_TOTAL_STEPS`] integrator steps; a recorder that cannot hold the run; a diverging
     /// integration ([`Error::Diverged`]); [`Error::Cancelled`].
     pub fn run_with<E: Excitation + ?Sized, R: Recorder, O: Observer + ?Sized>(
@@ -407,6 +409,8 @@ where
             for (j, &((x_r, x_w, r, d, f), work)) in kept[..m].iter().enumerate() {
                 let k = i + j as u64;
                 let tk = k as f64 * dt;
+                // checked at every sample, as on the grid before the run
+                crate::excitation::check_value(tk, r)?;
                 if !f.is_finite() {
                     return Err(Error::Diverged {
                         time_s: tk,
