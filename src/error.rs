@@ -12,6 +12,34 @@
 //! assert_eq!(e.parameter(), Some("mass_kg"));
 //! ```
 
+/// The most characters of any one text (a parameter name, a path, a reason) shown in an error
+/// message; a longer text is cut there and ends in `…`. Every message is therefore at most a few
+/// thousand characters, whatever the input (a CSV cell of a million digits, a JSON key of a
+/// megabyte).
+pub const MAX_MESSAGE_TEXT_CHARS: usize = 1000;
+
+/// The most characters of a value quoted from the caller's input (a CSV cell, a header) inside a
+/// message; a longer value is cut there and ends in `…`.
+pub const MAX_QUOTED_CHARS: usize = 80;
+
+/// `text` cut to `limit` characters, with `…` where it was cut.
+fn cut(text: &str, limit: usize) -> std::borrow::Cow<'_, str> {
+    match text.char_indices().nth(limit) {
+        None => std::borrow::Cow::Borrowed(text),
+        Some((end, _)) => std::borrow::Cow::Owned(format!("{}…", &text[..end])),
+    }
+}
+
+/// A text of an error message, cut to [`MAX_MESSAGE_TEXT_CHARS`].
+fn capped(text: &str) -> std::borrow::Cow<'_, str> {
+    cut(text, MAX_MESSAGE_TEXT_CHARS)
+}
+
+/// A value quoted from the caller's input, cut to [`MAX_QUOTED_CHARS`].
+pub(crate) fn quoted(text: &str) -> std::borrow::Cow<'_, str> {
+    cut(text, MAX_QUOTED_CHARS)
+}
+
 /// Convenient alias used throughout the crate.
 pub type Result<T> = std::result::Result<T, Error>;
 
@@ -20,7 +48,7 @@ pub type Result<T> = std::result::Result<T, Error>;
 #[non_exhaustive]
 pub enum Error {
     /// A scalar parameter is NaN, infinite or outside its admissible range.
-    #[error("invalid parameter `{name}` = {value:e}: {reason}")]
+    #[error("invalid parameter `{}` = {value:e}: {}", capped(.name), capped(.reason))]
     InvalidParameter {
         /// Parameter name, with its unit where it has one (e.g. `mass_kg`).
         name: String,
@@ -30,7 +58,7 @@ pub enum Error {
         reason: String,
     },
     /// A sequence (spectrum, table, sample vector) is empty, too short or inconsistent.
-    #[error("invalid input `{name}`: {reason}")]
+    #[error("invalid input `{}`: {}", capped(.name), capped(.reason))]
     InvalidInput {
         /// Name of the sequence.
         name: String,
@@ -38,7 +66,7 @@ pub enum Error {
         reason: String,
     },
     /// Two sequences that must have the same length do not.
-    #[error("length mismatch: `{name}` has {found} entries, expected {expected}")]
+    #[error("length mismatch: `{}` has {found} entries, expected {expected}", capped(.name))]
     LengthMismatch {
         /// Name of the sequence with the wrong length.
         name: String,
@@ -49,7 +77,7 @@ pub enum Error {
     },
     /// A size derived from the caller's numbers exceeds one of the documented
     /// [`limits`](crate::limits); nothing was allocated.
-    #[error("`{name}` = {value:e} asks for {requested:e} {what}, more than the limit {limit:e} (see wheelrail::limits)")]
+    #[error("`{}` = {value:e} asks for {requested:e} {what}, more than the limit {limit:e} (see wheelrail::limits)", capped(.name))]
     TooLarge {
         /// The parameter whose value leads to the size.
         name: String,
@@ -72,7 +100,7 @@ pub enum Error {
     },
     /// A rational fit could not meet its physical requirements (stable, passive, bounded, static
     /// receptance) or failed numerically.
-    #[error("rational fit failed: {reason}")]
+    #[error("rational fit failed: {}", capped(.reason))]
     FitFailed {
         /// Why the fit failed.
         reason: String,
@@ -139,7 +167,7 @@ pub enum Error {
         total: u64,
     },
     /// A scenario or configuration file could not be understood.
-    #[error("scenario: at `{path}`: {reason}")]
+    #[error("scenario: at `{}`: {}", capped(.path), capped(.reason))]
     Scenario {
         /// Where in the document, e.g. `wheel.mass_spring.mass_kg` (`.` for the top level).
         path: String,
@@ -173,6 +201,21 @@ impl Error {
             } else {
                 format!("{prefix}.{name}")
             };
+        }
+        self
+    }
+
+    /// The same error with the parameter `from` named `to` instead (a call that passes its own
+    /// argument on to a function whose parameter has another name).
+    pub(crate) fn renamed(mut self, from: &str, to: &str) -> Self {
+        if let Error::InvalidParameter { name, .. }
+        | Error::InvalidInput { name, .. }
+        | Error::LengthMismatch { name, .. }
+        | Error::TooLarge { name, .. } = &mut self
+        {
+            if name == from {
+                *name = to.to_string();
+            }
         }
         self
     }

@@ -29,8 +29,34 @@
 //! | [`MAX_FIT_ITERATIONS`] | 10⁴ | iterations of a fit's Sanathanan–Koerner and Levenberg–Marquardt stages |
 //! | [`MAX_SEEDS`] | 10⁴ | roughness realisations averaged per study point |
 //! | [`MAX_SWEEP_POINTS`] | 10⁶ | points of a sweep |
+//! | [`MAX_WHEEL_SET_WORK`] | 2²¹ ≈ 2.1e6 | bands × 64 × wheel pairs × the track's evaluation cost of one linear wheel-set spectrum without an observer (`force_spectra_observed` takes more) |
 //! | [`MAX_RADIATION_WORK`] | 2²⁶ ≈ 6.7e7 | force lines × (wheel modes + [`RADIATION_LINE_COST`]) of one narrow-band sound power (600 000 lines with 12 modes, under a second) |
 
+//!
+//! ## Calls whose work grows with their inputs
+//!
+//! Each is either bounded before it starts (by the limits above, or an estimate of its work
+//! against one of them) or takes an observer that can cancel it; nothing else runs for more
+//! than about a second on a 2 GHz core, whatever its admitted inputs.
+//!
+//! | call | how it is bounded |
+//! |---|---|
+//! | [`InteractionSolver::run_with`](crate::solver::InteractionSolver::run_with), [`WheelSetSolver::run_observed`](crate::solver::WheelSetSolver::run_observed), [`LateralSolver::run_observed`](crate::lateral::LateralSolver::run_observed) | observer (every 1024 samples and every few ms of integration); [`MAX_RUN_SAMPLES`], [`MAX_TOTAL_STEPS`], [`MAX_RECORDED_SAMPLES`] |
+//! | `InteractionSolver::run`, `WheelSetSolver::run`, `LateralSolver::run` | the same limits, no observer: a long run is the caller's choice of duration and rate |
+//! | [`fit_rational_observed`](crate::fit::fit_rational_observed), `RationalTrack::fit_observed`, scenario builds and runs (`…_observed`), studies and sweeps | observer; [`MAX_FIT_POINTS`], [`MAX_FIT_ITERATIONS`], [`MAX_SEEDS`], [`MAX_SWEEP_POINTS`] |
+//! | [`Mattress::filter_from_profiles_observed`](crate::contact::Mattress::filter_from_profiles_observed) | observer; [`MAX_PROFILE_SAMPLES`] |
+//! | [`WheelSet::force_spectra`](crate::linear::WheelSet::force_spectra) | [`MAX_WHEEL_SET_WORK`] (bands × 64 × wheel pairs × the track's evaluation cost); `force_spectra_observed`: observer |
+//! | `WheelSet::forces`, `matrices`, `effective_rail_receptance` | at most [`MAX_WHEELS`](crate::linear::MAX_WHEELS) (n + 1) / 2 = 136 transfer receptances |
+//! | [`DiscreteTrack`](crate::track::DiscreteTrack) receptances | Floquet integral of at most 2²⁰ points, then a direct solution of at most ±256 supports |
+//! | [`DiscreteTrack::transfer_receptance_direct`](crate::track::DiscreteTrack::transfer_receptance_direct) | at most 512 supports each side of the load (one dense solve of 1025 unknowns, about a second) |
+//! | [`MovingLoadRail`](crate::track::MovingLoadRail) build | at most 360 states; its static residual from a direct solution of at most ±256 supports, else a Floquet integral of at most 2²⁴ points for all positions together |
+//! | narrow-band sound power ([`radiation`](crate::radiation)) | [`MAX_RADIATION_WORK`] |
+//! | FFT-based spectra and syntheses | [`MAX_FFT_SAMPLES`], [`MAX_FFT_SAMPLES_OTHER`], [`MAX_SYNTHESIS_SAMPLES`] |
+//! | CSV readers ([`csv`](crate::csv)) | rows: [`MAX_SPECTRUM_ENTRIES`] for a roughness spectrum, [`MAX_FFT_SAMPLES`] for a profile (refused as the row past the limit is reached; linear in the text, about 0.2 µs a row) |
+//!
+//! Error messages are short too: every text in a message (a name, a path, a reason) is cut at
+//! [`MAX_MESSAGE_TEXT_CHARS`](crate::error::MAX_MESSAGE_TEXT_CHARS) characters, every value quoted
+//! from the caller's input at [`MAX_QUOTED_CHARS`](crate::error::MAX_QUOTED_CHARS).
 //!
 //! ## Physical ranges
 //!
@@ -52,6 +78,7 @@
 //! | [`RECEPTANCE_SCALE_M_PER_N`] | up to 10³ m/N: static and high-frequency scale of a rational receptance |
 //! | [`MIN_POLE_DAMPING_RATIO`] | 10⁻⁹: least damping ratio of a rational receptance's poles |
 //! | [`MAX_DISPLACEMENT_M`] | 1 m: roughness, profiles, unloaded compressions |
+//! | [`PRELOAD_N`] | 2.2e-308 N – 100 MN: static wheel loads, wherever a preload is taken |
 //! | [`SPEED_M_PER_S`] | 1 µm/s – 1 km/s |
 //! | [`MAX_POSITION_M`] | 10⁹ m: positions along the track |
 //! | [`MAX_SPACING_M`] | 1 km: spacing of a sampled profile |
@@ -81,6 +108,9 @@ pub const RECEPTANCE_SCALE_M_PER_N: f64 = 1e3;
 pub const MIN_POLE_DAMPING_RATIO: f64 = 1e-9;
 /// Largest roughness, profile depth or unloaded compression, m.
 pub const MAX_DISPLACEMENT_M: f64 = 1.0;
+/// Static wheel loads (preloads of the contact), N: from the least positive normal number to
+/// 100 MN (a heavy freight wheel carries about 0.15 MN).
+pub const PRELOAD_N: RangeInclusive<f64> = f64::MIN_POSITIVE..=1e8;
 /// Rolling speeds, m/s.
 pub const SPEED_M_PER_S: RangeInclusive<f64> = 1e-6..=1e3;
 /// Largest position along the track (a profile's start, a contact's position at `t = 0`), m.
@@ -133,6 +163,12 @@ pub const MAX_SWEEP_POINTS: usize = 1_000_000;
 /// Force lines × (flexible wheel modes + [`RADIATION_LINE_COST`]) of one narrow-band
 /// sound-power calculation.
 pub const MAX_RADIATION_WORK: usize = 1 << 26;
+/// Cost-weighted transfer-receptance evaluations of one
+/// [`WheelSet::force_spectra`](crate::linear::WheelSet::force_spectra): bands × 64 × wheel
+/// pairs × the track's [`evaluation_cost`](crate::track::TransferReceptance::evaluation_cost)
+/// (a continuous track's evaluation with the solve that uses it is about 0.4 µs: under a second
+/// of work).
+pub const MAX_WHEEL_SET_WORK: u64 = 1 << 21;
 /// The cost of one force line's track and contact evaluations (the Timoshenko track's
 /// wavenumbers, receptance and decay rate), in units of one wheel mode's evaluation (measured:
 /// about a microsecond against ten nanoseconds).

@@ -1790,6 +1790,18 @@ impl Scenario {
     /// A scenario without `wheels` (run it with [`Scenario::run`]); as [`Scenario::run`];
     /// [`WheelSetSolver::run`]'s errors.
     pub fn run_wheel_set(&self) -> Result<WheelSetOutput> {
+        self.run_wheel_set_observed(&mut Quiet)
+    }
+
+    /// As [`Scenario::run_wheel_set`], reporting the run to `observer`, which may cancel it
+    /// ([`WheelSetSolver::run_observed`]).
+    ///
+    /// # Errors
+    /// As [`Scenario::run_wheel_set`]; [`Error::Cancelled`].
+    pub fn run_wheel_set_observed<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+    ) -> Result<WheelSetOutput> {
         let s = &self.s;
         let (wheels, b) = match (&s.wheels, &s.track) {
             (Some(w), TrackConfig::MovingLoadRail(b)) => (w, b),
@@ -1841,7 +1853,7 @@ impl Scenario {
             .collect();
         let solver = WheelSetSolver::new(&s.wheel, rail, &contact, s.integrator, offsets.clone())
             .map_err(|e| e.within("wheels"))?;
-        let run = solver.run(&excitations, &s.settings)?;
+        let run = solver.run_observed(&excitations, &s.settings, observer)?;
         let mut summaries = Vec::with_capacity(run.wheels());
         for i in 0..run.wheels() {
             let force = run.force_n(i);
@@ -1901,6 +1913,18 @@ impl Scenario {
     /// `track.fit`, `lateral.lateral_fit`, `lateral.roll_fit`); as [`Scenario::run`];
     /// [`LateralSolver::run`]'s errors.
     pub fn run_lateral(&self) -> Result<LateralOutput> {
+        self.run_lateral_observed(&mut Quiet)
+    }
+
+    /// As [`Scenario::run_lateral`], reporting the fits and the run to `observer`, which may
+    /// cancel them ([`LateralSolver::run_observed`]).
+    ///
+    /// # Errors
+    /// As [`Scenario::run_lateral`]; [`Error::Cancelled`].
+    pub fn run_lateral_observed<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+    ) -> Result<LateralOutput> {
         let s = &self.s;
         let Some(l) = &s.lateral else {
             return Err(Error::input(
@@ -1916,7 +1940,7 @@ impl Scenario {
             s.bands,
         );
         // the scenario's own track fit is the vertical part
-        let (vertical, vertical_report) = match s.track.build_with_report_observed(&mut Quiet)? {
+        let (vertical, vertical_report) = match s.track.build_with_report_observed(observer)? {
             (AnyTrack::Rational(t), Some(report)) => (t, report),
             // refused when the scenario was read
             _ => {
@@ -1927,11 +1951,15 @@ impl Scenario {
             }
         };
         let st = LateralTrack::standard();
-        let (lateral, lateral_report) =
-            RationalTrack::fit(st.lateral(), &FitOptions::builder().order(6).build()?)
-                .map_err(|e| e.within("lateral.lateral_fit"))?;
-        let (roll, roll_report) = RationalTrack::fit(st.torsion(), &FitOptions::default())
-            .map_err(|e| e.within("lateral.roll_fit"))?;
+        let (lateral, lateral_report) = RationalTrack::fit_observed(
+            st.lateral(),
+            &FitOptions::builder().order(6).build()?,
+            observer,
+        )
+        .map_err(|e| e.within("lateral.lateral_fit"))?;
+        let (roll, roll_report) =
+            RationalTrack::fit_observed(st.torsion(), &FitOptions::default(), observer)
+                .map_err(|e| e.within("lateral.roll_fit"))?;
         let track: RationalLateralTrack = LateralTrack::new(
             vertical,
             lateral,
@@ -1950,9 +1978,11 @@ impl Scenario {
             solver = solver.without_lateral_coupling();
         }
         let built = self.build()?;
-        let run = solver
-            .with_integrator(s.integrator)
-            .run(&built.excitation, &s.settings)?;
+        let run = solver.with_integrator(s.integrator).run_observed(
+            &built.excitation,
+            &s.settings,
+            observer,
+        )?;
         let (fz, fy) = (run.vertical_force_n(), run.lateral_force_n());
         let vertical_lines = crate::hybrid::ForceLines::of(fz, fs, w, bands)?;
         let lateral_lines = crate::hybrid::ForceLines::of(fy, fs, 0.0, bands)?;

@@ -195,7 +195,7 @@ impl StudyCase {
     pub fn new(spectrum: RoughnessSpectrum, preload_n: f64, speed_m_per_s: f64) -> Result<Self> {
         Ok(Self {
             spectrum,
-            preload_n: validate::in_range("preload_n", preload_n, f64::MIN_POSITIVE, 1e8)?,
+            preload_n: validate::in_limits("preload_n", preload_n, &crate::limits::PRELOAD_N)?,
             speed_m_per_s: validate::in_limits(
                 "speed_m_per_s",
                 speed_m_per_s,

@@ -302,3 +302,317 @@ fn excitations_are_checked_at_every_sample() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Found by an independent harness written outside the crate (issue 23): each input replayed
+// exactly, each must now give an `Ok` with finite values or an `Err` naming the right parameter,
+// within the documented time.
+// ---------------------------------------------------------------------------------------------
+
+/// The parameter an error names (panics on an `Ok`).
+fn named<T: std::fmt::Debug>(r: wheelrail::Result<T>) -> String {
+    match r {
+        Ok(v) => panic!("expected an error, got Ok({v:?})"),
+        Err(e) => e
+            .parameter()
+            .unwrap_or_else(|| panic!("{e} names no parameter"))
+            .to_string(),
+    }
+}
+
+/// A spacing of 1e-300 m made the mattress filter's margin count overflow (a panic with overflow
+/// checks, a wrapped count without).
+#[test]
+fn a_mattress_filter_on_a_tiny_spacing_is_refused_naming_the_profile() {
+    use wheelrail::contact::Mattress;
+    use wheelrail::excitation::SampledProfile;
+    use wheelrail::observe::Quiet;
+    let m = Mattress::matched(&presets::hertz(), 1e5).unwrap();
+    for spacing in [1e-300, 5e-324] {
+        let p = SampledProfile::new(0.0, spacing, vec![1e-7; 853]).unwrap();
+        let r = m.filter_from_profiles_observed(
+            &[p],
+            1e5,
+            BandSet::from_indices(-3, 3).unwrap(),
+            &mut Quiet,
+        );
+        assert!(named(r).starts_with("profile"), "spacing {spacing:e}");
+    }
+}
+
+/// The linear wheel set on a discrete track refuses, before it starts, more work than about a
+/// second (16 wheels took 182 s), and its observed form can be cancelled.
+#[test]
+fn wheel_set_spectra_on_a_discrete_track_are_bounded_or_cancellable() {
+    use wheelrail::linear::WheelSet;
+    use wheelrail::spectrum::{BandSpectrum, Reference};
+    use wheelrail::track::{DiscreteTrack, TimoshenkoTrack};
+    let wheel = RigidWheel::default();
+    let discrete = DiscreteTrack::standard();
+    let bands = BandSet::new(100.0, 5000.0).unwrap();
+    let r = BandSpectrum::from_levels_db(bands, vec![0.0; bands.len()], Reference::Displacement)
+        .unwrap();
+    let positions: Vec<f64> = (0..16).map(|i| 2.5 * i as f64).collect();
+    let set = WheelSet::new(&wheel, &discrete, 1.4e9, positions.clone()).unwrap();
+    match set.force_spectra(&r, 30.0) {
+        Err(Error::TooLarge { name, .. }) => assert_eq!(name, "positions_m"),
+        other => panic!("{:?}", other.map(|s| s.len())),
+    }
+    let mut calls = 0;
+    let mut stop = |_: &wheelrail::observe::Progress<'_>| {
+        calls += 1;
+        if calls > 3 {
+            std::ops::ControlFlow::Break(())
+        } else {
+            std::ops::ControlFlow::Continue(())
+        }
+    };
+    assert!(matches!(
+        set.force_spectra_observed(&r, 30.0, &mut stop),
+        Err(Error::Cancelled { .. })
+    ));
+    // a continuous track's 16 wheels stay within the limit, and the observed form gives the
+    // same numbers
+    let timoshenko = TimoshenkoTrack::standard();
+    let set = WheelSet::new(&wheel, &timoshenko, 1.4e9, positions).unwrap();
+    let a = set.force_spectra(&r, 30.0).unwrap();
+    let b = set
+        .force_spectra_observed(&r, 30.0, &mut wheelrail::observe::Quiet)
+        .unwrap();
+    assert_eq!(a, b);
+}
+
+/// The direct solution of a discrete track is one dense solve: its size is limited so that it
+/// takes about a second (1000 supports each side took 7–8 s).
+#[test]
+fn the_direct_discrete_solution_is_limited() {
+    use wheelrail::track::DiscreteTrack;
+    let t = DiscreteTrack::standard();
+    match t.transfer_receptance_direct(6000.0, 0.0, 0.3, 1000) {
+        Err(Error::TooLarge { name, .. }) => assert_eq!(name, "supports_each_side"),
+        other => panic!("{other:?}"),
+    }
+    // a response far from the load makes the system larger: named as the response
+    match t.transfer_receptance_direct(6000.0, 0.0, 700.0, 16) {
+        Err(Error::TooLarge { name, .. }) => assert_eq!(name, "response_m"),
+        other => panic!("{other:?}"),
+    }
+    let a = t.transfer_receptance_direct(6000.0, 0.0, 0.3, 64).unwrap();
+    assert!(a.re.is_finite() && a.im.is_finite());
+}
+
+/// The wheel-set run checks every wheel's excitation at every sample, as the single-wheel run
+/// does (2 m between the grid points was accepted with a peak of 4.26e5 N), and takes an
+/// observer that can cancel it.
+#[test]
+fn wheel_set_runs_check_excitations_at_every_sample_and_can_be_cancelled() {
+    use wheelrail::excitation::{Excitation, FnExcitation, Smooth};
+    use wheelrail::solver::WheelSetSolver;
+    use wheelrail::track::MovingLoadRail;
+    let rail = MovingLoadRail::builder()
+        .max_frequency_hz(1500.0)
+        .bays(40)
+        .speed_m_per_s(20.0)
+        .build()
+        .unwrap();
+    let set = WheelSetSolver::new(
+        RigidWheel::default(),
+        rail,
+        presets::hertz(),
+        Rk4::default(),
+        vec![0.0, -2.5],
+    )
+    .unwrap();
+    let st = RunSettings::builder()
+        .preload_n(100e3)
+        .sample_rate_hz(19_000.0)
+        .duration_s(0.03)
+        .build()
+        .unwrap();
+    let bad = FnExcitation(|t: f64| {
+        if t > 0.01 && (t * 1e6).fract() > 0.3 {
+            2.0
+        } else {
+            0.0
+        }
+    });
+    let e = set
+        .run(&[&bad as &dyn Excitation, &Smooth], &st)
+        .unwrap_err();
+    assert_eq!(e.parameter(), Some("excitation"), "{e}");
+    let mut stop = |_: &wheelrail::observe::Progress<'_>| std::ops::ControlFlow::Break(());
+    assert!(matches!(
+        set.run_observed(&[&Smooth as &dyn Excitation, &Smooth], &st, &mut stop),
+        Err(Error::Cancelled { .. })
+    ));
+}
+
+/// `contact_matrix` checks its frequency as `transfer` does (ω = 5e-324 gave −∞i inside `Ok`).
+#[test]
+fn the_lateral_contact_matrix_checks_its_frequency() {
+    use wheelrail::lateral::{CoupledWheel, KalkerCreep, LateralCoupling, LateralTrack};
+    let hertz = presets::hertz();
+    let creep = KalkerCreep::new(&hertz, 100e3, 8.1e10).unwrap();
+    let track = LateralTrack::standard();
+    let wheel = CoupledWheel::rigid(600.0, 600.0).unwrap();
+    let c = LateralCoupling::new(&wheel, &track, &hertz, &creep, 30.0).unwrap();
+    for w in [5e-324, 0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert_eq!(named(c.contact_matrix(w)), "omega_rad_per_s", "{w:e}");
+        assert_eq!(named(c.transfer(w)), "omega_rad_per_s", "{w:e}");
+    }
+    let m = c
+        .contact_matrix(2.0 * std::f64::consts::PI * 1000.0)
+        .unwrap();
+    assert!(m.iter().all(|v| v.re.is_finite() && v.im.is_finite()));
+}
+
+/// A creep law at the least normal preload: its ratio N / W overflowed into an infinite creep
+/// coefficient; the coefficient is finite and scales as (N / W)^{2/3}.
+#[test]
+fn a_creep_law_at_a_tiny_preload_stays_finite() {
+    use wheelrail::lateral::KalkerCreep;
+    let h = presets::hertz();
+    let c = KalkerCreep::new(&h, f64::MIN_POSITIVE, 8.1e10).unwrap();
+    let d = c.damping_n_s_per_m(5e4, 30.0).unwrap();
+    assert!(d.is_finite() && d > 0.0, "{d:e}");
+    let f = c.creep_coefficient_n(5e4);
+    assert!(f.is_finite() && f > 0.0, "{f:e}");
+    // the law at a normal preload gives the same coefficient at the same force: f22 ∝ N^{2/3}
+    let normal = KalkerCreep::new(&h, 1e5, 8.1e10).unwrap();
+    let g = normal.creep_coefficient_n(5e4);
+    assert!((f / g - 1.0).abs() < 1e-9, "{f:e} vs {g:e}");
+    assert!(KalkerCreep::new(&h, 5e-324, 8.1e10).is_err());
+}
+
+/// A moving-load rail takes a speed of 0 or one in the crate's range (7.4e-309 m/s was accepted,
+/// and the model was then valid for ever).
+#[test]
+fn a_moving_load_rail_refuses_a_subnormal_speed() {
+    use wheelrail::track::MovingLoadRail;
+    for v in [7.4e-309, 5e-324, 1e-7, -1.0, 1001.0, f64::NAN] {
+        let r = MovingLoadRail::builder()
+            .bays(8)
+            .max_frequency_hz(500.0)
+            .speed_m_per_s(v)
+            .build();
+        assert_eq!(named(r), "speed_m_per_s", "{v:e}");
+    }
+    let still = MovingLoadRail::builder()
+        .bays(8)
+        .max_frequency_hz(500.0)
+        .build()
+        .unwrap();
+    assert_eq!(still.valid_until_s(), f64::INFINITY);
+}
+
+/// Static compressions take the preloads a run takes: 1.79e308 N gave 1.5e198 m.
+#[test]
+fn static_compressions_take_the_run_preloads() {
+    use wheelrail::contact::{ContactLaw, LinearContact};
+    let h = presets::hertz();
+    for w in [1.79e308, 1.1e8, 5e-324, 0.0, -1.0] {
+        assert_eq!(named(h.static_compression(w)), "preload_n", "{w:e}");
+    }
+    let d = h.static_compression(1e8).unwrap();
+    assert!(d.is_finite() && h.force(d).is_finite());
+    let lin = LinearContact::new(1e9, 0.0).unwrap();
+    assert_eq!(named(lin.static_compression(1.79e308)), "preload_n");
+}
+
+/// A user's receptance that is infinite (a mass of 0 or 5e-324) is named as the model at fault
+/// by the linear coupling, never carried into an `Ok`.
+#[test]
+fn infinite_user_receptances_are_named_at_the_linear_boundary() {
+    use num_complex::Complex64;
+    use wheelrail::linear::LinearCoupling;
+    use wheelrail::spectrum::{BandSpectrum, Reference};
+    use wheelrail::system::FnReceptance;
+    let track = wheelrail::track::TimoshenkoTrack::standard();
+    let bands = BandSet::new(100.0, 1000.0).unwrap();
+    let r = BandSpectrum::from_levels_db(bands, vec![0.0; bands.len()], Reference::Displacement)
+        .unwrap();
+    for mass in [0.0, 5e-324] {
+        let wheel = FnReceptance(move |w: f64| Complex64::new(-1.0 / (mass * w * w), 0.0));
+        let c = LinearCoupling::new(&wheel, &track, 1.4e9).unwrap();
+        assert_eq!(named(c.transfer(1000.0)), "wheel", "mass {mass:e}");
+        assert_eq!(named(c.force_spectrum(&r)), "wheel", "mass {mass:e}");
+        let rigid = RigidWheel::default();
+        let c = LinearCoupling::new(&rigid, &wheel, 1.4e9).unwrap();
+        assert_eq!(named(c.transfer(1000.0)), "track", "mass {mass:e}");
+        assert_eq!(named(c.rail_spectrum(&r)), "track", "mass {mass:e}");
+    }
+}
+
+/// Errors name the caller's parameter: `receptance_at` named its inner `load_m`, `fixed_at` the
+/// inner `speed_m_per_s`.
+#[test]
+fn errors_name_the_callers_parameter() {
+    use wheelrail::roughness::PaperRoughness;
+    use wheelrail::track::DiscreteTrack;
+    let t = DiscreteTrack::standard();
+    for x in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 2e6] {
+        assert_eq!(named(t.receptance_at(6000.0, x)), "position_m", "{x:e}");
+    }
+    for v in [f64::INFINITY, f64::NAN, 0.0, -1.0, 1e4] {
+        assert_eq!(
+            named(PaperRoughness::Moderate.fixed_at(v)),
+            "reference_speed_m_per_s",
+            "{v:e}"
+        );
+    }
+}
+
+/// A CSV cell of 10⁵ digits was quoted whole (a 99 kB message); every quoted value is cut at
+/// `MAX_QUOTED_CHARS` and every text of a message at `MAX_MESSAGE_TEXT_CHARS`.
+#[test]
+fn error_messages_are_short_whatever_the_input() {
+    use wheelrail::csv::roughness_spectrum_from_csv;
+    use wheelrail::error::{MAX_MESSAGE_TEXT_CHARS, MAX_QUOTED_CHARS};
+    let long = "1".repeat(100_000);
+    let cases = [
+        format!("wavelength_m,level_db\n0.1,1\n{long}x,2\n"),
+        format!("wavelength_m,level_db\n{long}e999,2\n"),
+        format!("wavelength_m{long},level_db\n0.1,1\n"),
+        format!("wavelength_m,level_db,{long}\n0.1\n"),
+    ];
+    for text in &cases {
+        let e = roughness_spectrum_from_csv(text).unwrap_err().to_string();
+        assert!(
+            e.chars().count() < 2 * MAX_QUOTED_CHARS + 200,
+            "{} chars",
+            e.len()
+        );
+    }
+    // a message built from a huge reason is cut when shown
+    let e = Error::InvalidInput {
+        name: "x".repeat(5000),
+        reason: "y".repeat(1_000_000),
+    };
+    assert!(e.to_string().chars().count() <= 2 * MAX_MESSAGE_TEXT_CHARS + 40);
+}
+
+/// A contact filter never amplifies: the CNOSSOS interpolation between the tables gave
+/// +0.0032 dB at 0.136 m for a 0.4528 m wheel under 48 342 N.
+#[test]
+fn the_cnossos_filter_never_amplifies() {
+    use wheelrail::contact::filter::{CnossosFilter, ContactFilter};
+    let f = CnossosFilter::new(0.4528, 48342.0).unwrap();
+    assert!(f.band_attenuation_db(0.136) <= 0.0);
+    for i in 0..=40 {
+        let d = 0.36 + 0.56 * i as f64 / 40.0;
+        for j in 0..=40 {
+            let w = 25e3 * 4f64.powf(j as f64 / 40.0);
+            let f = CnossosFilter::new(d, w).unwrap();
+            assert!(f.table().all(|(_, db)| db <= 0.0), "{d} m, {w} N");
+            for k in 0..400 {
+                let lambda = 2.5 * 10f64.powf(-(k as f64) / 100.0);
+                assert!(f.band_attenuation_db(lambda) <= 0.0);
+            }
+        }
+    }
+    // the tabulated combinations are unchanged: 920 mm at 100 kN, the table's first non-zero
+    let t = CnossosFilter::new(0.92, 100e3).unwrap();
+    let table: Vec<f64> = t.table().map(|(_, db)| db).collect();
+    assert_eq!(table[11], -0.1);
+    assert_eq!(table[34], -30.2);
+}

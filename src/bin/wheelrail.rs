@@ -203,7 +203,10 @@ fn to_json<T: serde::Serialize>(what: &str, value: &T) -> Result<String, Failure
 /// `time_history.csv`, a summary per wheel in `summary.json`, `force_bands_wheel_I.csv` per
 /// wheel.
 fn run_wheel_set(s: &Scenario, out: &Path) -> Result<(), Failure> {
-    let o = s.run_wheel_set().map_err(computation)?;
+    let mut progress = RunBar(bar(0, "run"));
+    let o = s.run_wheel_set_observed(&mut progress);
+    progress.0.finish_and_clear();
+    let o = o.map_err(computation)?;
     if s.spec().outputs.time_history {
         write(&out.join("time_history.csv"), &o.time_history_csv())?;
     }
@@ -236,7 +239,10 @@ fn run_wheel_set(s: &Scenario, out: &Path) -> Result<(), Failure> {
 /// `force_bands.csv` (vertical) and `lateral_force_bands.csv`, the three fits' reports in
 /// `fit_report.json` when asked for.
 fn run_lateral(s: &Scenario, out: &Path) -> Result<(), Failure> {
-    let o = s.run_lateral().map_err(computation)?;
+    let mut progress = RunBar(bar(0, "run"));
+    let o = s.run_lateral_observed(&mut progress);
+    progress.0.finish_and_clear();
+    let o = o.map_err(computation)?;
     if s.spec().outputs.time_history {
         write(&out.join("time_history.csv"), &o.time_history_csv())?;
     }

@@ -367,7 +367,9 @@ const CNOSSOS_920_100: [f64; 35] = [
 /// The tables exist for 920 mm at 25, 50 and 100 kN and for 360, 680 and 920 mm at 50 kN. Other
 /// combinations are interpolated: linearly in `log W` along the 920 mm tables, plus the
 /// difference the diameter makes at 50 kN, interpolated linearly in the diameter:
-/// `A(D, W) = A₉₂₀(W) + [A_D(50 kN) − A₉₂₀(50 kN)]`. Between the band centres the filter is
+/// `A(D, W) = A₉₂₀(W) + [A_D(50 kN) − A₉₂₀(50 kN)]`, and never above 0 dB (where a load table
+/// is 0 dB and the diameter correction is not, the sum would be a few thousandths of a dB above
+/// 0: a contact filter does not amplify). Between the band centres the filter is
 /// interpolated linearly in `log λ`; wavelengths longer than 2 m are not filtered, shorter than
 /// 0.8 mm keep the last tabulated value.
 #[derive(Debug, Clone, PartialEq)]
@@ -414,8 +416,13 @@ impl CnossosFilter {
                 (wheel_diameter_m - 0.68) / 0.24,
             )
         };
-        let table_db =
-            std::array::from_fn(|i| along_load[i] + along_diameter[i] - CNOSSOS_920_50[i]);
+        // the additive interpolation can give a few thousandths of a dB above 0 where a load
+        // table is 0 and the diameter correction is not; the filter of a patch of finite size
+        // never amplifies, so those are 0 dB (the tabulated combinations are all ≤ 0 and stay
+        // exactly as tabulated)
+        let table_db = std::array::from_fn(|i| {
+            (along_load[i] + along_diameter[i] - CNOSSOS_920_50[i]).min(0.0)
+        });
         Ok(Self {
             diameter_m: wheel_diameter_m,
             load_n,

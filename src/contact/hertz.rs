@@ -175,7 +175,8 @@ impl Hertz {
     /// The contact patch at preload `W`.
     ///
     /// # Errors
-    /// Non-positive preload, or a law built from `C_H` alone (no geometry).
+    /// A preload outside [`PRELOAD_N`](crate::limits::PRELOAD_N), or a law built from `C_H` alone
+    /// (no geometry).
     pub fn contact_patch(&self, preload_n: f64) -> Result<ContactPatch> {
         let d0 = self.static_compression(preload_n)?;
         let el = self.ellipse.ok_or_else(|| {
@@ -259,7 +260,7 @@ impl ContactLaw for Hertz {
     }
 
     fn static_compression(&self, preload_n: f64) -> Result<f64> {
-        validate::positive("preload_n", preload_n)?;
+        validate::in_limits("preload_n", preload_n, &crate::limits::PRELOAD_N)?;
         let d0 = (preload_n / self.c_h).powf(2.0 / 3.0);
         if !(d0.is_finite()
             && d0 > 0.0

@@ -79,7 +79,7 @@ impl ContactLaw for LinearContact {
     }
 
     fn static_compression(&self, preload_n: f64) -> Result<f64> {
-        validate::positive("preload_n", preload_n)?;
+        validate::in_limits("preload_n", preload_n, &crate::limits::PRELOAD_N)?;
         let d = self.unloaded_compression_m + preload_n / self.stiffness_n_per_m;
         if !d.is_finite() {
             return Err(Error::param(

@@ -256,7 +256,7 @@ impl Mattress {
             return Err(Error::input("profiles", "must not be empty"));
         }
         crate::limits::check("profiles", profiles.len(), 64, "profiles")?;
-        validate::in_range("preload_n", preload_n, f64::MIN_POSITIVE, 1e8)?;
+        validate::in_limits("preload_n", preload_n, &crate::limits::PRELOAD_N)?;
         let d0 = (preload_n / self.hertz_constant()).powf(2.0 / 3.0);
         let total: u64 = profiles.iter().map(|p| p.samples().len() as u64).sum();
         let mut done = 0u64;
@@ -329,16 +329,19 @@ impl Mattress {
         // the patch cannot reach further than the approach that carries the load on the lowest
         // roughness allows
         let reach = self.semi_length_m(d0 + r_max - r_min) + 2.0 * self.cell_m;
-        let margin = (reach / dx).ceil() as usize + 1;
-        if s.len() <= 2 * margin + 16 {
+        // in floating point first: with a tiny spacing the count overflows any integer
+        let margin_f = (reach / dx).ceil() + 1.0;
+        if !(2.0 * margin_f + 16.0 < s.len() as f64) {
             return Err(Error::input(
                 "profile",
                 format!(
-                    "holds {} samples; the patch needs {margin} at each end and some in between",
+                    "holds {} samples at a spacing of {dx:e} m; the patch needs {margin_f:e} \
+                     at each end and some in between",
                     s.len()
                 ),
             ));
         }
+        let margin = margin_f as usize;
         // the record the bands are taken from must resolve them: checked before the work
         crate::spectrum::check_bands_resolved(s.len() - 2 * margin, 1.0 / dx, bands)?;
         let mut input = Vec::with_capacity(s.len() - 2 * margin);
@@ -544,7 +547,7 @@ impl ContactLaw for MattressContact {
         }
     }
     fn static_compression(&self, preload_n: f64) -> Result<f64> {
-        validate::positive("preload_n", preload_n)?;
+        validate::in_limits("preload_n", preload_n, &crate::limits::PRELOAD_N)?;
         let d = (preload_n / self.mattress.hertz_constant()).powf(2.0 / 3.0);
         if !(d.is_finite() && d > 0.0) {
             return Err(Error::param(

@@ -62,8 +62,9 @@ pub trait ContactLaw: Send + Sync {
     /// The compression `d0` at which the force equals `preload_n`, m.
     ///
     /// # Errors
-    /// A preload the law cannot carry (non-positive, non-finite, or one whose compression over-
-    /// or underflows).
+    /// A preload the law cannot carry (outside [`PRELOAD_N`](crate::limits::PRELOAD_N), the
+    /// preloads a run takes, or one whose compression over- or underflows). The crate's laws
+    /// check [`PRELOAD_N`](crate::limits::PRELOAD_N); a run checks it before it asks the law.
     fn static_compression(&self, preload_n: f64) -> Result<f64>;
 
     /// Whether the law lets the contact open (force zero for `d ≤ 0`). The solver counts loss of

@@ -76,6 +76,20 @@ impl LateralSpectra {
     }
 }
 
+/// A circular frequency whose frequency lies in [`FREQUENCY_HZ`](crate::limits::FREQUENCY_HZ).
+fn check_omega(omega_rad_per_s: f64) -> Result<()> {
+    let f_hz = omega_rad_per_s / (2.0 * std::f64::consts::PI);
+    if crate::limits::FREQUENCY_HZ.contains(&f_hz) {
+        Ok(())
+    } else {
+        Err(Error::param(
+            "omega_rad_per_s",
+            omega_rad_per_s,
+            "must correspond to a frequency in [1e-3, 1e9] Hz",
+        ))
+    }
+}
+
 /// `10 log₁₀(a/b)` for mean squares, 0 when both vanish.
 fn change_db(a: f64, b: f64) -> f64 {
     if a > 0.0 && b > 0.0 {
@@ -151,9 +165,18 @@ impl<'a, V: Receptance, L: Receptance, T: Receptance> LateralCoupling<'a, V, L, 
     /// The contact receptance matrix `diag(1/k_H, V/(iω f₂₂))`, m/N.
     ///
     /// # Errors
-    /// A non-positive or non-finite frequency.
+    /// As [`LateralCoupling::transfer`]: a frequency outside
+    /// [`FREQUENCY_HZ`](crate::limits::FREQUENCY_HZ) (or NaN); a non-finite creep receptance.
     pub fn contact_matrix(&self, omega_rad_per_s: f64) -> Result<Matrix2<Complex64>> {
+        check_omega(omega_rad_per_s)?;
         let lat = self.creep.receptance(omega_rad_per_s, self.speed_m_per_s)?;
+        if !(lat.re.is_finite() && lat.im.is_finite()) {
+            return Err(Error::param(
+                "omega_rad_per_s",
+                omega_rad_per_s,
+                format!("gives a creep receptance of {lat:e} m/N"),
+            ));
+        }
         Ok(Matrix2::new(
             Complex64::new(self.contact_m_per_n, 0.0),
             Complex64::new(0.0, 0.0),
@@ -168,14 +191,7 @@ impl<'a, V: Receptance, L: Receptance, T: Receptance> LateralCoupling<'a, V, L, 
     /// A frequency outside [`FREQUENCY_HZ`](crate::limits::FREQUENCY_HZ) (or NaN); a singular
     /// or non-finite coupled matrix.
     pub fn transfer(&self, omega_rad_per_s: f64) -> Result<LateralTransfer> {
-        let f_hz = omega_rad_per_s / (2.0 * std::f64::consts::PI);
-        if !crate::limits::FREQUENCY_HZ.contains(&f_hz) {
-            return Err(Error::param(
-                "omega_rad_per_s",
-                omega_rad_per_s,
-                "must correspond to a frequency in [1e-3, 1e9] Hz",
-            ));
-        }
+        check_omega(omega_rad_per_s)?;
         let aw = self.wheel.receptance_matrix(omega_rad_per_s);
         let ar = self.track.receptance_matrix(omega_rad_per_s);
         let ac = self.contact_matrix(omega_rad_per_s)?;

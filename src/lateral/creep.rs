@@ -152,7 +152,7 @@ impl KalkerCreep {
             &crate::limits::MODULUS_PA,
         )?;
         // the run settings' range of preloads
-        validate::in_range("preload_n", preload_n, f64::MIN_POSITIVE, 1e8)?;
+        validate::in_limits("preload_n", preload_n, &crate::limits::PRELOAD_N)?;
         let patch = hertz.contact_patch(preload_n)?;
         let (a, b) = (patch.semi_axis_rolling_m(), patch.semi_axis_lateral_m());
         let coefficients = KalkerCoefficients::for_semi_axes(a, b)?;
@@ -334,7 +334,14 @@ impl KalkerCreep {
     #[inline]
     pub fn creep_coefficient_n(&self, normal_force_n: f64) -> f64 {
         if normal_force_n > 0.0 {
-            self.f22_at_preload_n * (normal_force_n / self.preload_n).powf(2.0 / 3.0)
+            let ratio = normal_force_n / self.preload_n;
+            if ratio.is_finite() {
+                self.f22_at_preload_n * ratio.powf(2.0 / 3.0)
+            } else {
+                // a subnormal preload: the ratio overflows, its two-thirds power need not
+                self.f22_at_preload_n / self.preload_n.powf(2.0 / 3.0)
+                    * normal_force_n.powf(2.0 / 3.0)
+            }
         } else {
             0.0
         }
@@ -353,7 +360,16 @@ impl KalkerCreep {
             speed_m_per_s,
             &crate::limits::SPEED_M_PER_S,
         )?;
-        Ok(self.damping_unchecked(normal_force_n, speed_m_per_s))
+        let c = self.damping_unchecked(normal_force_n, speed_m_per_s);
+        if c.is_finite() {
+            Ok(c)
+        } else {
+            Err(Error::param(
+                "normal_force_n",
+                normal_force_n,
+                format!("gives a creep damper of {c:e} N s/m"),
+            ))
+        }
     }
 
     /// [`KalkerCreep::damping_n_s_per_m`] for checked inputs.

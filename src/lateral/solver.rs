@@ -5,6 +5,7 @@ use crate::contact::ContactLaw;
 use crate::error::{validate, Error, Result};
 use crate::excitation::Excitation;
 use crate::integrate::{Integrator, OdeSystem, Rk4};
+use crate::observe::{self, Observer, Progress, Quiet, Stage};
 use crate::solver::RunSettings;
 use crate::system::StateSpaceModel;
 use crate::track::{RationalTrack, TrackModel};
@@ -227,6 +228,23 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         excitation: &E,
         settings: &RunSettings,
     ) -> Result<LateralRun> {
+        self.run_observed(excitation, settings, &mut Quiet)
+    }
+
+    /// As [`LateralSolver::run`], reporting progress to `observer` (settling, then recording)
+    /// as [`InteractionSolver::run_with`](crate::solver::InteractionSolver::run_with) does, at
+    /// least every 1024 samples and after every few milliseconds of integration work; it may
+    /// cancel the run ([`Error::Cancelled`]). The excitation is checked at every sample (finite,
+    /// within ±1 m), as the single-wheel run checks it.
+    ///
+    /// # Errors
+    /// As [`LateralSolver::run`]; [`Error::Cancelled`].
+    pub fn run_observed<E: Excitation + ?Sized, O: Observer + ?Sized>(
+        &self,
+        excitation: &E,
+        settings: &RunSettings,
+        observer: &mut O,
+    ) -> Result<LateralRun> {
         let w = settings.preload_n();
         let wc = self.creep.preload_n();
         if !((w - wc).abs() <= 1e-9 * wc) {
@@ -280,8 +298,18 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
             wheel_lateral_m: Vec::with_capacity(n),
             rail_lateral_m: Vec::with_capacity(n),
         };
+        let mut cadence = crate::solver::Cadence::new(sys.dim());
         for i in 0..total {
             let t = i as f64 * dt;
+            crate::excitation::check_value(t, excitation.displacement_m(t))?;
+            if cadence.due(self.integrator.stats(&ws).rhs_evaluations) {
+                let (stage, done, of) = if i < n_settle {
+                    (Stage::Settling, i, n_settle)
+                } else {
+                    (Stage::Recording, i - n_settle, n_rec)
+                };
+                observe::check(observer, "run", Progress::new(stage, done, of, None))?;
+            }
             let c = sys.contact_state(t, &y);
             if !(c.fz.is_finite() && c.fy.is_finite()) {
                 return Err(Error::Diverged {

@@ -123,7 +123,7 @@ impl<'a, C: ContactLaw> Advisor<'a, C> {
         speed_m_per_s: f64,
         preload_n: f64,
     ) -> Result<Advice> {
-        validate::positive("preload_n", preload_n)?;
+        validate::in_limits("preload_n", preload_n, &crate::limits::PRELOAD_N)?;
         let lin = self.contact.linearised(preload_n)?;
         let d0 = self.contact.static_compression(preload_n)?;
         let coupling = LinearCoupling::new(self.wheel, self.track, lin.stiffness_n_per_m())?;

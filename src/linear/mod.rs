@@ -141,6 +141,7 @@ impl<'a> LinearCoupling<'a> {
     /// (e.g. `S = 0` at an undamped resonance, or a free wheel at `ω = 0`).
     pub fn transfer(&self, omega: f64) -> Result<Transfer> {
         validate::non_negative("omega_rad_per_s", omega)?;
+        self.check_models(omega)?;
         let t = self.transfer_unchecked(omega);
         if !t.is_finite() {
             return Err(Error::param(
@@ -150,6 +151,23 @@ impl<'a> LinearCoupling<'a> {
             ));
         }
         Ok(t)
+    }
+
+    /// The wheel's and the track's receptances at `omega` must be finite: a user's model that
+    /// returns ±∞ or NaN is named as the one at fault, before its value is lost in `S`.
+    fn check_models(&self, omega: f64) -> Result<()> {
+        for (name, a) in [
+            ("wheel", self.wheel.receptance(omega)),
+            ("track", self.track.receptance(omega)),
+        ] {
+            if !(a.re.is_finite() && a.im.is_finite()) {
+                return Err(Error::input(
+                    name,
+                    format!("its receptance at {omega:e} rad/s is {a:e} m/N, must be finite"),
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn transfer_unchecked(&self, omega: f64) -> Transfer {
@@ -187,6 +205,12 @@ impl<'a> LinearCoupling<'a> {
             g(&self.transfer_unchecked(2.0 * std::f64::consts::PI * f)).norm_sqr()
         });
         if !v.is_finite() {
+            // name the model at fault if one of them is
+            let (lo, hi) = (band.lower_hz(), band.upper_hz());
+            for i in 0..64 {
+                let f = lo + (i as f64 + 0.5) * (hi - lo) / 64.0;
+                self.check_models(2.0 * std::f64::consts::PI * f)?;
+            }
             return Err(Error::input(
                 "receptances",
                 format!(

@@ -2,6 +2,7 @@
 
 use super::{check_displacement, MatrixCoupling};
 use crate::error::{validate, Error, Result};
+use crate::observe::{self, Observer, Progress, Quiet, Stage};
 use crate::spectrum::{BandSpectrum, Reference};
 use crate::system::Receptance;
 use crate::track::TransferReceptance;
@@ -10,6 +11,9 @@ use num_complex::Complex64;
 
 /// The most wheels of a [`WheelSet`].
 pub const MAX_WHEELS: usize = 16;
+
+/// Frequencies of each band's average.
+const BAND_POINTS: usize = 64;
 
 /// Several identical wheels on one rail (a bogie, two adjacent bogies …) in the linear model:
 /// eq. 3 with the receptances as matrices over the wheels, the rail's entries its transfer
@@ -232,22 +236,62 @@ impl<'a> WheelSet<'a> {
     ///
     /// # Errors
     /// A spectrum not in displacement units; as [`WheelSet::forces_for_rail_roughness`].
+    ///
+    /// This call cannot be cancelled: it refuses ([`Error::TooLarge`] naming `positions_m`)
+    /// work above [`MAX_WHEEL_SET_WORK`](crate::limits::MAX_WHEEL_SET_WORK), counted as bands ×
+    /// 64 × wheel pairs × the track's
+    /// [`evaluation_cost`](crate::track::TransferReceptance::evaluation_cost) (about a second);
+    /// [`WheelSet::force_spectra_observed`] takes any amount.
     pub fn force_spectra(
         &self,
         rail_roughness: &BandSpectrum,
         speed_m_per_s: f64,
     ) -> Result<Vec<BandSpectrum>> {
+        let n = self.positions_m.len();
+        let work = (rail_roughness.bands().len() * BAND_POINTS * n * (n + 1) / 2) as u64;
+        let work = work.saturating_mul(self.track.evaluation_cost().max(1));
+        if work > crate::limits::MAX_WHEEL_SET_WORK {
+            return Err(Error::TooLarge {
+                name: "positions_m".into(),
+                value: n as f64,
+                what: "cost-weighted transfer-receptance evaluations (bands × 64 × wheel pairs × the track's evaluation cost; force_spectra_observed takes more)",
+                requested: work as f64,
+                limit: crate::limits::MAX_WHEEL_SET_WORK as f64,
+            });
+        }
+        self.force_spectra_observed(rail_roughness, speed_m_per_s, &mut Quiet)
+    }
+
+    /// As [`WheelSet::force_spectra`], for any amount of work, reporting to `observer` after
+    /// every frequency point (stage [`Fitting`](crate::observe::Stage), done and total counted in
+    /// points), which may cancel it ([`Error::Cancelled`]).
+    ///
+    /// # Errors
+    /// As [`WheelSet::force_spectra`] but for the work limit; [`Error::Cancelled`].
+    pub fn force_spectra_observed<O: Observer + ?Sized>(
+        &self,
+        rail_roughness: &BandSpectrum,
+        speed_m_per_s: f64,
+        observer: &mut O,
+    ) -> Result<Vec<BandSpectrum>> {
         check_displacement(rail_roughness)?;
         let bands = rail_roughness.bands();
         let n = self.positions_m.len();
         let mut ms = vec![Vec::with_capacity(bands.len()); n];
-        for (band, r2) in bands.bands().zip(rail_roughness.mean_squares()) {
+        let total = (bands.len() * BAND_POINTS) as u64;
+        for (b, (band, r2)) in bands.bands().zip(rail_roughness.mean_squares()).enumerate() {
             // the midpoint rule of `band_average`, every wheel from one solve per point
-            let points = 64;
+            let points = BAND_POINTS;
             let (lo, hi) = (band.lower_hz(), band.upper_hz());
             let df = (hi - lo) / points as f64;
             let mut acc = vec![0.0; n];
             for p in 0..points {
+                let done = (b * points + p) as u64;
+                observe::check(
+                    observer,
+                    "wheel-set force spectra",
+                    Progress::new(Stage::Fitting, done, total, None),
+                )?;
                 let f = lo + (p as f64 + 0.5) * df;
                 let v =
                     self.forces_for_rail_roughness(2.0 * std::f64::consts::PI * f, speed_m_per_s)?;

@@ -159,6 +159,7 @@ impl PaperRoughness {
     /// As [`PaperRoughness::spectrum`].
     pub fn fixed_at(&self, reference_speed_m_per_s: f64) -> Result<RoughnessSpectrum> {
         self.spectrum(reference_speed_m_per_s)
+            .map_err(|e| e.renamed("speed_m_per_s", "reference_speed_m_per_s"))
     }
 }
 

@@ -49,8 +49,8 @@ const OBSERVE_WORK: u64 = 1 << 22;
 /// Samples stepped before they are recorded.
 const BLOCK: usize = 64;
 
-/// When the next observer call is due.
-struct Cadence {
+/// When the next observer call is due (shared by every time-domain run loop).
+pub(crate) struct Cadence {
     dim: u64,
     /// Samples and evaluations at the last call; `None` before the first.
     last: Option<(u64, u64)>,
@@ -58,7 +58,7 @@ struct Cadence {
 }
 
 impl Cadence {
-    fn new(dim: usize) -> Self {
+    pub(crate) fn new(dim: usize) -> Self {
         Self {
             dim: dim.max(1) as u64,
             last: None,
@@ -68,7 +68,7 @@ impl Cadence {
 
     /// Called once per sample with the integrator's running count of evaluations; true on the
     /// first sample and whenever a call is due.
-    fn due(&mut self, evaluations: u64) -> bool {
+    pub(crate) fn due(&mut self, evaluations: u64) -> bool {
         self.samples += 1;
         let due = match self.last {
             None => true,

@@ -278,7 +278,7 @@ pub struct FullRecorder {
 /// preload, a finite start time, at least one sample.
 fn check_run(run: &RunInfo) -> Result<()> {
     validate::positive("sample_rate_hz", run.sample_rate_hz)?;
-    validate::positive("preload_n", run.preload_n)?;
+    validate::in_limits("preload_n", run.preload_n, &crate::limits::PRELOAD_N)?;
     validate::finite("start_time_s", run.start_time_s)?;
     if run.recorded_samples == 0 {
         return Err(Error::input("recorded_samples", "must be at least 1"));

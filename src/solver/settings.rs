@@ -70,7 +70,7 @@ impl RunSettingsBuilder {
     /// duration, a negative settling time; fewer than one recorded sample, or more than
     /// [`MAX_RUN_SAMPLES`] samples with settling.
     pub fn build(self) -> Result<RunSettings> {
-        validate::in_range("preload_n", self.preload_n, f64::MIN_POSITIVE, 1e8)?;
+        validate::in_limits("preload_n", self.preload_n, &crate::limits::PRELOAD_N)?;
         validate::in_range(
             "sample_rate_hz",
             self.sample_rate_hz,

@@ -6,6 +6,7 @@ use crate::excitation::{check_finite, Excitation};
 use crate::integrate::{Integrator, OdeSystem};
 use crate::limits::MAX_STATES;
 use crate::linear::MAX_WHEELS;
+use crate::observe::{self, Observer, Progress, Quiet, Stage};
 use crate::system::{StateSpace, StateSpaceModel};
 use crate::track::MovingLoadRail;
 use crate::wheel::WheelModel;
@@ -29,8 +30,8 @@ use super::RunSettings;
 ///
 /// The run starts from the static equilibrium of every wheel under `W`. Loss and regain of
 /// contact are not located inside a step (the system has one switching function per wheel):
-/// resolve them with the sample rate, or an adaptive integrator's error control. Runs cannot be
-/// cancelled by an observer.
+/// resolve them with the sample rate, or an adaptive integrator's error control. A run reports
+/// its progress to an observer, which may cancel it ([`WheelSetSolver::run_observed`]).
 ///
 /// ```
 /// use wheelrail::excitation::{Excitation, Smooth};
@@ -173,6 +174,23 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         excitations: &[&dyn Excitation],
         settings: &RunSettings,
     ) -> Result<WheelSetRun> {
+        self.run_observed(excitations, settings, &mut Quiet)
+    }
+
+    /// As [`WheelSetSolver::run`], reporting progress to `observer` (settling, then recording)
+    /// as [`InteractionSolver::run_with`](super::InteractionSolver::run_with) does, at least
+    /// every 1024 samples and after every few milliseconds of integration work; it may cancel
+    /// the run ([`Error::Cancelled`]). Each wheel's excitation is checked at every sample (finite,
+    /// within ±1 m), as the single-wheel run checks it.
+    ///
+    /// # Errors
+    /// As [`WheelSetSolver::run`]; [`Error::Cancelled`].
+    pub fn run_observed<O: Observer + ?Sized>(
+        &self,
+        excitations: &[&dyn Excitation],
+        settings: &RunSettings,
+        observer: &mut O,
+    ) -> Result<WheelSetRun> {
         let n = self.offsets_m.len();
         validate::same_len("excitations", excitations.len(), n)?;
         let fs = settings.sample_rate_hz();
@@ -254,8 +272,20 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         let mut ws = self.integrator.workspace(sys.dim());
         let mut forces = vec![Vec::with_capacity(n_rec as usize); n];
         let mut f = [0.0; MAX_WHEELS];
+        let mut cadence = super::Cadence::new(sys.dim());
         for step in 0..total {
             let t = step as f64 * dt;
+            for e in excitations {
+                crate::excitation::check_value(t, e.displacement_m(t))?;
+            }
+            if cadence.due(self.integrator.stats(&ws).rhs_evaluations) {
+                let (stage, done, of) = if step < n_settle {
+                    (Stage::Settling, step, n_settle)
+                } else {
+                    (Stage::Recording, step - n_settle, n_rec)
+                };
+                observe::check(observer, "run", Progress::new(stage, done, of, None))?;
+            }
             sys.forces(t, &y, &mut f[..n]);
             if f[..n].iter().any(|v| !v.is_finite()) {
                 return Err(Error::Diverged {

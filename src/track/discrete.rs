@@ -26,6 +26,8 @@ const TOLERANCE: f64 = 1e-10;
 const MAX_POINTS: usize = 1 << 20;
 /// The fewest points.
 const MIN_POINTS: usize = 64;
+/// Supports each side of the load in [`DiscreteTrack::transfer_receptance_direct`].
+const MAX_DIRECT_HALF: usize = 512;
 
 /// An infinite rail on discrete supports at a uniform spacing `d`: each support a rail pad,
 /// a sleeper mass and the ballast (or a pad alone), the parameters of a [`Foundation`] used
@@ -234,6 +236,8 @@ impl DiscreteTrack {
     /// A non-finite frequency or position, or a position beyond ±1e6 m; neither the Floquet
     /// integral nor the direct solution converging (see the type's documentation).
     pub fn receptance_at(&self, omega_rad_per_s: f64, position_m: f64) -> Result<Complex64> {
+        // named as the caller wrote it, before the transfer receptance names its load point
+        validate::in_range("position_m", position_m, -1e6, 1e6)?;
         self.transfer_receptance(omega_rad_per_s, position_m, position_m)
     }
 
@@ -295,7 +299,7 @@ impl DiscreteTrack {
                 return Ok((a, true));
             }
         }
-        let (estimate, converged) = self.floquet(&g, ks, d, uf, ur, m);
+        let (estimate, converged, _) = self.floquet(&g, ks, d, uf, ur, m, MAX_POINTS);
         if converged {
             return Ok((estimate, true));
         }
@@ -306,9 +310,10 @@ impl DiscreteTrack {
     }
 
     /// The Floquet integral for a load at offset `uf` and the response at offset `ur` in the
-    /// bay `m` bays away.
+    /// bay `m` bays away, on at most `max_points` points: the estimate, whether it converged,
+    /// and the integrand evaluations it took.
     // the two waves indexed alike in five arrays read like the formula
-    #[allow(clippy::needless_range_loop)]
+    #[allow(clippy::needless_range_loop, clippy::too_many_arguments)]
     fn floquet(
         &self,
         g: &FreeRail,
@@ -317,7 +322,8 @@ impl DiscreteTrack {
         uf: f64,
         ur: f64,
         m: i64,
-    ) -> (Complex64, bool) {
+        max_points: usize,
+    ) -> (Complex64, bool, usize) {
         let i = Complex64::i();
         let e = [(-i * g.k[0] * d).exp(), (-i * g.k[1] * d).exp()];
         let offset = |u: f64| Offset {
@@ -349,7 +355,7 @@ impl DiscreteTrack {
             .map(|j| integrand(2.0 * PI * j as f64 / n as f64))
             .fold((Complex64::new(0.0, 0.0), 0.0), add);
         let mut estimate = direct - sum / n as f64;
-        while n < MAX_POINTS {
+        while n < max_points {
             let (mid, mid_size) = (0..n)
                 .map(|j| integrand(2.0 * PI * (j as f64 + 0.5) / n as f64))
                 .fold((Complex64::new(0.0, 0.0), 0.0), add);
@@ -364,10 +370,44 @@ impl DiscreteTrack {
                 break;
             }
             if change <= TOLERANCE * next.norm() + floor {
-                return (next, true);
+                return (next, true, n);
             }
         }
-        (estimate, false)
+        (estimate, false, n)
+    }
+
+    /// Point receptances at several offsets within a bay (m from a support) by the Floquet
+    /// integral, with at most `budget` integrand evaluations for all of them together: an
+    /// error naming `foundation` once the budget is spent or an integral does not converge.
+    pub(crate) fn point_receptances_floquet(
+        &self,
+        omega_rad_per_s: f64,
+        offsets_m: &[f64],
+        budget: usize,
+    ) -> Result<Vec<Complex64>> {
+        let w = Self::working_omega(omega_rad_per_s);
+        let g = self.free_rail(w);
+        let ks = self.foundation.support_stiffness(w);
+        let d = self.spacing_m();
+        let mut left = budget;
+        offsets_m
+            .iter()
+            .map(|&u| {
+                let (_, u) = bay(u, d);
+                let (a, converged, used) = self.floquet(&g, ks, d, u, u, 0, left.min(MAX_POINTS));
+                left = left.saturating_sub(used);
+                if converged && a.re.is_finite() && a.im.is_finite() {
+                    Ok(a)
+                } else {
+                    Err(Error::input(
+                        "foundation",
+                        format!(
+                            "the rail's static receptance over these supports does not converge within {budget} quadrature points (the waves hardly decay along the rail)"
+                        ),
+                    ))
+                }
+            })
+            .collect()
     }
 
     /// The direct solution: the reactions of `±N` supports around the load solved as a dense
@@ -402,7 +442,9 @@ impl DiscreteTrack {
     /// enough for the waves to decay before they reach the last.
     ///
     /// # Errors
-    /// As [`DiscreteTrack::transfer_receptance`]; more than 2048 supports each side.
+    /// As [`DiscreteTrack::transfer_receptance`]; more than 512 supports each side of the load,
+    /// counting those between the load and the response (the dense system of `2·512 + 1`
+    /// reactions takes about a second).
     pub fn transfer_receptance_direct(
         &self,
         omega_rad_per_s: f64,
@@ -413,13 +455,24 @@ impl DiscreteTrack {
         validate::finite("omega_rad_per_s", omega_rad_per_s)?;
         validate::in_range("load_m", load_m, -1e6, 1e6)?;
         validate::in_range("response_m", response_m, -1e6, 1e6)?;
-        crate::limits::check("supports_each_side", supports_each_side, 2048, "supports")?;
+        // one dense complex LU of 2·half + 1 unknowns: 1025 take about a second
+        crate::limits::check(
+            "supports_each_side",
+            supports_each_side,
+            MAX_DIRECT_HALF,
+            "supports each side",
+        )?;
         let d = self.spacing_m();
         let (mf, uf) = bay(load_m, d);
         let xr = response_m - mf as f64 * d;
         let centre = (xr / (2.0 * d)).round() as i64;
         let half = supports_each_side + centre.unsigned_abs() as usize;
-        crate::limits::check("response_m", half, 4096, "supports between and around")?;
+        crate::limits::check(
+            "response_m",
+            half,
+            MAX_DIRECT_HALF,
+            "supports each side of the load, those up to the response included",
+        )?;
         let w = Self::working_omega(omega_rad_per_s);
         let g = self.free_rail(w);
         reactions_response(
@@ -444,33 +497,10 @@ impl DiscreteTrack {
         let w = Self::working_omega(omega_rad_per_s);
         let g = self.free_rail(w);
         let ks = self.foundation.support_stiffness(w);
-        let d = self.spacing_m();
         let mut last: Option<Vec<Complex64>> = None;
         let mut half = 16usize;
         while half <= 256 {
-            let n = 2 * half + 1;
-            let x = |j: usize| (j as f64 - half as f64) * d;
-            let gd: Vec<Complex64> = (0..n).map(|j| g.at(j as f64 * d)).collect();
-            let mut a = DMatrix::<Complex64>::zeros(n, n);
-            for r in 0..n {
-                for c in 0..n {
-                    a[(r, c)] = ks * gd[r.abs_diff(c)];
-                }
-                a[(r, r)] += Complex64::new(1.0, 0.0);
-            }
-            let lu = a.lu();
-            let mut values = Vec::with_capacity(offsets_m.len());
-            for &u in offsets_m {
-                let rhs = DVector::from_iterator(n, (0..n).map(|j| -ks * g.at(x(j) - u)));
-                let r = lu.solve(&rhs).ok_or_else(|| {
-                    Error::input("foundation", "the support equations are singular")
-                })?;
-                let mut v = g.at(0.0);
-                for (j, rj) in r.iter().enumerate() {
-                    v += rj * g.at(u - x(j));
-                }
-                values.push(v);
-            }
+            let values = self.direct_values(&g, ks, half, offsets_m)?;
             if let Some(prev) = &last {
                 let settled = values
                     .iter()
@@ -487,6 +517,78 @@ impl DiscreteTrack {
             "omega_rad_per_s",
             "the support reactions did not settle within ±256 supports",
         ))
+    }
+
+    /// As [`DiscreteTrack::point_receptances_direct`], each offset settling on its own with the
+    /// rounding floor of [`DiscreteTrack::transfer_receptance`]'s direct solution (the value
+    /// that solution gives at each offset, one factorisation per size for all of them).
+    pub(crate) fn point_receptances_direct_each(
+        &self,
+        omega_rad_per_s: f64,
+        offsets_m: &[f64],
+    ) -> Result<Vec<Complex64>> {
+        let w = Self::working_omega(omega_rad_per_s);
+        let g = self.free_rail(w);
+        let ks = self.foundation.support_stiffness(w);
+        let floor = 1e-13 * g.at(0.0).norm();
+        let mut settled: Vec<Option<Complex64>> = vec![None; offsets_m.len()];
+        let mut last: Option<Vec<Complex64>> = None;
+        let mut half = 16usize;
+        while half <= 256 {
+            let values = self.direct_values(&g, ks, half, offsets_m)?;
+            if let Some(prev) = &last {
+                for ((s, a), b) in settled.iter_mut().zip(&values).zip(prev) {
+                    if s.is_none() && (a - b).norm() <= 10.0 * TOLERANCE * a.norm() + floor {
+                        *s = Some(*a);
+                    }
+                }
+            }
+            if settled.iter().all(Option::is_some) {
+                return Ok(settled.into_iter().flatten().collect());
+            }
+            last = Some(values);
+            half *= 2;
+        }
+        Err(Error::input(
+            "foundation",
+            "the support reactions did not settle within ±256 supports",
+        ))
+    }
+
+    /// The point receptances at `offsets_m` with the reactions of the supports `±half` around
+    /// the load's bay, one factorisation for all of them.
+    fn direct_values(
+        &self,
+        g: &FreeRail,
+        ks: Complex64,
+        half: usize,
+        offsets_m: &[f64],
+    ) -> Result<Vec<Complex64>> {
+        let d = self.spacing_m();
+        let n = 2 * half + 1;
+        let x = |j: usize| (j as f64 - half as f64) * d;
+        let gd: Vec<Complex64> = (0..n).map(|j| g.at(j as f64 * d)).collect();
+        let mut a = DMatrix::<Complex64>::zeros(n, n);
+        for r in 0..n {
+            for c in 0..n {
+                a[(r, c)] = ks * gd[r.abs_diff(c)];
+            }
+            a[(r, r)] += Complex64::new(1.0, 0.0);
+        }
+        let lu = a.lu();
+        let mut values = Vec::with_capacity(offsets_m.len());
+        for &u in offsets_m {
+            let rhs = DVector::from_iterator(n, (0..n).map(|j| -ks * g.at(x(j) - u)));
+            let r = lu
+                .solve(&rhs)
+                .ok_or_else(|| Error::input("foundation", "the support equations are singular"))?;
+            let mut v = g.at(0.0);
+            for (j, rj) in r.iter().enumerate() {
+                v += rj * g.at(u - x(j));
+            }
+            values.push(v);
+        }
+        Ok(values)
     }
 
     /// The pinned–pinned frequency, Hz: the bending wave of wavelength `2d`, whose nodes sit on
@@ -727,7 +829,8 @@ mod tests {
                 let ks = t.foundation.support_stiffness(w);
                 for (load, resp) in [(0.0, 0.0), (0.3, 0.3), (0.1, 2.5)] {
                     let (_, uf) = bay(load, d);
-                    let (fl, converged) = t.floquet(&g, ks, d, uf, bay(resp, d).1, bay(resp, d).0);
+                    let (fl, converged, _) =
+                        t.floquet(&g, ks, d, uf, bay(resp, d).1, bay(resp, d).0, MAX_POINTS);
                     assert!(converged);
                     let dir = reactions_response(&g, ks, d, uf, resp, 0, 200).unwrap();
                     let err = (fl - dir).norm() / dir.norm();
@@ -915,5 +1018,36 @@ mod tests {
             let a = t.receptance_at(w, 0.21).unwrap();
             assert!(a.re.is_finite() && a.im <= 0.0, "{a} at {w} rad/s");
         }
+    }
+
+    /// The batched point receptances (the moving-load rail's static residual) are the ones
+    /// `receptance_at` gives: bit for bit by the Floquet integral, and by the direct solution
+    /// with its rounding floor; a budget too small for one integral is refused naming the
+    /// foundation.
+    #[test]
+    fn batched_point_receptances_are_the_single_ones() {
+        let t = DiscreteTrack::standard();
+        let offsets = [0.0, 0.1, 0.3, 0.45];
+        for f in [0.1, 300.0, 2000.0] {
+            let w = hz(f);
+            let single: Vec<Complex64> = offsets
+                .iter()
+                .map(|u| t.receptance_at(w, *u).unwrap())
+                .collect();
+            let floquet = t.point_receptances_floquet(w, &offsets, 1 << 24).unwrap();
+            assert_eq!(floquet, single, "{f} Hz");
+            // the direct solution settles where the waves decay within ±256 supports
+            let Ok(direct) = t.point_receptances_direct_each(w, &offsets) else {
+                assert!(f > 1000.0, "{f} Hz");
+                continue;
+            };
+            for (a, b) in direct.iter().zip(&single) {
+                assert!((a - b).norm() < 1e-8 * b.norm(), "{f} Hz: {a} vs {b}");
+            }
+        }
+        let e = t
+            .point_receptances_floquet(hz(0.1), &offsets, 16)
+            .unwrap_err();
+        assert_eq!(e.parameter(), Some("foundation"));
     }
 }

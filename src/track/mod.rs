@@ -129,6 +129,14 @@ pub trait TransferReceptance {
         load_m: f64,
         response_m: f64,
     ) -> crate::Result<Complex64>;
+
+    /// The typical cost of one evaluation, in units of a continuous track's (a Timoshenko
+    /// track's closed form, about a quarter of a microsecond): what the calls that cannot be cancelled
+    /// ([`WheelSet::force_spectra`](crate::linear::WheelSet::force_spectra)) weigh their work
+    /// by before they start. 1 unless a track says otherwise.
+    fn evaluation_cost(&self) -> u64 {
+        1
+    }
 }
 
 impl<T: TransferReceptance + ?Sized> TransferReceptance for &T {
@@ -139,6 +147,9 @@ impl<T: TransferReceptance + ?Sized> TransferReceptance for &T {
         response_m: f64,
     ) -> crate::Result<Complex64> {
         (**self).transfer_receptance_m_per_n(omega_rad_per_s, load_m, response_m)
+    }
+    fn evaluation_cost(&self) -> u64 {
+        (**self).evaluation_cost()
     }
 }
 
@@ -182,7 +193,16 @@ impl TransferReceptance for DiscreteTrack {
     ) -> crate::Result<Complex64> {
         self.transfer_receptance(omega_rad_per_s, load_m, response_m)
     }
+    /// The Floquet integral's thousands of points: measured on the standard track, 0.12 ms
+    /// (5 kHz) to 5.6 ms (50 Hz) per evaluation, 0.85 ms on average over 50 Hz – 5 kHz, against
+    /// 0.24 µs for the Timoshenko track's closed form.
+    fn evaluation_cost(&self) -> u64 {
+        DISCRETE_EVALUATION_COST
+    }
 }
+
+/// [`TransferReceptance::evaluation_cost`] of a [`DiscreteTrack`].
+const DISCRETE_EVALUATION_COST: u64 = 4000;
 
 /// A track modelled as an infinite waveguide, with free-wave wavenumbers and a decay rate.
 pub trait WaveguideTrack: Receptance {

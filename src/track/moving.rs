@@ -11,6 +11,9 @@ use std::f64::consts::PI;
 /// The most states a [`MovingLoadRail`] may have (leaving room for the wheel within
 /// [`MAX_STATES`](crate::limits::MAX_STATES)).
 const MAX_RAIL_STATES: usize = 360;
+/// Floquet quadrature points for the residual table's static receptances, all positions
+/// together, when the direct solution does not settle (about a second).
+const RESIDUAL_FLOQUET_POINTS: usize = 1 << 24;
 
 /// A wheel rolling over discrete supports, in the time domain: a finite Euler–Bernoulli rail,
 /// pinned at both ends, on pad – sleeper – ballast supports (or pads alone) at every sleeper,
@@ -142,7 +145,7 @@ impl MovingLoadRailBuilder {
     /// # Errors
     /// Fewer than 4 bays; a maximum frequency outside `[10 Hz, 100 kHz]` or below the first
     /// mode; more than 360 states (`2 (modes + supports)`: fewer bays or a lower maximum
-    /// frequency); a speed outside `[0, 1000]` m/s; a start more than a quarter of the length
+    /// frequency); a speed that is neither 0 nor in `[1e-6, 1000]` m/s; a start more than a quarter of the length
     /// from the middle; a reference frequency outside `[0.1 Hz, 1 MHz]`.
     pub fn build(self) -> Result<MovingLoadRail> {
         MovingLoadRail::new(self)
@@ -171,7 +174,23 @@ impl MovingLoadRail {
         }
         crate::limits::check("bays", p.bays, MAX_RAIL_STATES / 2, "bays")?;
         validate::in_range("max_frequency_hz", p.max_frequency_hz, 10.0, 1e5)?;
-        validate::in_range("speed_m_per_s", p.speed_m_per_s, 0.0, 1e3)?;
+        if p.speed_m_per_s != 0.0 {
+            // 0 is a stationary contact; a moving one takes the crate's speeds (a subnormal
+            // speed would make the model valid for ever and its sleeper passing never come)
+            validate::in_limits(
+                "speed_m_per_s",
+                p.speed_m_per_s,
+                &crate::limits::SPEED_M_PER_S,
+            )
+            .map_err(|e| match e {
+                Error::InvalidParameter { name, value, .. } => Error::InvalidParameter {
+                    name,
+                    value,
+                    reason: "must be 0 (a stationary contact) or lie in [1e-6, 1e3]".into(),
+                },
+                e => e,
+            })?;
+        }
         validate::in_range("damping_reference_hz", p.damping_reference_hz, 0.1, 1e6)?;
         let d = p.foundation.spacing_m();
         let length = p.bays as f64 * d;
@@ -599,14 +618,17 @@ impl MovingLoadRail {
         let d = p.foundation.spacing_m();
         let n = 128;
         let offsets: Vec<f64> = (0..n).map(|i| d * i as f64 / n as f64).collect();
-        // one factorisation for every position; the Floquet integral per position if that fails
-        let full: Vec<f64> = match exact.point_receptances_direct(2.0 * PI * 0.1, &offsets) {
-            Ok(v) => v.iter().map(|a| a.re).collect(),
-            Err(_) => offsets
-                .iter()
-                .map(|u| exact.receptance_at(2.0 * PI * 0.1, *u).map(|a| a.re))
-                .collect::<Result<_>>()?,
-        };
+        // one factorisation for every position; if that does not settle, the Floquet integral
+        // within a budget of points for all positions (a build cannot be cancelled), then the
+        // direct solution with its rounding floor, each position settling on its own
+        let w0 = 2.0 * PI * 0.1;
+        let full: Vec<f64> = exact
+            .point_receptances_direct(w0, &offsets)
+            .or_else(|_| exact.point_receptances_floquet(w0, &offsets, RESIDUAL_FLOQUET_POINTS))
+            .or_else(|_| exact.point_receptances_direct_each(w0, &offsets))?
+            .iter()
+            .map(|a| a.re)
+            .collect();
         offsets
             .iter()
             .zip(full)
