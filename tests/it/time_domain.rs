@@ -2,8 +2,7 @@
 //! RK4's convergence order, and the adaptive integrator against a tiny-step reference.
 #![cfg(feature = "testing")]
 
-mod common;
-use common::{settings, settled};
+use crate::common::{settings, settled};
 use std::f64::consts::PI;
 use std::ops::ControlFlow;
 use wheelrail::contact::{ContactLaw, Hertz};

@@ -2,8 +2,7 @@
 //! surfaces, and its frequency-domain filter (the uniform patch average, `sinc(ka)`) for small
 //! roughness.
 
-mod common;
-use common::settled;
+use crate::common::settled;
 use std::f64::consts::PI;
 use wheelrail::contact::{ContactLaw, Mattress, MattressContact};
 use wheelrail::excitation::{ProfileAtSpeed, SampledProfile, Sinusoid, Smooth};

@@ -2,8 +2,7 @@
 //! tolerances of docs/validation.md), sample-rate convergence of the peak force, and consistency
 //! checks.
 
-mod common;
-use common::{settings, settled};
+use crate::common::{settings, settled};
 use wheelrail::defect::{Passage, RailJoint, WheelFlat};
 use wheelrail::integrate::Rk4;
 use wheelrail::presets;

@@ -3,8 +3,7 @@
 
 #![cfg(feature = "testing")]
 
-mod common;
-use common::{settings, settled, synthesis};
+use crate::common::{settings, settled, synthesis};
 use proptest::prelude::*;
 use wheelrail::excitation::Smooth;
 use wheelrail::integrate::Rk4;

@@ -5,8 +5,8 @@
 use wheelrail::scenario::{from_json_str, Scenario};
 use wheelrail::Error;
 
-const SAMPLE: &str = include_str!("../docs/scenario.json");
-const GUIDE: &str = include_str!("../docs/scenario.md");
+const SAMPLE: &str = include_str!("../../docs/scenario.json");
+const GUIDE: &str = include_str!("../../docs/scenario.md");
 
 #[test]
 fn sample_scenario_runs_and_round_trips() {
@@ -128,7 +128,7 @@ fn every_json_snippet_in_the_guide_parses() {
     }
     assert!(n >= 20, "only {n} snippets found");
     // docs/sweep.json is the sweep block
-    let sweep = include_str!("../docs/sweep.json");
+    let sweep = include_str!("../../docs/sweep.json");
     assert!(
         GUIDE.contains(sweep.trim()),
         "docs/sweep.json differs from the guide's block"
@@ -148,7 +148,7 @@ fn every_json_snippet_in_the_guide_parses() {
 
 // ---- the discrete-support, pin-jointed and moving-load tracks; several wheels ----
 
-const BOGIE: &str = include_str!("../docs/scenario_bogie.json");
+const BOGIE: &str = include_str!("../../docs/scenario_bogie.json");
 
 /// A smooth rail, one rigid wheel on the moving-load rail at `speed` (m/s).
 fn moving(speed: f64) -> String {
@@ -591,7 +591,7 @@ fn fits_of_the_discrete_and_pin_jointed_tracks_follow_their_receptances() {
 
 // ---- vertical–lateral coupling ----
 
-const LATERAL: &str = include_str!("../docs/scenario_lateral.json");
+const LATERAL: &str = include_str!("../../docs/scenario_lateral.json");
 
 /// The documented lateral scenario with its `"lateral": {…}` object replaced by `lateral`.
 fn lateral_with(lateral: &str) -> String {

@@ -3,8 +3,7 @@
 //! the physical ranges are refused by name. The fuzz harness (`examples/fuzz/`) covers hostile
 //! input at large and times the worst admitted cases.
 
-mod common;
-use common::{settings, synthesis};
+use crate::common::{settings, synthesis};
 use wheelrail::defect::{Passage, Profile, WheelFlat};
 use wheelrail::excitation::Sinusoid;
 use wheelrail::fit::FitOptions;
