@@ -15,6 +15,8 @@ pub const CPU_BUDGET_S: f64 = 2.0;
 pub const DEADLINE: Duration = Duration::from_millis(300);
 /// How long after its deadline a cancellable call may take to return.
 pub const CANCEL_GRACE_S: f64 = 1.0;
+/// The longest error message that is still a message, bytes (a longer one quotes its input).
+pub const MAX_ERROR_BYTES: usize = 2048;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Kind {
@@ -25,7 +27,22 @@ pub enum Kind {
     NonFinite,
     RoundTrip,
     BadError,
+    LongError,
+    BadOk,
 }
+
+/// Every kind, in report order.
+pub const KINDS: [Kind; 9] = [
+    Kind::Panic,
+    Kind::Abort,
+    Kind::Hang,
+    Kind::Slow,
+    Kind::NonFinite,
+    Kind::RoundTrip,
+    Kind::BadError,
+    Kind::LongError,
+    Kind::BadOk,
+];
 
 impl Kind {
     pub fn name(self) -> &'static str {
@@ -37,21 +54,13 @@ impl Kind {
             Kind::NonFinite => "non-finite-ok",
             Kind::RoundTrip => "round-trip",
             Kind::BadError => "bad-error",
+            Kind::LongError => "long-error",
+            Kind::BadOk => "bad-ok",
         }
     }
 
     pub fn parse(s: &str) -> Option<Self> {
-        [
-            Kind::Panic,
-            Kind::Abort,
-            Kind::Hang,
-            Kind::Slow,
-            Kind::NonFinite,
-            Kind::RoundTrip,
-            Kind::BadError,
-        ]
-        .into_iter()
-        .find(|k| k.name() == s)
+        KINDS.into_iter().find(|k| k.name() == s)
     }
 }
 
@@ -87,8 +96,64 @@ pub fn install_panic_hook() {
     }));
 }
 
+/// CPU a call may use before the watchdog stops the worker, s (twice the budget: the call is
+/// `slow` whatever it would have taken, and the run goes on at the next case).
+pub const WATCHDOG_CPU_S: f64 = 2.0 * CPU_BUDGET_S;
+/// Exit code of a worker stopped by the watchdog (the driver restarts at the next case).
+pub const WATCHDOG_EXIT: i32 = 3;
+
+/// The call now running (name, case, process CPU at its start), when the watchdog is on.
+static RUNNING: std::sync::Mutex<Option<(String, u64, f64)>> = std::sync::Mutex::new(None);
+static WATCHDOG_ON: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Sets the running call (for nested calls: returns the outer one, to be set back).
+fn watch(now: Option<(String, u64, f64)>) -> Option<(String, u64, f64)> {
+    if !WATCHDOG_ON.load(std::sync::atomic::Ordering::Relaxed) {
+        return None;
+    }
+    let mut r = RUNNING.lock().unwrap_or_else(|e| e.into_inner());
+    std::mem::replace(&mut *r, now)
+}
+
+/// Starts the worker's watchdog: a call that uses more than [`WATCHDOG_CPU_S`] of CPU is
+/// reported `slow` and the worker exits with [`WATCHDOG_EXIT`], so that one call of minutes
+/// costs seconds of the run (the worker's driver goes on at the next case).
+pub fn start_watchdog() {
+    WATCHDOG_ON.store(true, std::sync::atomic::Ordering::Relaxed);
+    let epoch = Instant::now();
+    std::thread::spawn(move || loop {
+        std::thread::sleep(Duration::from_millis(100));
+        let r = RUNNING.lock().unwrap_or_else(|e| e.into_inner()).clone();
+        let Some((name, case, cpu0)) = r else { continue };
+        let cpu = cpu_time_s(epoch) - cpu0;
+        if cpu > WATCHDOG_CPU_S {
+            use std::io::Write;
+            let mut o = std::io::stdout().lock();
+            let _ = writeln!(
+                o,
+                "F {case} slow {name} more than {cpu:.1} s CPU (stopped by the watchdog)\nE {case} 1 0 0"
+            );
+            let _ = o.flush();
+            std::process::exit(WATCHDOG_EXIT);
+        }
+    });
+}
+
 /// Process CPU time (all threads), s, from `/proc/self/stat`; wall time where that is missing.
-fn cpu_time_s(start: Instant) -> f64 {
+pub fn cpu_time_s(start: Instant) -> f64 {
+    stat_ticks(start, 11)
+}
+
+/// CPU time of the waited-for child processes, s (`cutime + cstime`; 0 without `/proc`).
+pub fn children_cpu_s() -> f64 {
+    if std::fs::metadata("/proc/self/stat").is_err() {
+        return 0.0;
+    }
+    stat_ticks(Instant::now(), 13)
+}
+
+/// Fields `first` and `first + 1` after the command name of `/proc/self/stat`, s.
+fn stat_ticks(start: Instant, first: usize) -> f64 {
     let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
         return start.elapsed().as_secs_f64();
     };
@@ -102,8 +167,9 @@ fn cpu_time_s(start: Instant) -> f64 {
             .and_then(|v| v.parse::<f64>().ok())
             .unwrap_or(0.0)
     };
-    // utime and stime are fields 14 and 15 of the line, 11 and 12 after the command name
-    (ticks(11) + ticks(12)) / 100.0
+    // utime and stime are fields 14 and 15 of the line, 11 and 12 after the command name;
+    // cutime and cstime the next two
+    (ticks(first) + ticks(first + 1)) / 100.0
 }
 
 pub struct Cx {
@@ -117,6 +183,10 @@ pub struct Cx {
     pub trace: bool,
     /// Per call name: calls, `Ok`s, `Err`s.
     pub stats: std::collections::BTreeMap<String, [u64; 3]>,
+    /// The case number (for the watchdog's report).
+    pub case: u64,
+    /// Parameter names the next checked call may name in an error (see [`Cx::naming`]).
+    expect: Option<&'static [&'static str]>,
     epoch: Instant,
 }
 
@@ -134,6 +204,8 @@ impl Cx {
             errs: 0,
             trace,
             stats: Default::default(),
+            case,
+            expect: None,
             epoch: Instant::now(),
         }
     }
@@ -159,7 +231,9 @@ impl Cx {
         let wall0 = Instant::now();
         LAST_PANIC.with(|p| *p.borrow_mut() = None);
         let outer = IN_CALL.with(|c| c.replace(true));
+        let watched = watch(Some((name.to_string(), self.case, cpu0)));
         let r = panic::catch_unwind(AssertUnwindSafe(f));
+        watch(watched);
         IN_CALL.with(|c| c.set(outer));
         let cpu = cpu_time_s(self.epoch) - cpu0;
         let wall = wall0.elapsed().as_secs_f64();
@@ -235,6 +309,7 @@ impl Cx {
         f: impl FnOnce() -> wheelrail::Result<T>,
         audit: impl FnOnce(&T) -> Option<String>,
     ) -> Option<T> {
+        let expect = self.expect.take();
         match self.guarded(name, cancellable, f)? {
             Ok(v) => {
                 self.oks += 1;
@@ -247,21 +322,61 @@ impl Cx {
                 Some(v)
             }
             Err(e) => {
-                self.error(name, &e);
+                self.error(name, &e, expect);
                 None
             }
         }
     }
 
-    fn error(&mut self, name: &str, e: &wheelrail::Error) {
+    /// Counts a call made outside the guard (a child process): calls, and `Ok` or `Err`.
+    pub fn tally(&mut self, name: &str, ok: bool) {
+        self.calls += 1;
+        let e = self.stats.entry(name.to_string()).or_default();
+        e[0] += 1;
+        if ok {
+            self.oks += 1;
+            e[1] += 1;
+        } else {
+            self.errs += 1;
+            e[2] += 1;
+        }
+    }
+
+    /// The next checked call's error may name only one of `allowed` (each compared with the
+    /// name's root, before any `.` or `[`): an error naming another parameter is a `bad-error`.
+    pub fn naming(&mut self, allowed: &'static [&'static str]) -> &mut Self {
+        self.expect = Some(allowed);
+        self
+    }
+
+    fn error(&mut self, name: &str, e: &wheelrail::Error, expect: Option<&[&str]>) {
         self.errs += 1;
         self.stats.entry(name.to_string()).or_default()[2] += 1;
         let text = e.to_string();
         if self.trace {
-            println!("    error: {text}");
+            println!("    error: {}", text.chars().take(400).collect::<String>());
         }
         if text.trim().is_empty() {
             self.find(Kind::BadError, name, "empty error message".into());
+        }
+        if text.len() > MAX_ERROR_BYTES {
+            let head: String = text.chars().take(120).collect();
+            self.find(
+                Kind::LongError,
+                name,
+                format!("a {} B message: {head}…", text.len()),
+            );
+        }
+        if let (Some(allowed), Some(p)) = (expect, e.parameter()) {
+            let root = p.split(['.', '[']).next().unwrap_or(p);
+            if !allowed.contains(&root) {
+                let head: String = text.chars().take(160).collect();
+                self.find(
+                    Kind::BadError,
+                    name,
+                    format!("names `{p}`, not one of {allowed:?}: {head}"),
+                );
+            }
         }
     }
 

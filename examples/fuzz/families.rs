@@ -61,6 +61,19 @@ pub const FAMILIES: &[Family] = &[
     ("lateral", 4, lateral),
     ("serde", 16, crate::json::typed),
     ("scenario", 6, crate::json::scenario),
+    // the classes an outside harness found and this one missed: composite objects through every
+    // method, user models, extreme arguments, hostile CSV, the command line
+    ("wheel sets", 6, crate::composite::wheel_sets),
+    ("moving rails", 4, crate::composite::moving_rails),
+    ("wheel set runs", 3, crate::composite::wheel_set_runs),
+    ("lateral all", 5, crate::composite::lateral_all),
+    ("hertz extremes", 4, crate::composite::hertz_extremes),
+    ("filter bounds", 3, crate::composite::filter_bounds),
+    ("spacings", 5, crate::composite::spacings),
+    ("user models", 8, crate::user::user_models),
+    ("extremes", 8, crate::extremes::extremes),
+    ("csv", 4, crate::readers::csv_readers),
+    ("cli", 1, crate::cli::cli),
 ];
 
 // ---- shared makers ---------------------------------------------------------------------------

@@ -124,7 +124,7 @@ fn strings(v: &Value, out: &mut Vec<String>) {
 }
 
 /// One mutation at a random node; with `numbers_only`, a hostile value for a random number.
-fn mutate(cx: &mut Cx, doc: &mut Value, numbers_only: bool) {
+pub fn mutate(cx: &mut Cx, doc: &mut Value, numbers_only: bool) {
     let mut all = Vec::new();
     paths(doc, &mut Vec::new(), &mut all);
     if numbers_only {

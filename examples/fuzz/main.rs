@@ -19,7 +19,17 @@
 //!   deadline by more than 1 s;
 //! * `non-finite-ok` — an `Ok` (or a plain evaluation inside its documented domain) holds NaN or ∞;
 //! * `round-trip` — an accepted configuration does not read back as itself;
-//! * `bad-error` — an error with an empty message.
+//! * `bad-error` — an error with an empty message, or one naming a parameter the call does not
+//!   take (where a family states the names, e.g. `DiscreteTrack::receptance_at` may name only
+//!   `omega_rad_per_s` or `position_m`);
+//! * `long-error` — an error message longer than 2 kB (it quotes its input whole);
+//! * `bad-ok` — an `Ok` the contract excludes: an input the crate documents as refused was
+//!   accepted (an excitation beyond ±1 m), or a value outside its documented range (a contact
+//!   filter above 0 dB).
+//!
+//! A call that uses more than twice the CPU budget is stopped by a watchdog in the worker: it is
+//! reported `slow` and the worker restarts at the next case, so that a call of minutes costs the
+//! run seconds.
 //!
 //! Before the cases, the limit probes run once: every call that cannot be cancelled at the largest
 //! sizes the [limits](wheelrail::limits) admit, and FFTs at the slowest admitted lengths (a prime
@@ -31,11 +41,16 @@
 //! allocation is caught as an abort of one case instead of taking the machine down. The exit code
 //! is non-zero when anything was found; each finding prints the command that replays its case.
 
+mod cli;
+mod composite;
 mod cx;
+mod extremes;
 mod families;
 mod gen;
 mod json;
 mod probes;
+mod readers;
+mod user;
 
 use cx::{Cx, Finding, Kind};
 use std::collections::BTreeMap;
@@ -54,6 +69,7 @@ struct Args {
     chunk: u64,
     mem_gib: u64,
     hang_s: u64,
+    cli_probe: bool,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -67,6 +83,7 @@ fn parse_args() -> Result<Args, String> {
         chunk: 2_000,
         mem_gib: 4,
         hang_s: 60,
+        cli_probe: false,
     };
     let argv: Vec<String> = std::env::args().skip(1).collect();
     let mut it = argv.iter();
@@ -85,6 +102,7 @@ fn parse_args() -> Result<Args, String> {
             "--chunk" => a.chunk = num(it.next(), "--chunk")?.max(1),
             "--mem-gib" => a.mem_gib = num(it.next(), "--mem-gib")?.max(1),
             "--hang-s" => a.hang_s = num(it.next(), "--hang-s")?.max(1),
+            "--cli-probe" => a.cli_probe = true,
             "--worker" => {
                 let from = num(it.next(), "--worker FROM")?;
                 let to = num(it.next(), "--worker TO")?;
@@ -139,6 +157,7 @@ fn one_line(s: &str) -> String {
 /// Worker: runs cases `from..to`, one protocol line per event on stdout.
 fn worker(seed: u64, from: u64, to: u64) {
     cx::install_panic_hook();
+    cx::start_watchdog();
     // the cached preset fit is shared by many families; build it before any budget counts
     let _ = wheelrail::presets::standard_track_fit();
     let mut stats: BTreeMap<String, [u64; 3]> = BTreeMap::new();
@@ -295,6 +314,10 @@ fn drive(args: &Args, exe: &str, from: u64, to: u64, t: &mut Totals) -> std::io:
         };
         let status = child.wait()?;
         let stderr_text = err_text.join().unwrap_or_default();
+        if status.code() == Some(cx::WATCHDOG_EXIT) {
+            // the watchdog stopped a call after reporting it: go on at the next case
+            continue;
+        }
         let kind = died.or(if status.success() {
             None
         } else {
@@ -344,15 +367,7 @@ fn report(args: &Args, t: &Totals, elapsed: f64) -> bool {
         "fuzz: {} cases, {} calls ({} Ok, {} Err) in {elapsed:.1} s, seed {}, memory budget {} GiB",
         t.cases, t.calls, t.oks, t.errs, args.seed, args.mem_gib
     );
-    for k in [
-        Kind::Panic,
-        Kind::Abort,
-        Kind::Hang,
-        Kind::Slow,
-        Kind::NonFinite,
-        Kind::RoundTrip,
-        Kind::BadError,
-    ] {
+    for k in cx::KINDS {
         println!(
             "  {:<14} {}",
             k.name(),
@@ -371,6 +386,59 @@ fn report(args: &Args, t: &Totals, elapsed: f64) -> bool {
     t.findings.is_empty()
 }
 
+/// `--cli-probe`: every JSON block of the guide once through the command line, in a process of
+/// its own (its children's CPU is then theirs alone); one protocol line per run and finding.
+fn cli_probe(seed: u64) {
+    let mut cx = Cx::new(seed, u64::MAX, false);
+    match cli::binary() {
+        Ok(b) => println!("N command line: {}", b.display()),
+        Err(e) => println!("N command line not run: {e}"),
+    }
+    for (name, s) in cli::probe_all(&mut cx) {
+        println!("P {s:.2} {name}");
+    }
+    for f in &cx.findings {
+        println!("F {} {} {} {}", u64::MAX, f.kind.name(), one_line(&f.call), one_line(&f.detail));
+    }
+}
+
+type CliProbe = std::thread::JoinHandle<Vec<String>>;
+
+/// Starts the command-line probe beside the cases (under the memory budget).
+fn spawn_cli_probe(args: &Args, exe: &str) -> Option<CliProbe> {
+    let mut c = limited(exe, args.mem_gib << 30);
+    c.args(["--cli-probe", "--seed", &args.seed.to_string()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null());
+    let child = c.spawn().ok()?;
+    Some(std::thread::spawn(move || {
+        let out = child.wait_with_output().map(|o| o.stdout).unwrap_or_default();
+        String::from_utf8_lossy(&out).lines().map(String::from).collect()
+    }))
+}
+
+/// The command-line probe's findings (its table printed unless quiet).
+fn collect_cli_probe(args: &Args, h: Option<CliProbe>) -> Vec<(u64, Finding)> {
+    let lines = h.and_then(|h| h.join().ok()).unwrap_or_default();
+    let mut out = Vec::new();
+    for l in lines {
+        if let Some(note) = l.strip_prefix("N ") {
+            println!("fuzz: {note}");
+        } else if let Some(row) = l.strip_prefix("P ") {
+            if !args.quiet {
+                println!("  cli probe (CPU s): {row}");
+            }
+        } else if let Some(f) = l.strip_prefix("F ") {
+            let mut p = f.splitn(4, ' ').skip(1);
+            let kind = p.next().and_then(Kind::parse).unwrap_or(Kind::Abort);
+            let call = p.next().unwrap_or("").to_string();
+            let detail = p.next().unwrap_or("").to_string();
+            out.push((u64::MAX, Finding { kind, call, detail }));
+        }
+    }
+    out
+}
+
 fn main() {
     let args = match parse_args() {
         Ok(a) => a,
@@ -381,6 +449,10 @@ fn main() {
     };
     if let Some((from, to)) = args.worker {
         worker(args.seed, from, to);
+        return;
+    }
+    if args.cli_probe {
+        cli_probe(args.seed);
         return;
     }
     if let Some(case) = args.replay {
@@ -410,6 +482,7 @@ fn main() {
     let exe = std::env::current_exe().expect("own path");
     let exe = exe.to_string_lossy().to_string();
     let start = Instant::now();
+    let cli_probes = spawn_cli_probe(&args, &exe);
     let mut totals = Totals {
         cases: 0,
         calls: 0,
@@ -476,6 +549,7 @@ fn main() {
         }
     }
     totals.findings.extend(probe_findings);
+    totals.findings.extend(collect_cli_probe(&args, cli_probes));
     totals.findings.sort_by_key(|(c, f)| (*c, f.kind));
     if args.stats {
         println!("{:<48} {:>9} {:>9} {:>9}", "call", "calls", "Ok", "Err");
