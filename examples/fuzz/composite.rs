@@ -390,17 +390,25 @@ pub fn wheel_set_runs(cx: &mut Cx) {
     if solver.rail().speed_m_per_s() > 0.0 {
         cx.eval("WheelSetSolver::valid_until_s", || solver.valid_until_s());
     }
-    let fs = cx.extreme(0.5, &[19_000.0, 20_480.0], 20_000.0);
-    let dur = cx.extreme(0.5, &[0.03, 0.005, 0.3], 0.01);
+    // the outside harness's run (19 kHz, 30 ms, off-grid 2 m spikes) three times in ten
+    let replay = cx.coin(0.3);
+    let fs = if replay { 19_000.0 } else { cx.extreme(0.5, &[19_000.0, 20_480.0], 20_000.0) };
+    let dur = if replay { 0.03 } else { cx.extreme(0.5, &[0.03, 0.005, 0.3], 0.01) };
+    let p = if replay { 1e5 } else { cx.extreme(0.2, &PRELOADS, 1e5) };
     let b = RunSettings::builder()
-        .preload_n(cx.extreme(0.2, &PRELOADS, 1e5))
+        .preload_n(p)
         .sample_rate_hz(fs)
         .duration_s(dur)
-        .settle_s(if cx.coin(0.5) { 0.0 } else { 0.02 });
+        .settle_s(if replay || cx.coin(0.5) { 0.0 } else { 0.02 });
     let Some(st) = cx.call("RunSettings::build", || b.build()) else {
         return;
     };
-    let exc: Vec<_> = (0..n).map(|_| user::hostile_excitation(cx)).collect();
+    if cx.trace {
+        println!("  {n} wheels, {fs:e} Hz for {dur:e} s, replay {replay}");
+    }
+    let exc: Vec<_> = (0..n)
+        .map(|_| if replay { user::hostile_excitation_of(cx, 1) } else { user::hostile_excitation(cx) })
+        .collect();
     let refs: Vec<&dyn Excitation> = exc.iter().map(|e| e as &dyn Excitation).collect();
     let ok = cx
         .call_with(

@@ -207,7 +207,19 @@ impl<F: Fn(f64) -> f64 + Send + Sync> Excitation for Recorded<F> {
 /// A hostile excitation: mostly a smooth 1 µm sine, with off-grid spikes of 2 m (the outside
 /// harness's `(t·1e6).fract() > 0.3`), a NaN or ∞ after 10 ms, or 1e300.
 pub fn hostile_excitation(cx: &mut Cx) -> Recorded<Box<dyn Fn(f64) -> f64 + Send + Sync>> {
-    let f: Box<dyn Fn(f64) -> f64 + Send + Sync> = match cx.pick(&[0, 1, 2, 3, 4]) {
+    let kind = cx.pick(&[0, 1, 1, 2, 3, 4]);
+    hostile_excitation_of(cx, kind)
+}
+
+/// Hostile excitation number `kind` (see [`hostile_excitation`]; 1 is the outside harness's).
+pub fn hostile_excitation_of(
+    cx: &mut Cx,
+    kind: u8,
+) -> Recorded<Box<dyn Fn(f64) -> f64 + Send + Sync>> {
+    if cx.trace {
+        println!("  hostile excitation {kind}");
+    }
+    let f: Box<dyn Fn(f64) -> f64 + Send + Sync> = match kind {
         0 => Box::new(|t: f64| 1e-6 * (2.0 * PI * 500.0 * t).sin()),
         1 => Box::new(|t: f64| {
             if t > 0.01 && (t * 1e6).fract() > 0.3 {
@@ -235,6 +247,9 @@ pub fn check_excitation_refused<F: Fn(f64) -> f64 + Send + Sync>(
     e: &Recorded<F>,
 ) {
     let worst = e.worst();
+    if cx.trace {
+        println!("    the excitation's largest |r|: {worst:e} m");
+    }
     if ok && !(worst <= wheelrail::limits::MAX_DISPLACEMENT_M) {
         cx.find(
             Kind::BadOk,
@@ -350,10 +365,17 @@ fn user_linear(cx: &mut Cx) {
         cx.call("LinearCoupling::force_spectrum(user)", || lc.force_spectrum(&r));
         cx.call("LinearCoupling::wheel_spectrum(user)", || lc.wheel_spectrum(&r));
         cx.call("LinearCoupling::rail_spectrum(user)", || lc.rail_spectrum(&r));
+    }
+    // the hybrid method starts from a force spectrum (dB re 1 N)
+    let fb = wheelrail::spectrum::BandSet::new(50.0, 5000.0).ok();
+    let f = fb.and_then(|b| {
+        wheelrail::spectrum::BandSpectrum::from_levels_db(b, vec![100.0; b.len()], wheelrail::spectrum::Reference::Force).ok()
+    });
+    if let Some(f) = f {
         cx.call("hybrid::equivalent_roughness(user)", || {
-            wheelrail::hybrid::equivalent_roughness(&r, &lc)
+            wheelrail::hybrid::equivalent_roughness(&f, &lc)
         });
-        cx.call("hybrid::predict(user)", || wheelrail::hybrid::predict(&r, &lc, &lc));
+        cx.call("hybrid::predict(user)", || wheelrail::hybrid::predict(&f, &lc, &lc));
     }
     let freqs = [100.0, 500.0, 800.0, 2000.0];
     let lines = [Complex64::new(1.0, 0.0); 4];
