@@ -292,9 +292,16 @@ fn exercise_moving_rail(cx: &mut Cx, r: &MovingLoadRail) {
         cx.eval("MovingLoadRail::valid_until_s", || r.valid_until_s());
     }
     let t = cx.extreme(0.3, &[5e-324, 1e300, -1e300], 0.01);
-    cx.eval("MovingLoadRail::contact_position_m", || r.contact_position_m(t));
     let x = r.middle_support_m() + cx.num(0.3);
-    cx.eval("MovingLoadRail::residual_compliance_m_per_n", || r.residual_compliance_m_per_n(x));
+    // a plain evaluation is audited only inside its domain (a finite time and position)
+    if (r.speed_m_per_s() * t).is_finite() {
+        cx.eval("MovingLoadRail::contact_position_m", || r.contact_position_m(t));
+    }
+    if x.is_finite() {
+        cx.eval("MovingLoadRail::residual_compliance_m_per_n", || r.residual_compliance_m_per_n(x));
+    } else {
+        cx.touch("MovingLoadRail::residual_compliance_m_per_n", || r.residual_compliance_m_per_n(x));
+    }
     let w = cx.extreme(0.4, &OMEGAS, 2.0 * PI * 300.0);
     let c = |a: &Complex64| vec![a.re, a.im];
     cx.naming(MOVING_NAMES).call_with(

@@ -36,6 +36,14 @@
 //! near 2²¹); each must also stay within the CPU budget (findings from them show case
 //! 18446744073709551615).
 //!
+//! The `cli` family and a probe beside the cases run the `wheelrail` binary on every JSON block
+//! of `docs/scenario.md` (see `cli.rs`); build it first into the same target directory,
+//! `cargo build --release --features cli --bin wheelrail`, or the report says it was not run.
+//!
+//! Release builds wrap integer overflow silently (`(reach / dx).ceil() as usize + 1` at a spacing
+//! of 1e-300 becomes 0); to have such overflows reported as panics, build the crate with
+//! overflow checks: `--config 'profile.release.package.wheelrail.overflow-checks=true'`.
+//!
 //! Cases run in worker processes (this executable with `--worker`) under an address-space limit
 //! (`--mem-gib`, default 4 GiB, via `prlimit` or python3's `resource`), so that an absurd
 //! allocation is caught as an abort of one case instead of taking the machine down. The exit code
