@@ -38,7 +38,10 @@ pub fn blocks() -> Vec<Block> {
     let mut open: Option<(usize, String)> = None;
     for (i, line) in GUIDE.lines().enumerate() {
         let t = line.trim();
-        if let Some(k) = t.strip_prefix("<!-- type: ").and_then(|r| r.strip_suffix(" -->")) {
+        if let Some(k) = t
+            .strip_prefix("<!-- type: ")
+            .and_then(|r| r.strip_suffix(" -->"))
+        {
             kind = k;
         } else if t == "```json" {
             open = Some((i + 1, String::new()));
@@ -99,7 +102,10 @@ fn find_binary() -> Result<PathBuf, String> {
         Some(p) => PathBuf::from(p),
         None => {
             let exe = std::env::current_exe().map_err(|e| e.to_string())?;
-            let release = exe.parent().and_then(Path::parent).ok_or("no target folder")?;
+            let release = exe
+                .parent()
+                .and_then(Path::parent)
+                .ok_or("no target folder")?;
             release.join("wheelrail")
         }
     };
@@ -169,12 +175,24 @@ pub fn run(bin: &Path, doc: &str, tag: &str) -> std::io::Result<Outcome> {
 
 /// The findings of one run: a panic or a signal, the CPU budget, the error text.
 pub fn judge(cx: &mut Cx, call: &str, o: &Outcome) {
-    let last = o.stderr.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("");
+    let last = o
+        .stderr
+        .lines()
+        .rev()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("");
     let last: String = last.chars().take(300).collect();
     cx.tally(call, o.code == Some(0));
     if o.killed || o.cpu_s > CPU_BUDGET_S {
         let how = if o.killed { "killed after" } else { "took" };
-        cx.find(Kind::Slow, call, format!("{how} {:.2} s CPU ({:.2} s wall) and cannot be cancelled", o.cpu_s, o.wall_s));
+        cx.find(
+            Kind::Slow,
+            call,
+            format!(
+                "{how} {:.2} s CPU ({:.2} s wall) and cannot be cancelled",
+                o.cpu_s, o.wall_s
+            ),
+        );
     }
     match o.code {
         Some(0..=2) => {}
@@ -183,11 +201,19 @@ pub fn judge(cx: &mut Cx, call: &str, o: &Outcome) {
         _ => {}
     }
     if o.code.is_some_and(|c| c != 0) && o.stderr.trim().is_empty() && !o.killed {
-        cx.find(Kind::BadError, call, "failed with nothing on standard error".into());
+        cx.find(
+            Kind::BadError,
+            call,
+            "failed with nothing on standard error".into(),
+        );
     }
     if let Some(l) = o.stderr.lines().find(|l| l.len() > MAX_ERROR_BYTES) {
         let head: String = l.chars().take(120).collect();
-        cx.find(Kind::LongError, call, format!("a {} B line on standard error: {head}…", l.len()));
+        cx.find(
+            Kind::LongError,
+            call,
+            format!("a {} B line on standard error: {head}…", l.len()),
+        );
     }
 }
 
@@ -210,7 +236,11 @@ pub fn cli(cx: &mut Cx) {
     }
     match run(bin, &doc.to_string(), &cx.case.to_string()) {
         Ok(o) => judge(cx, &call, &o),
-        Err(e) => cx.find(Kind::Abort, &call, format!("cannot run {}: {e}", bin.display())),
+        Err(e) => cx.find(
+            Kind::Abort,
+            &call,
+            format!("cannot run {}: {e}", bin.display()),
+        ),
     }
 }
 
@@ -226,7 +256,11 @@ pub fn probe_all(cx: &mut Cx) -> Vec<(String, f64)> {
                 judge(cx, &call, &o);
                 table.push((format!("{call} exit {:?}", o.code), o.cpu_s));
             }
-            Err(e) => cx.find(Kind::Abort, &call, format!("cannot run {}: {e}", bin.display())),
+            Err(e) => cx.find(
+                Kind::Abort,
+                &call,
+                format!("cannot run {}: {e}", bin.display()),
+            ),
         }
     }
     table

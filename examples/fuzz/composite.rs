@@ -107,11 +107,15 @@ pub fn exercise_wheel_set(cx: &mut Cx, set: &WheelSet, tag: &str) {
     for _ in 0..2 {
         let w = cx.extreme(0.5, &OMEGAS, 2.0 * PI * 800.0);
         let name = format!("WheelSet::matrices{tag}");
-        cx.call_with(&name, || set.matrices(w), |m| {
-            let mut v = cfloats(m.rail_matrix().as_slice());
-            v.extend(cfloats(m.wheel_matrix().as_slice()));
-            v
-        });
+        cx.call_with(
+            &name,
+            || set.matrices(w),
+            |m| {
+                let mut v = cfloats(m.rail_matrix().as_slice());
+                v.extend(cfloats(m.wheel_matrix().as_slice()));
+                v
+            },
+        );
         let len = if cx.coin(0.9) { n } else { n + 1 };
         let r = vec![Complex64::new(1e-6, 0.0); len];
         let name = format!("WheelSet::forces{tag}");
@@ -119,8 +123,11 @@ pub fn exercise_wheel_set(cx: &mut Cx, set: &WheelSet, tag: &str) {
             .call_with(&name, || set.forces(w, &r), |f| cfloats(f));
         let v = cx.extreme(0.5, &SPEEDS, 30.0);
         let name = format!("WheelSet::forces_for_rail_roughness{tag}");
-        cx.naming(WHEEL_SET_NAMES)
-            .call_with(&name, || set.forces_for_rail_roughness(w, v), |f| cfloats(f));
+        cx.naming(WHEEL_SET_NAMES).call_with(
+            &name,
+            || set.forces_for_rail_roughness(w, v),
+            |f| cfloats(f),
+        );
         let k = cx.rng_index(n + 1);
         let name = format!("WheelSet::effective_rail_receptance{tag}");
         cx.naming(WHEEL_SET_NAMES).call_with(
@@ -160,14 +167,25 @@ enum SetTrack {
 fn set_track(cx: &mut Cx) -> Option<(SetTrack, &'static str)> {
     let plain = cx.coin(0.6);
     Some(match cx.pick(&[0, 0, 1, 2, 3, 4]) {
-        0 if plain => (SetTrack::Timoshenko(TimoshenkoTrack::standard()), "(timoshenko)"),
+        0 if plain => (
+            SetTrack::Timoshenko(TimoshenkoTrack::standard()),
+            "(timoshenko)",
+        ),
         0 | 1 => {
             let (r, f) = (fam::rail(cx)?, fam::foundation(cx)?);
             if cx.coin(0.5) {
-                let t = cx.call_with("TimoshenkoTrack::new", || TimoshenkoTrack::new(r, f), |_| vec![])?;
+                let t = cx.call_with(
+                    "TimoshenkoTrack::new",
+                    || TimoshenkoTrack::new(r, f),
+                    |_| vec![],
+                )?;
                 (SetTrack::Timoshenko(t), "(timoshenko)")
             } else {
-                let t = cx.call_with("EulerBernoulliTrack::new", || EulerBernoulliTrack::new(r, f), |_| vec![])?;
+                let t = cx.call_with(
+                    "EulerBernoulliTrack::new",
+                    || EulerBernoulliTrack::new(r, f),
+                    |_| vec![],
+                )?;
                 (SetTrack::EulerBernoulli(t), "(euler_bernoulli)")
             }
         }
@@ -177,7 +195,11 @@ fn set_track(cx: &mut Cx) -> Option<(SetTrack, &'static str)> {
                 DiscreteTrack::standard().with_beam(beam)
             } else {
                 let (r, f) = (fam::rail(cx)?, fam::foundation(cx)?);
-                cx.call_with("DiscreteTrack::new", || DiscreteTrack::new(r, f, beam), |_| vec![])?
+                cx.call_with(
+                    "DiscreteTrack::new",
+                    || DiscreteTrack::new(r, f, beam),
+                    |_| vec![],
+                )?
             };
             (SetTrack::Discrete(t), "(discrete)")
         }
@@ -232,7 +254,11 @@ pub fn wheel_sets(cx: &mut Cx) {
     };
     exercise_wheel_set(cx, &set, tag);
     // the spectra over discrete supports cost seconds per wheel pair: drawn rarely
-    let p = if matches!(track, SetTrack::Discrete(_)) { 0.06 } else { 0.5 };
+    let p = if matches!(track, SetTrack::Discrete(_)) {
+        0.06
+    } else {
+        0.5
+    };
     if cx.coin(p) {
         wheel_set_spectra(cx, &set, tag);
     }
@@ -243,7 +269,9 @@ pub fn wheel_sets(cx: &mut Cx) {
 /// The standard two-layer foundation at another sleeper spacing.
 fn spaced(spacing_m: f64) -> wheelrail::Result<Foundation> {
     let mut spec = *Foundation::standard_ballasted().spec();
-    if let FoundationSpec::OneLayer { spacing_m: s, .. } | FoundationSpec::TwoLayer { spacing_m: s, .. } = &mut spec {
+    if let FoundationSpec::OneLayer { spacing_m: s, .. }
+    | FoundationSpec::TwoLayer { spacing_m: s, .. } = &mut spec
+    {
         *s = spacing_m;
     }
     Foundation::new(spec)
@@ -258,10 +286,26 @@ fn rail_with_modulus(cx: &mut Cx, e: f64) -> Option<Rail> {
 /// five, the outside harness's 17 bays of 0.174 m at 7.08e11 Pa and 635 Hz).
 pub fn moving_rail(cx: &mut Cx) -> Option<MovingLoadRail> {
     let replay = cx.coin(0.2);
-    let bays = if replay { 17 } else { cx.pick(&[4, 17, 40, 60, 90, 179, 180, 400]) };
-    let spacing = if replay { 0.174 } else { cx.extreme(0.5, &[0.174, 0.1, 5.0, 1e-3], 0.6) };
-    let e = if replay { 7.08e11 } else { cx.extreme(0.5, &[7.08e11, 1e3, 1e9, 1e18], 2.1e11) };
-    let fmax = if replay { 635.0 } else { cx.extreme(0.6, &[10.0, 635.0, 2500.0, 1e5], 2000.0) };
+    let bays = if replay {
+        17
+    } else {
+        cx.pick(&[4, 17, 40, 60, 90, 179, 180, 400])
+    };
+    let spacing = if replay {
+        0.174
+    } else {
+        cx.extreme(0.5, &[0.174, 0.1, 5.0, 1e-3], 0.6)
+    };
+    let e = if replay {
+        7.08e11
+    } else {
+        cx.extreme(0.5, &[7.08e11, 1e3, 1e9, 1e18], 2.1e11)
+    };
+    let fmax = if replay {
+        635.0
+    } else {
+        cx.extreme(0.6, &[10.0, 635.0, 2500.0, 1e5], 2000.0)
+    };
     let speed = cx.extreme(0.4, &SPEEDS, 27.8).abs();
     let found = cx.call_with("Foundation::new", || spaced(spacing), |_| vec![])?;
     let rail = rail_with_modulus(cx, e)?;
@@ -283,8 +327,14 @@ fn exercise_moving_rail(cx: &mut Cx, r: &MovingLoadRail) {
     for (n, v) in [
         ("MovingLoadRail::length_m", r.length_m()),
         ("MovingLoadRail::middle_support_m", r.middle_support_m()),
-        ("MovingLoadRail::sleeper_passing_frequency_hz", r.sleeper_passing_frequency_hz()),
-        ("MovingLoadRail::contact_compliance_at", r.contact_compliance_at(0.0)),
+        (
+            "MovingLoadRail::sleeper_passing_frequency_hz",
+            r.sleeper_passing_frequency_hz(),
+        ),
+        (
+            "MovingLoadRail::contact_compliance_at",
+            r.contact_compliance_at(0.0),
+        ),
     ] {
         cx.eval(n, || v);
     }
@@ -295,12 +345,18 @@ fn exercise_moving_rail(cx: &mut Cx, r: &MovingLoadRail) {
     let x = r.middle_support_m() + cx.num(0.3);
     // a plain evaluation is audited only inside its domain (a finite time and position)
     if (r.speed_m_per_s() * t).is_finite() {
-        cx.eval("MovingLoadRail::contact_position_m", || r.contact_position_m(t));
+        cx.eval("MovingLoadRail::contact_position_m", || {
+            r.contact_position_m(t)
+        });
     }
     if x.is_finite() {
-        cx.eval("MovingLoadRail::residual_compliance_m_per_n", || r.residual_compliance_m_per_n(x));
+        cx.eval("MovingLoadRail::residual_compliance_m_per_n", || {
+            r.residual_compliance_m_per_n(x)
+        });
     } else {
-        cx.touch("MovingLoadRail::residual_compliance_m_per_n", || r.residual_compliance_m_per_n(x));
+        cx.touch("MovingLoadRail::residual_compliance_m_per_n", || {
+            r.residual_compliance_m_per_n(x)
+        });
     }
     let w = cx.extreme(0.4, &OMEGAS, 2.0 * PI * 300.0);
     let c = |a: &Complex64| vec![a.re, a.im];
@@ -328,11 +384,19 @@ fn exercise_moving_rail(cx: &mut Cx, r: &MovingLoadRail) {
     ) {
         let n = ss.dim();
         let mut st = vec![0.0; n];
-        cx.touch("MovingLoadRail::static_state", || r.static_state(1e5, &mut st));
+        cx.touch("MovingLoadRail::static_state", || {
+            r.static_state(1e5, &mut st)
+        });
         let mut d = vec![0.0; n];
-        cx.touch("MovingLoadRail::derivative_at", || r.derivative_at(t, &st, 1e5, &mut d));
+        cx.touch("MovingLoadRail::derivative_at", || {
+            r.derivative_at(t, &st, 1e5, &mut d)
+        });
         if let Some(bad) = st.iter().chain(&d).find(|v| !v.is_finite()) {
-            cx.find(Kind::NonFinite, "MovingLoadRail::static_state", format!("{bad}"));
+            cx.find(
+                Kind::NonFinite,
+                "MovingLoadRail::static_state",
+                format!("{bad}"),
+            );
         }
         cx.eval("MovingLoadRail::output_at", || r.output_at(t, &st));
     }
@@ -376,9 +440,13 @@ pub fn wheel_set_runs(cx: &mut Cx) {
     use wheelrail::integrate::Rk4;
     use wheelrail::solver::{RunSettings, WheelSetSolver};
     let speed = cx.extreme(0.2, &SPEEDS, 27.8).abs();
-    let Some(rail) = run_rail(cx, speed) else { return };
+    let Some(rail) = run_rail(cx, speed) else {
+        return;
+    };
     let n = cx.pick(&[1, 1, 2, 4]);
-    let offsets: Vec<f64> = (0..n).map(|i| -cx.extreme(0.1, &[1e-3, 1e-300], 2.5) * i as f64).collect();
+    let offsets: Vec<f64> = (0..n)
+        .map(|i| -cx.extreme(0.1, &[1e-3, 1e-300], 2.5) * i as f64)
+        .collect();
     let Some(solver) = cx.call_with(
         "WheelSetSolver::new",
         || {
@@ -399,9 +467,21 @@ pub fn wheel_set_runs(cx: &mut Cx) {
     }
     // the outside harness's run (19 kHz, 30 ms, off-grid 2 m spikes) three times in ten
     let replay = cx.coin(0.3);
-    let fs = if replay { 19_000.0 } else { cx.extreme(0.5, &[19_000.0, 20_480.0], 20_000.0) };
-    let dur = if replay { 0.03 } else { cx.extreme(0.5, &[0.03, 0.005, 0.3], 0.01) };
-    let p = if replay { 1e5 } else { cx.extreme(0.2, &PRELOADS, 1e5) };
+    let fs = if replay {
+        19_000.0
+    } else {
+        cx.extreme(0.5, &[19_000.0, 20_480.0], 20_000.0)
+    };
+    let dur = if replay {
+        0.03
+    } else {
+        cx.extreme(0.5, &[0.03, 0.005, 0.3], 0.01)
+    };
+    let p = if replay {
+        1e5
+    } else {
+        cx.extreme(0.2, &PRELOADS, 1e5)
+    };
     let b = RunSettings::builder()
         .preload_n(p)
         .sample_rate_hz(fs)
@@ -414,14 +494,24 @@ pub fn wheel_set_runs(cx: &mut Cx) {
         println!("  {n} wheels, {fs:e} Hz for {dur:e} s, replay {replay}");
     }
     let exc: Vec<_> = (0..n)
-        .map(|_| if replay { user::hostile_excitation_of(cx, 1) } else { user::hostile_excitation(cx) })
+        .map(|_| {
+            if replay {
+                user::hostile_excitation_of(cx, 1)
+            } else {
+                user::hostile_excitation(cx)
+            }
+        })
         .collect();
     let refs: Vec<&dyn Excitation> = exc.iter().map(|e| e as &dyn Excitation).collect();
     let ok = cx
         .call_with(
             "WheelSetSolver::run",
             || solver.run(&refs, &st),
-            |run| (0..run.wheels()).flat_map(|i| run.force_n(i).to_vec()).collect(),
+            |run| {
+                (0..run.wheels())
+                    .flat_map(|i| run.force_n(i).to_vec())
+                    .collect()
+            },
         )
         .is_some();
     for e in &exc {
@@ -462,10 +552,16 @@ pub fn exercise_lateral<V: Receptance, L: Receptance, T: Receptance>(
         );
     }
     if cx.coin(0.3) {
-        let Some(b) = (if cx.coin(0.7) { BandSet::new(100.0, 2000.0).ok() } else { fam::bands(cx) }) else {
+        let Some(b) = (if cx.coin(0.7) {
+            BandSet::new(100.0, 2000.0).ok()
+        } else {
+            fam::bands(cx)
+        }) else {
             return;
         };
-        let Some(r) = displacement(cx, b, 0.0) else { return };
+        let Some(r) = displacement(cx, b, 0.0) else {
+            return;
+        };
         cx.call_with(
             &format!("LateralCoupling::force_spectra{tag}"),
             || c.force_spectra(&r),
@@ -485,14 +581,18 @@ fn exercise_creep(cx: &mut Cx, creep: &wheelrail::lateral::KalkerCreep) {
     let v = cx.extreme(0.5, &SPEEDS, 30.0);
     let w = cx.extreme(0.5, &OMEGAS, 2.0 * PI * 800.0);
     if n > 0.0 && n <= 1e8 {
-        cx.eval("KalkerCreep::creep_coefficient_n", || creep.creep_coefficient_n(n));
+        cx.eval("KalkerCreep::creep_coefficient_n", || {
+            creep.creep_coefficient_n(n)
+        });
     }
     let sl = cx.extreme(0.3, &[5e-324, 1e300, -1e300], 1e-3);
-    cx.call("KalkerCreep::creep_force_n", || creep.creep_force_n(n, sl, v));
-    cx.naming(&["normal_force_n", "speed_m_per_s"]).call(
-        "KalkerCreep::damping_n_s_per_m",
-        || creep.damping_n_s_per_m(n, v),
-    );
+    cx.call("KalkerCreep::creep_force_n", || {
+        creep.creep_force_n(n, sl, v)
+    });
+    cx.naming(&["normal_force_n", "speed_m_per_s"])
+        .call("KalkerCreep::damping_n_s_per_m", || {
+            creep.damping_n_s_per_m(n, v)
+        });
     cx.naming(&["omega_rad_per_s", "speed_m_per_s"]).call_with(
         "KalkerCreep::receptance",
         || creep.receptance(w, v),
@@ -521,22 +621,50 @@ fn exercise_creep(cx: &mut Cx, creep: &wheelrail::lateral::KalkerCreep) {
 /// extreme ω, down to 5e-324 rad/s).
 pub fn lateral_all(cx: &mut Cx) {
     use wheelrail::lateral::{CoupledWheel, KalkerCreep, LateralCoupling, LateralTrack};
-    let hertz = if cx.coin(0.7) { wheelrail::presets::hertz() } else {
-        match fam::hertz(cx) { Some(h) => h, None => return }
+    let hertz = if cx.coin(0.7) {
+        wheelrail::presets::hertz()
+    } else {
+        match fam::hertz(cx) {
+            Some(h) => h,
+            None => return,
+        }
     };
     let p = cx.extreme(0.5, &PRELOADS, 1e5);
     let g = cx.extreme(0.2, &[1e3, 1e18, 5e-324], 8.1e10);
-    let Some(creep) = cx.naming(&["preload_n", "shear_modulus_pa", "hertz", "creep coefficient", "rolling_m", "lateral_m"])
-        .call_with("KalkerCreep::new", || KalkerCreep::new(&hertz, p, g), |c| vec![c.preload_n()])
+    let Some(creep) = cx
+        .naming(&[
+            "preload_n",
+            "shear_modulus_pa",
+            "hertz",
+            "creep coefficient",
+            "rolling_m",
+            "lateral_m",
+        ])
+        .call_with(
+            "KalkerCreep::new",
+            || KalkerCreep::new(&hertz, p, g),
+            |c| vec![c.preload_n()],
+        )
     else {
         return;
     };
     exercise_creep(cx, &creep);
-    let creep = if cx.coin(0.3) { creep.without_saturation() } else { creep };
+    let creep = if cx.coin(0.3) {
+        creep.without_saturation()
+    } else {
+        creep
+    };
     let e = cx.extreme(0.2, &[0.1, -0.1, 5e-324], 0.01);
-    let Ok(track) = LateralTrack::standard().with_contact_offset_m(e) else { return };
-    let wheel = if cx.coin(0.5) { CoupledWheel::synthetic_freight() } else {
-        match CoupledWheel::rigid(600.0, 600.0) { Ok(w) => w, Err(_) => return }
+    let Ok(track) = LateralTrack::standard().with_contact_offset_m(e) else {
+        return;
+    };
+    let wheel = if cx.coin(0.5) {
+        CoupledWheel::synthetic_freight()
+    } else {
+        match CoupledWheel::rigid(600.0, 600.0) {
+            Ok(w) => w,
+            Err(_) => return,
+        }
     };
     let v = cx.extreme(0.4, &SPEEDS, 30.0);
     let Some(c) = cx.naming(&["speed_m_per_s", "preload_n"]).call_with(
@@ -590,21 +718,42 @@ pub fn hertz_extremes(cx: &mut Cx) {
     for _ in 0..3 {
         let p = cx.extreme(0.7, &PRELOADS, 1e5);
         static_compression_checked(cx, "Hertz::static_compression", &h, p);
-        cx.naming(&["preload_n"]).call("Hertz::linear_stiffness", || h.linear_stiffness(p));
+        cx.naming(&["preload_n"])
+            .call("Hertz::linear_stiffness", || h.linear_stiffness(p));
         cx.naming(&["preload_n", "hertz"]).call_with(
             "Hertz::contact_patch",
             || h.contact_patch(p),
-            |c| vec![c.semi_axis_rolling_m(), c.semi_axis_lateral_m(), c.approach_m(), c.peak_pressure_pa()],
+            |c| {
+                vec![
+                    c.semi_axis_rolling_m(),
+                    c.semi_axis_lateral_m(),
+                    c.approach_m(),
+                    c.peak_pressure_pa(),
+                ]
+            },
         );
         cx.naming(&["preload_n"]).call_with(
             "Hertz::linearised",
             || h.linearised(p),
-            |l| vec![l.stiffness_n_per_m(), l.unloaded_compression_m(), l.receptance_m_per_n()],
+            |l| {
+                vec![
+                    l.stiffness_n_per_m(),
+                    l.unloaded_compression_m(),
+                    l.receptance_m_per_n(),
+                ]
+            },
         );
         cx.naming(&["preload_n", "hertz"]).call_with(
             "Mattress::matched",
             || Mattress::matched(&h, p),
-            |m| vec![m.stiffness_n_per_m2(), m.radius_m(), m.cell_m(), m.hertz_constant()],
+            |m| {
+                vec![
+                    m.stiffness_n_per_m2(),
+                    m.radius_m(),
+                    m.cell_m(),
+                    m.hertz_constant(),
+                ]
+            },
         );
     }
     let d = cx.extreme(0.5, &[5e-324, 1e-300, 1.0, -1.0], 1e-4);
@@ -612,7 +761,10 @@ pub fn hertz_extremes(cx: &mut Cx) {
         cx.eval("Hertz::force", || h.force(d));
         cx.eval("Hertz::stiffness", || h.stiffness(d));
     }
-    let (k, du) = (cx.extreme(0.4, &[1e-3, 1e16, 5e-324], 1.4e9), cx.extreme(0.3, &[-1.0, 1.0, 5e-324], 0.0));
+    let (k, du) = (
+        cx.extreme(0.4, &[1e-3, 1e16, 5e-324], 1.4e9),
+        cx.extreme(0.3, &[-1.0, 1.0, 5e-324], 0.0),
+    );
     if let Some(l) = cx.call_with(
         "LinearContact::new",
         || wheelrail::contact::LinearContact::new(k, du),
@@ -620,7 +772,9 @@ pub fn hertz_extremes(cx: &mut Cx) {
     ) {
         let p = cx.extreme(0.7, &PRELOADS, 1e5);
         cx.naming(&["preload_n"])
-            .call("LinearContact::static_compression", || l.static_compression(p));
+            .call("LinearContact::static_compression", || {
+                l.static_compression(p)
+            });
     }
 }
 
@@ -631,7 +785,9 @@ fn attenuation_checked(cx: &mut Cx, name: &str, db: Option<f64>, lambda: f64) {
             cx.find(
                 Kind::BadOk,
                 name,
-                format!("{db:e} dB at a wavelength of {lambda:e} m: a contact filter is at most 0 dB"),
+                format!(
+                    "{db:e} dB at a wavelength of {lambda:e} m: a contact filter is at most 0 dB"
+                ),
             );
         }
     }
@@ -648,19 +804,38 @@ pub fn filter_bounds(cx: &mut Cx) {
     } else {
         (cx.rng_f64(0.36, 0.92), cx.rng_f64(25e3, 100e3))
     };
-    if let Some(f) = cx.call_with("CnossosFilter::new", || CnossosFilter::new(dia, load), |_| vec![]) {
+    if let Some(f) = cx.call_with(
+        "CnossosFilter::new",
+        || CnossosFilter::new(dia, load),
+        |_| vec![],
+    ) {
         for i in 0..12 {
-            let lam = if replay && i == 0 { 0.136 } else { 10f64.powf(cx.rng_f64(-3.5, 0.0)) };
-            let db = cx.eval("CnossosFilter::band_attenuation_db", || f.band_attenuation_db(lam));
+            let lam = if replay && i == 0 {
+                0.136
+            } else {
+                10f64.powf(cx.rng_f64(-3.5, 0.0))
+            };
+            let db = cx.eval("CnossosFilter::band_attenuation_db", || {
+                f.band_attenuation_db(lam)
+            });
             attenuation_checked(cx, "CnossosFilter::band_attenuation_db", db, lam);
         }
     }
-    let (a, b) = (10f64.powf(cx.rng_f64(-6.0, 0.0)), 10f64.powf(cx.rng_f64(-6.0, 0.0)));
+    let (a, b) = (
+        10f64.powf(cx.rng_f64(-6.0, 0.0)),
+        10f64.powf(cx.rng_f64(-6.0, 0.0)),
+    );
     let al = cx.rng_f64(0.0, 100.0);
-    if let Some(f) = cx.call_with("AnalyticalFilter::new", || AnalyticalFilter::new(a, b, al), |_| vec![]) {
+    if let Some(f) = cx.call_with(
+        "AnalyticalFilter::new",
+        || AnalyticalFilter::new(a, b, al),
+        |_| vec![],
+    ) {
         for _ in 0..6 {
             let lam = 10f64.powf(cx.rng_f64(-6.0, 1.0));
-            let db = cx.eval("AnalyticalFilter::band_attenuation_db", || f.band_attenuation_db(lam));
+            let db = cx.eval("AnalyticalFilter::band_attenuation_db", || {
+                f.band_attenuation_db(lam)
+            });
             attenuation_checked(cx, "AnalyticalFilter::band_attenuation_db", db, lam);
         }
     }
@@ -677,13 +852,25 @@ fn spacing_profiles(cx: &mut Cx, dx: f64) {
     use wheelrail::roughness::{ProfileAnalysis, ProfileAnalysisSpec};
     let replay = cx.coin(0.3);
     let dx = if replay { 1e-300 } else { dx };
-    let n = if replay { 853 } else { cx.pick(&[853, 1000, 4000]) };
+    let n = if replay {
+        853
+    } else {
+        cx.pick(&[853, 1000, 4000])
+    };
     let flat = replay || cx.coin(0.5);
-    let s: Vec<f64> = (0..n).map(|i| 1e-7 * if flat { 1.0 } else { (i as f64 * 0.3).sin() }).collect();
-    let Some(p) = cx.call("SampledProfile::new", || SampledProfile::new(0.0, dx, s.clone())) else {
+    let s: Vec<f64> = (0..n)
+        .map(|i| 1e-7 * if flat { 1.0 } else { (i as f64 * 0.3).sin() })
+        .collect();
+    let Some(p) = cx.call("SampledProfile::new", || {
+        SampledProfile::new(0.0, dx, s.clone())
+    }) else {
         return;
     };
-    let b = if replay || cx.coin(0.5) { BandSet::from_indices(-3, 3).ok() } else { fam::bands(cx) };
+    let b = if replay || cx.coin(0.5) {
+        BandSet::from_indices(-3, 3).ok()
+    } else {
+        fam::bands(cx)
+    };
     let m = Mattress::matched(&wheelrail::presets::hertz(), 1e5);
     if let (Some(b), Ok(m)) = (b, m) {
         cx.cancellable_with(
@@ -694,48 +881,89 @@ fn spacing_profiles(cx: &mut Cx, dx: f64) {
         let v = cx.extreme(0.3, &SPEEDS, 20.0);
         if let Some(pa) = cx.call("ProfileAtSpeed::new", || ProfileAtSpeed::new(p, v, 0.0)) {
             cx.eval("ProfileAtSpeed::end_time_s", || pa.end_time_s());
-            if let Some(c) = cx.call_with("MattressContact::new", || MattressContact::new(m, pa), |_| vec![]) {
-                cx.call("MattressContact::static_compression_at", || c.static_compression_at(1e5, 0.0));
+            if let Some(c) = cx.call_with(
+                "MattressContact::new",
+                || MattressContact::new(m, pa),
+                |_| vec![],
+            ) {
+                cx.call("MattressContact::static_compression_at", || {
+                    c.static_compression_at(1e5, 0.0)
+                });
                 cx.eval("MattressContact::force_at", || c.force_at(1e-5, 0.0));
             }
         }
     }
-    if let Some(a) = cx.call_with("ProfileAnalysis::new", || ProfileAnalysis::new(ProfileAnalysisSpec::default()), |_| vec![]) {
+    if let Some(a) = cx.call_with(
+        "ProfileAnalysis::new",
+        || ProfileAnalysis::new(ProfileAnalysisSpec::default()),
+        |_| vec![],
+    ) {
         cx.call("ProfileAnalysis::analyse", || a.analyse(dx, &s));
         let x: Vec<f64> = (0..n).map(|i| i as f64 * dx).collect();
-        cx.call("ProfileAnalysis::analyse_record", || a.analyse_record(&x, &s));
+        cx.call("ProfileAnalysis::analyse_record", || {
+            a.analyse_record(&x, &s)
+        });
     }
 }
 
 /// Defect profiles, synthesis, passages, mattress cells and sleeper spacings at `dx`.
 fn spacing_elsewhere(cx: &mut Cx, dx: f64) {
     use wheelrail::defect::{Passage, Profile, RailJoint, WheelFlat};
-    cx.call("Profile::sample", || Profile::sample(-1e-3, 1e-3, dx, |x| 1e-4 * x.cos()))
-        .map(|p| cx.call("Profile::to_sampled", || p.to_sampled(dx)));
-    if let Ok(f) = WheelFlat::builder().depth_m(1e-3).wheel_radius_m(0.46).build() {
+    cx.call("Profile::sample", || {
+        Profile::sample(-1e-3, 1e-3, dx, |x| 1e-4 * x.cos())
+    })
+    .map(|p| cx.call("Profile::to_sampled", || p.to_sampled(dx)));
+    if let Ok(f) = WheelFlat::builder()
+        .depth_m(1e-3)
+        .wheel_radius_m(0.46)
+        .build()
+    {
         cx.call("WheelFlat::filtered_profile", || f.filtered_profile(dx));
-        let pb = Passage::builder().speed_m_per_s(20.0).duration_s(0.05).spacing_m(dx).build();
+        let pb = Passage::builder()
+            .speed_m_per_s(20.0)
+            .duration_s(0.05)
+            .spacing_m(dx)
+            .build();
         if let Some(pa) = cx.call("Passage::build", || pb) {
             cx.call("WheelFlat::excitation", || f.excitation(&pa));
         }
     }
     if let Ok(j) = RailJoint::builder().build() {
-        cx.call("RailJoint::filtered_profile", || j.filtered_profile(0.46, 0.2, 0.2, dx));
+        cx.call("RailJoint::filtered_profile", || {
+            j.filtered_profile(0.46, 0.2, 0.2, dx)
+        });
     }
     let r = wheelrail::roughness::RoughnessSpectrum::iso3095_limit();
     let n = cx.count(1024);
-    cx.call("RoughnessSpectrum::synthesize_profile", || r.synthesize_profile(dx, n, 1));
+    cx.call("RoughnessSpectrum::synthesize_profile", || {
+        r.synthesize_profile(dx, n, 1)
+    });
     let (k, rad) = (cx.num(1e11), cx.num(0.25));
     if let Some(m) = cx.call_with("Mattress::new", || Mattress::new(k, rad, dx), |_| vec![]) {
-        cx.call_with("Mattress::with_cell_m", || m.with_cell_m(dx), |m| vec![m.cell_m()]);
+        cx.call_with(
+            "Mattress::with_cell_m",
+            || m.with_cell_m(dx),
+            |m| vec![m.cell_m()],
+        );
     }
     if let Some(f) = cx.call_with("Foundation::new", || spaced(dx), |_| vec![]) {
-        if let Some(t) = cx.call_with("DiscreteTrack::new", || DiscreteTrack::new(Rail::uic60(), f, BeamTheory::Timoshenko), |_| vec![]) {
+        if let Some(t) = cx.call_with(
+            "DiscreteTrack::new",
+            || DiscreteTrack::new(Rail::uic60(), f, BeamTheory::Timoshenko),
+            |_| vec![],
+        ) {
             let w = 2.0 * PI * 800.0;
-            cx.naming(&["omega_rad_per_s", "position_m"])
-                .call_with("DiscreteTrack::receptance_at", || t.receptance_at(w, 0.0), |a| vec![a.re, a.im]);
+            cx.naming(&["omega_rad_per_s", "position_m"]).call_with(
+                "DiscreteTrack::receptance_at",
+                || t.receptance_at(w, 0.0),
+                |a| vec![a.re, a.im],
+            );
         }
-        if let Some(t) = cx.call_with("TimoshenkoTrack::new", || TimoshenkoTrack::new(Rail::uic60(), f), |_| vec![]) {
+        if let Some(t) = cx.call_with(
+            "TimoshenkoTrack::new",
+            || TimoshenkoTrack::new(Rail::uic60(), f),
+            |_| vec![],
+        ) {
             fam::exercise_receptance(cx, "TimoshenkoTrack::receptance", &t);
         }
     }

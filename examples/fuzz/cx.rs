@@ -124,7 +124,9 @@ pub fn start_watchdog() {
     std::thread::spawn(move || loop {
         std::thread::sleep(Duration::from_millis(100));
         let r = RUNNING.lock().unwrap_or_else(|e| e.into_inner()).clone();
-        let Some((name, case, cpu0)) = r else { continue };
+        let Some((name, case, cpu0)) = r else {
+            continue;
+        };
         let cpu = cpu_time_s(epoch) - cpu0;
         if cpu > WATCHDOG_CPU_S {
             use std::io::Write;

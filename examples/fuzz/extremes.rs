@@ -51,14 +51,23 @@ fn speeds(cx: &mut Cx, v: f64) {
     let r = RoughnessSpectrum::iso3095_limit();
     let b = BandSet::rolling_noise();
     cx.naming(&["speed_m_per_s"])
-        .call("RoughnessSpectrum::to_frequency_bands", || r.to_frequency_bands(v, b));
-    cx.naming(&["speed_m_per_s"]).call("RoughnessSpectrum::to_frequency_bands_conserving", || {
-        r.to_frequency_bands_conserving(v, b)
-    });
+        .call("RoughnessSpectrum::to_frequency_bands", || {
+            r.to_frequency_bands(v, b)
+        });
+    cx.naming(&["speed_m_per_s"])
+        .call("RoughnessSpectrum::to_frequency_bands_conserving", || {
+            r.to_frequency_bands_conserving(v, b)
+        });
     cx.naming(&["speed_m_per_s", "low_hz", "high_hz"])
         .call("RoughnessSpectrum::rms_m", || r.rms_m(v, 250.0, 5000.0));
-    let sb = Synthesis::builder().speed_m_per_s(v).sample_rate_hz(20_480.0).samples(4096);
-    if let Some(s) = cx.naming(&["speed_m_per_s"]).call("Synthesis::build", || sb.build()) {
+    let sb = Synthesis::builder()
+        .speed_m_per_s(v)
+        .sample_rate_hz(20_480.0)
+        .samples(4096);
+    if let Some(s) = cx
+        .naming(&["speed_m_per_s"])
+        .call("Synthesis::build", || sb.build())
+    {
         cx.call("RoughnessSpectrum::synthesize", || r.synthesize(&s));
     }
     if let Ok(p) = SampledProfile::new(0.0, 1e-3, vec![1e-6; 100]) {
@@ -68,8 +77,11 @@ fn speeds(cx: &mut Cx, v: f64) {
             |e| vec![e.end_time_s()],
         );
     }
-    let pb = wheelrail::defect::Passage::builder().speed_m_per_s(v).duration_s(0.01);
-    cx.naming(&["speed_m_per_s"]).call("Passage::build", || pb.build());
+    let pb = wheelrail::defect::Passage::builder()
+        .speed_m_per_s(v)
+        .duration_s(0.01);
+    cx.naming(&["speed_m_per_s"])
+        .call("Passage::build", || pb.build());
     let (w, t) = (presets::mass_spring_wheel(), presets::standard_track());
     let a = Advisor::new(&w, &t, presets::hertz());
     cx.naming(&["speed_m_per_s", "preload_n"])
@@ -95,7 +107,9 @@ fn noise_at_speed(cx: &mut Cx, v: f64) {
         .call("NoiseModel::rolling_noise", || m.rolling_noise(&r, v, b))
     {
         cx.naming(&["window_s", "speed_m_per_s", "spacing_m", "sound power"])
-            .call("SoundPower::spacing_average_lwa_db", || sp.spacing_average_lwa_db(0.125, v, 20.0));
+            .call("SoundPower::spacing_average_lwa_db", || {
+                sp.spacing_average_lwa_db(0.125, v, 20.0)
+            });
     }
 }
 
@@ -116,16 +130,33 @@ fn preloads(cx: &mut Cx, p: f64) {
         wheelrail::integrate::Rk4::default(),
     );
     cx.naming(&["preload_n"])
-        .call("InteractionSolver::coupled_max_rate", || s.coupled_max_rate(p));
-    cx.naming(&["preload_n"])
-        .call_with("InteractionSolver::linearised", || s.linearised(p), |_| vec![]);
-    let b = RunSettings::builder().preload_n(p).sample_rate_hz(20_000.0).duration_s(0.01);
-    if let Some(st) = cx.naming(&["preload_n"]).call("RunSettings::build", || b.build()) {
+        .call("InteractionSolver::coupled_max_rate", || {
+            s.coupled_max_rate(p)
+        });
+    cx.naming(&["preload_n"]).call_with(
+        "InteractionSolver::linearised",
+        || s.linearised(p),
+        |_| vec![],
+    );
+    let b = RunSettings::builder()
+        .preload_n(p)
+        .sample_rate_hz(20_000.0)
+        .duration_s(0.01);
+    if let Some(st) = cx
+        .naming(&["preload_n"])
+        .call("RunSettings::build", || b.build())
+    {
         cx.cancellable("InteractionSolver::run_with(Peak)", |d| {
-            s.run_with(&wheelrail::excitation::Smooth, &st, wheelrail::solver::PeakRecorder::default(), d)
+            s.run_with(
+                &wheelrail::excitation::Smooth,
+                &st,
+                wheelrail::solver::PeakRecorder::default(),
+                d,
+            )
         });
         let p2 = cx.pick(&PRELOADS);
-        cx.naming(&["preload_n"]).call("RunSettings::with_preload_n", || st.with_preload_n(p2));
+        cx.naming(&["preload_n"])
+            .call("RunSettings::with_preload_n", || st.with_preload_n(p2));
     }
     let a = Advisor::new(&w, &t, presets::hertz());
     let r = RoughnessSpectrum::iso3095_limit();
@@ -142,11 +173,13 @@ fn preloads(cx: &mut Cx, p: f64) {
     let Ok(simple) = LinearCoupling::from_contact(&w, &t, &presets::hertz(), 1e5) else {
         return;
     };
-    let force: Vec<f64> = (0..4096).map(|i| 1e5 + 1e3 * (i as f64 * 0.3).sin()).collect();
-    cx.naming(&["force_n", "sample_rate_hz", "preload_n", "speed_m_per_s"]).call(
-        "NoiseModel::from_force_record",
-        || m.from_force_record(&force, 20_000.0, p, &simple, 30.0, BandSet::rolling_noise()),
-    );
+    let force: Vec<f64> = (0..4096)
+        .map(|i| 1e5 + 1e3 * (i as f64 * 0.3).sin())
+        .collect();
+    cx.naming(&["force_n", "sample_rate_hz", "preload_n", "speed_m_per_s"])
+        .call("NoiseModel::from_force_record", || {
+            m.from_force_record(&force, 20_000.0, p, &simple, 30.0, BandSet::rolling_noise())
+        });
 }
 
 /// Every entry point taking a frequency.
@@ -154,43 +187,71 @@ fn omegas(cx: &mut Cx, w: f64) {
     let c = |a: &wheelrail::num_complex::Complex64| vec![a.re, a.im];
     let d = DiscreteTrack::standard();
     let x = cx.extreme(0.3, &[f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 1e7], 0.3);
-    cx.naming(&["omega_rad_per_s", "position_m"])
-        .call_with("DiscreteTrack::receptance_at", || d.receptance_at(w, x), c);
-    cx.naming(&["omega_rad_per_s", "load_m", "response_m"])
-        .call_with("DiscreteTrack::transfer_receptance", || d.transfer_receptance(w, 0.0, x), c);
-    cx.naming(&["omega_rad_per_s", "foundation"])
-        .call("DiscreteTrack::decay_rate_db_per_m", || d.decay_rate_db_per_m(w));
-    let t = TimoshenkoTrack::standard();
-    cx.naming(&["omega_rad_per_s", "load_m", "response_m"]).call_with(
-        "TimoshenkoTrack::transfer_receptance_m_per_n",
-        || t.transfer_receptance_m_per_n(w, 0.0, x),
+    cx.naming(&["omega_rad_per_s", "position_m"]).call_with(
+        "DiscreteTrack::receptance_at",
+        || d.receptance_at(w, x),
         c,
     );
+    cx.naming(&["omega_rad_per_s", "load_m", "response_m"])
+        .call_with(
+            "DiscreteTrack::transfer_receptance",
+            || d.transfer_receptance(w, 0.0, x),
+            c,
+        );
+    cx.naming(&["omega_rad_per_s", "foundation"])
+        .call("DiscreteTrack::decay_rate_db_per_m", || {
+            d.decay_rate_db_per_m(w)
+        });
+    let t = TimoshenkoTrack::standard();
+    cx.naming(&["omega_rad_per_s", "load_m", "response_m"])
+        .call_with(
+            "TimoshenkoTrack::transfer_receptance_m_per_n",
+            || t.transfer_receptance_m_per_n(w, 0.0, x),
+            c,
+        );
     if let Ok(p) = wheelrail::track::PinJointedTrack::new(
         wheelrail::track::Rail::uic60(),
         wheelrail::track::Foundation::standard_ballasted(),
         wheelrail::track::BeamTheory::Timoshenko,
     ) {
         cx.naming(&["omega_rad_per_s", "distance_m", "track"])
-            .call_with("PinJointedTrack::receptance_at", || p.receptance_at(w, x), c);
+            .call_with(
+                "PinJointedTrack::receptance_at",
+                || p.receptance_at(w, x),
+                c,
+            );
     }
     let (wh, tr) = (presets::mass_spring_wheel(), presets::standard_track());
     if let Ok(lc) = LinearCoupling::new(&wh, &tr, 1.4e9) {
         cx.naming(&["omega", "omega_rad_per_s", "receptances"])
-            .call_with("LinearCoupling::transfer", || lc.transfer(w), |t| vec![t.force_n_per_m.re, t.force_n_per_m.im]);
+            .call_with(
+                "LinearCoupling::transfer",
+                || lc.transfer(w),
+                |t| vec![t.force_n_per_m.re, t.force_n_per_m.im],
+            );
         let f = w / (2.0 * PI);
         cx.naming(&["f_hz", "omega", "omega_rad_per_s", "receptances"])
-            .call_with("LinearCoupling::transfer_hz", || lc.transfer_hz(f), |t| vec![t.force_n_per_m.re]);
+            .call_with(
+                "LinearCoupling::transfer_hz",
+                || lc.transfer_hz(f),
+                |t| vec![t.force_n_per_m.re],
+            );
     }
     if let Ok(tt) = wheelrail::lateral::TorsionTrack::builder().build() {
         cx.naming(&["omega_rad_per_s"])
-            .call("TorsionTrack::decay_rate_db_per_m", || tt.decay_rate_db_per_m(w));
+            .call("TorsionTrack::decay_rate_db_per_m", || {
+                tt.decay_rate_db_per_m(w)
+            });
     }
     let f = w / (2.0 * PI);
     cx.naming(&["amplitude_m", "frequency_hz"])
-        .call("Sinusoid::new", || wheelrail::excitation::Sinusoid::new(1e-6, f));
+        .call("Sinusoid::new", || {
+            wheelrail::excitation::Sinusoid::new(1e-6, f)
+        });
     cx.naming(&["frequency_hz", "f_hz"])
-        .call("ThirdOctaveBand::from_frequency_hz", || wheelrail::spectrum::ThirdOctaveBand::from_frequency_hz(f));
+        .call("ThirdOctaveBand::from_frequency_hz", || {
+            wheelrail::spectrum::ThirdOctaveBand::from_frequency_hz(f)
+        });
 }
 
 /// The direct (dense) transfer receptance of a discrete track: the outside harness's
@@ -201,12 +262,24 @@ fn discrete_direct(cx: &mut Cx) {
     let (w, n) = if cx.coin(0.05) {
         (6000.0, 1000)
     } else if cx.coin(0.03) {
-        (cx.extreme(0.3, &OMEGAS, 6000.0), cx.pick(&[600, 2048, 2049]))
+        (
+            cx.extreme(0.3, &OMEGAS, 6000.0),
+            cx.pick(&[600, 2048, 2049]),
+        )
     } else {
-        (cx.extreme(0.3, &OMEGAS, 6000.0), cx.pick(&[16, 64, 128, 256]))
+        (
+            cx.extreme(0.3, &OMEGAS, 6000.0),
+            cx.pick(&[16, 64, 128, 256]),
+        )
     };
     let x = cx.extreme(0.2, &[1e6, -1e6, 5e-324], 0.3);
-    cx.naming(&["omega_rad_per_s", "load_m", "response_m", "supports_each_side"]).call_with(
+    cx.naming(&[
+        "omega_rad_per_s",
+        "load_m",
+        "response_m",
+        "supports_each_side",
+    ])
+    .call_with(
         "DiscreteTrack::transfer_receptance_direct",
         || d.transfer_receptance_direct(w, 0.0, x, n),
         |a| vec![a.re, a.im],

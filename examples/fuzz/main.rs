@@ -406,7 +406,13 @@ fn cli_probe(seed: u64) {
         println!("P {s:.2} {name}");
     }
     for f in &cx.findings {
-        println!("F {} {} {} {}", u64::MAX, f.kind.name(), one_line(&f.call), one_line(&f.detail));
+        println!(
+            "F {} {} {} {}",
+            u64::MAX,
+            f.kind.name(),
+            one_line(&f.call),
+            one_line(&f.detail)
+        );
     }
 }
 
@@ -420,8 +426,14 @@ fn spawn_cli_probe(args: &Args, exe: &str) -> Option<CliProbe> {
         .stderr(Stdio::null());
     let child = c.spawn().ok()?;
     Some(std::thread::spawn(move || {
-        let out = child.wait_with_output().map(|o| o.stdout).unwrap_or_default();
-        String::from_utf8_lossy(&out).lines().map(String::from).collect()
+        let out = child
+            .wait_with_output()
+            .map(|o| o.stdout)
+            .unwrap_or_default();
+        String::from_utf8_lossy(&out)
+            .lines()
+            .map(String::from)
+            .collect()
     }))
 }
 

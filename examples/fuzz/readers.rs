@@ -70,7 +70,12 @@ fn many_rows(rows: usize, header: &str) -> String {
     s.push_str(header);
     s.push('\n');
     for i in 0..rows {
-        let _ = writeln!(s, "{:e},{:e}", i as f64 * 2.5e-4, 1e-6 * ((i as f64) * 0.37).sin());
+        let _ = writeln!(
+            s,
+            "{:e},{:e}",
+            i as f64 * 2.5e-4,
+            1e-6 * ((i as f64) * 0.37).sin()
+        );
     }
     s
 }
@@ -85,12 +90,16 @@ pub fn csv_readers(cx: &mut Cx) {
     } else {
         hostile_table(cx)
     };
-    cx.call("csv::roughness_spectrum_from_csv", || roughness_spectrum_from_csv(&text));
+    cx.call("csv::roughness_spectrum_from_csv", || {
+        roughness_spectrum_from_csv(&text)
+    });
     let profile = cx.call("csv::profile_from_csv", || profile_from_csv(&text));
     if let Some((x, r)) = profile {
         use wheelrail::roughness::{ProfileAnalysis, ProfileAnalysisSpec};
         if let Ok(a) = ProfileAnalysis::new(ProfileAnalysisSpec::default()) {
-            cx.call("ProfileAnalysis::analyse_record", || a.analyse_record(&x, &r));
+            cx.call("ProfileAnalysis::analyse_record", || {
+                a.analyse_record(&x, &r)
+            });
         }
     }
     if cx.coin(0.3) {
@@ -100,7 +109,11 @@ pub fn csv_readers(cx: &mut Cx) {
 
 /// The same text as a file a scenario refers to (a roughness table, a measured profile).
 fn scenario_tables(cx: &mut Cx, text: &str) {
-    let dir = std::env::temp_dir().join(format!("wheelrail-fuzz-csv-{}-{}", std::process::id(), cx.case));
+    let dir = std::env::temp_dir().join(format!(
+        "wheelrail-fuzz-csv-{}-{}",
+        std::process::id(),
+        cx.case
+    ));
     if std::fs::create_dir_all(&dir).is_err() {
         return;
     }
@@ -119,7 +132,10 @@ fn scenario_tables(cx: &mut Cx, text: &str) {
             let d = dir.clone();
             if let Some(s) = cx.call_with(
                 "Scenario::from_json(csv)",
-                || wheelrail::scenario::Scenario::from_json(&text).map(|s| s.with_base_dir(Some(d))),
+                || {
+                    wheelrail::scenario::Scenario::from_json(&text)
+                        .map(|s| s.with_base_dir(Some(d)))
+                },
                 |_| vec![],
             ) {
                 cx.call("Scenario::excitation(csv)", || s.excitation());

@@ -232,7 +232,13 @@ pub fn hostile_excitation_of(
             let v = cx.pick(&POISON);
             Box::new(move |t: f64| if t > 0.01 { v } else { 0.0 })
         }
-        3 => Box::new(|t: f64| if (t * 19_000.0).fract() > 0.5 { 1.5 } else { 0.0 }),
+        3 => Box::new(|t: f64| {
+            if (t * 19_000.0).fract() > 0.5 {
+                1.5
+            } else {
+                0.0
+            }
+        }),
         _ => Box::new(|t: f64| 1e-4 * (2.0 * PI * 50.0 * t).sin()),
     };
     Recorded::new(f)
@@ -353,8 +359,16 @@ fn user_linear(cx: &mut Cx) {
     };
     for f in [cx.num(800.0), 800.0, 2000.0, 5e-324, 1e-3] {
         let w = 2.0 * PI * f;
-        cx.call_with("LinearCoupling::transfer(user)", || lc.transfer(w), transfer_floats);
-        cx.call_with("LinearCoupling::transfer_hz(user)", || lc.transfer_hz(f), transfer_floats);
+        cx.call_with(
+            "LinearCoupling::transfer(user)",
+            || lc.transfer(w),
+            transfer_floats,
+        );
+        cx.call_with(
+            "LinearCoupling::transfer_hz(user)",
+            || lc.transfer_hz(f),
+            transfer_floats,
+        );
     }
     if let Ok(band) = wheelrail::spectrum::ThirdOctaveBand::new(29) {
         cx.call("LinearCoupling::band_average(user)", || {
@@ -362,20 +376,33 @@ fn user_linear(cx: &mut Cx) {
         });
     }
     if let Some(r) = roughness_bands(cx) {
-        cx.call("LinearCoupling::force_spectrum(user)", || lc.force_spectrum(&r));
-        cx.call("LinearCoupling::wheel_spectrum(user)", || lc.wheel_spectrum(&r));
-        cx.call("LinearCoupling::rail_spectrum(user)", || lc.rail_spectrum(&r));
+        cx.call("LinearCoupling::force_spectrum(user)", || {
+            lc.force_spectrum(&r)
+        });
+        cx.call("LinearCoupling::wheel_spectrum(user)", || {
+            lc.wheel_spectrum(&r)
+        });
+        cx.call("LinearCoupling::rail_spectrum(user)", || {
+            lc.rail_spectrum(&r)
+        });
     }
     // the hybrid method starts from a force spectrum (dB re 1 N)
     let fb = wheelrail::spectrum::BandSet::new(50.0, 5000.0).ok();
     let f = fb.and_then(|b| {
-        wheelrail::spectrum::BandSpectrum::from_levels_db(b, vec![100.0; b.len()], wheelrail::spectrum::Reference::Force).ok()
+        wheelrail::spectrum::BandSpectrum::from_levels_db(
+            b,
+            vec![100.0; b.len()],
+            wheelrail::spectrum::Reference::Force,
+        )
+        .ok()
     });
     if let Some(f) = f {
         cx.call("hybrid::equivalent_roughness(user)", || {
             wheelrail::hybrid::equivalent_roughness(&f, &lc)
         });
-        cx.call("hybrid::predict(user)", || wheelrail::hybrid::predict(&f, &lc, &lc));
+        cx.call("hybrid::predict(user)", || {
+            wheelrail::hybrid::predict(&f, &lc, &lc)
+        });
     }
     let freqs = [100.0, 500.0, 800.0, 2000.0];
     let lines = [Complex64::new(1.0, 0.0); 4];
@@ -387,7 +414,11 @@ fn user_linear(cx: &mut Cx) {
     let a = Advisor::new(wheel, track, wheelrail::presets::hertz());
     let (v, p) = (cx.num(30.0), cx.num(1e5));
     cx.call("Advisor::advise(user)", || {
-        a.advise(&wheelrail::roughness::RoughnessSpectrum::iso3095_limit(), v, p)
+        a.advise(
+            &wheelrail::roughness::RoughnessSpectrum::iso3095_limit(),
+            v,
+            p,
+        )
     });
     let c = user_contact(cx);
     cx.call_with(
@@ -406,7 +437,13 @@ fn user_matrix(cx: &mut Cx) {
         + DMatrix::from_diagonal_element(n, n, Complex64::new(1e-9, 0.0));
     let bad = hostile_matrix(&h, n, w);
     let which = cx.pick(&[0, 1, 2]);
-    let m = |i: usize| if i == which { bad.clone() } else { good.clone() };
+    let m = |i: usize| {
+        if i == which {
+            bad.clone()
+        } else {
+            good.clone()
+        }
+    };
     if let Some(mc) = cx.call_with(
         "MatrixCoupling::new(user)",
         || MatrixCoupling::new(m(0), m(1), m(2)),
@@ -456,9 +493,10 @@ fn user_solver(cx: &mut Cx) {
     macro_rules! drive {
         ($name:expr, $w:expr, $t:expr, $c:expr) => {{
             let solver = InteractionSolver::new($w, $t, $c, Rk4::default());
-            cx.call(concat!("InteractionSolver::coupled_max_rate", $name), || {
-                solver.coupled_max_rate(p)
-            });
+            cx.call(
+                concat!("InteractionSolver::coupled_max_rate", $name),
+                || solver.coupled_max_rate(p),
+            );
             let ok = cx
                 .cancellable(concat!("InteractionSolver::run_with", $name), |d| {
                     solver.run_with(&exc, &s, PeakRecorder::default(), d)
@@ -471,9 +509,24 @@ fn user_solver(cx: &mut Cx) {
     let hertz = wheelrail::presets::hertz();
     match cx.pick(&[0, 1, 2, 3]) {
         0 => drive!("(user_wheel)", uw, fit.clone(), hertz),
-        1 => drive!("(user_track)", wheelrail::wheel::RigidWheel::default(), ut, hertz),
-        2 => drive!("(user_contact)", wheelrail::wheel::RigidWheel::default(), fit.clone(), uc),
-        _ => drive!("(user_excitation)", wheelrail::wheel::RigidWheel::default(), fit.clone(), hertz),
+        1 => drive!(
+            "(user_track)",
+            wheelrail::wheel::RigidWheel::default(),
+            ut,
+            hertz
+        ),
+        2 => drive!(
+            "(user_contact)",
+            wheelrail::wheel::RigidWheel::default(),
+            fit.clone(),
+            uc
+        ),
+        _ => drive!(
+            "(user_excitation)",
+            wheelrail::wheel::RigidWheel::default(),
+            fit.clone(),
+            hertz
+        ),
     }
     cx.touch("testing::check_wheel_model(user)", || {
         wheelrail::testing::check_wheel_model(&uw)
@@ -532,14 +585,22 @@ fn user_noise_and_fit(cx: &mut Cx) {
         let r = wheelrail::roughness::RoughnessSpectrum::iso3095_limit();
         let b = wheelrail::spectrum::BandSet::rolling_noise();
         let v = cx.num(30.0);
-        cx.call("NoiseModel::rolling_noise(user)", || m.rolling_noise(&r, v, b));
+        cx.call("NoiseModel::rolling_noise(user)", || {
+            m.rolling_noise(&r, v, b)
+        });
     }
     if cx.coin(0.3) {
         let o = wheelrail::fit::FitOptions::default();
         let fitted = cx.cancellable_with(
             "fit_rational_observed(user)",
             |d| wheelrail::fit::fit_rational_observed(&h, &o, d),
-            |(r, _)| r.numerator().iter().chain(r.denominator()).copied().collect(),
+            |(r, _)| {
+                r.numerator()
+                    .iter()
+                    .chain(r.denominator())
+                    .copied()
+                    .collect()
+            },
         );
         if let Some((r, _)) = fitted {
             cx.call("FitReport::evaluate(user)", || {

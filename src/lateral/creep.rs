@@ -390,10 +390,15 @@ impl KalkerCreep {
             speed_m_per_s,
             &crate::limits::SPEED_M_PER_S,
         )?;
-        Ok(Complex64::new(
-            0.0,
-            -speed_m_per_s / (omega_rad_per_s * self.f22_at_preload_n),
-        ))
+        let im = -speed_m_per_s / (omega_rad_per_s * self.f22_at_preload_n);
+        if !im.is_finite() {
+            return Err(Error::param(
+                "omega_rad_per_s",
+                omega_rad_per_s,
+                format!("gives a creep receptance of {im:e}i m/N"),
+            ));
+        }
+        Ok(Complex64::new(0.0, im))
     }
 }
 

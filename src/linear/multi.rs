@@ -128,11 +128,14 @@ impl<'a> WheelSet<'a> {
         let mut rail = DMatrix::zeros(n, n);
         for i in 0..n {
             for j in 0..=i {
-                let a = self.track.transfer_receptance_m_per_n(
-                    omega,
-                    self.positions_m[j],
-                    self.positions_m[i],
-                )?;
+                // the track names its own arguments; here they are the caller's positions
+                let a = self
+                    .track
+                    .transfer_receptance_m_per_n(omega, self.positions_m[j], self.positions_m[i])
+                    .map_err(|e| {
+                        e.renamed("load_m", &format!("positions_m[{j}]"))
+                            .renamed("response_m", &format!("positions_m[{i}]"))
+                    })?;
                 rail[(i, j)] = a;
                 rail[(j, i)] = a;
             }

@@ -153,6 +153,20 @@ impl<T: TransferReceptance + ?Sized> TransferReceptance for &T {
     }
 }
 
+/// A transfer receptance that must be finite: outside the crate's frequencies the closed forms
+/// can overflow or cancel (0/0) at extreme `ω`.
+fn finite_transfer(omega_rad_per_s: f64, a: Complex64) -> crate::Result<Complex64> {
+    if a.re.is_finite() && a.im.is_finite() {
+        Ok(a)
+    } else {
+        Err(crate::Error::param(
+            "omega_rad_per_s",
+            omega_rad_per_s,
+            format!("gives a transfer receptance of {a:e} m/N"),
+        ))
+    }
+}
+
 /// The distance between two positions along a continuous (uniform) rail, validated.
 fn separation(load_m: f64, response_m: f64) -> crate::Result<f64> {
     crate::error::validate::in_range("load_m", load_m, -1e6, 1e6)?;
@@ -168,7 +182,10 @@ impl TransferReceptance for TimoshenkoTrack {
         response_m: f64,
     ) -> crate::Result<Complex64> {
         crate::error::validate::finite("omega_rad_per_s", omega_rad_per_s)?;
-        Ok(self.transfer_receptance(omega_rad_per_s, separation(load_m, response_m)?))
+        finite_transfer(
+            omega_rad_per_s,
+            self.transfer_receptance(omega_rad_per_s, separation(load_m, response_m)?),
+        )
     }
 }
 
@@ -180,7 +197,10 @@ impl TransferReceptance for EulerBernoulliTrack {
         response_m: f64,
     ) -> crate::Result<Complex64> {
         crate::error::validate::finite("omega_rad_per_s", omega_rad_per_s)?;
-        Ok(self.transfer_receptance(omega_rad_per_s, separation(load_m, response_m)?))
+        finite_transfer(
+            omega_rad_per_s,
+            self.transfer_receptance(omega_rad_per_s, separation(load_m, response_m)?),
+        )
     }
 }
 

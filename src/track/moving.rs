@@ -706,6 +706,19 @@ impl super::TransferReceptance for MovingLoadRail {
             modal
         })
     }
+
+    /// One dense complex factorisation of the modes and sleepers per evaluation: counted as
+    /// `(modes + sleepers)³ / 128` continuous-track evaluations (measured, on a loaded machine:
+    /// 15 000–24 000 for the default 60 bays to 5 kHz, counted 39 065; 180–253 for 20 bays to
+    /// 1 kHz, counted 335).
+    fn evaluation_cost(&self) -> u64 {
+        let sleepers = if self.sleeper.is_some() {
+            self.supports() as u64
+        } else {
+            0
+        };
+        1 + (self.n() as u64 + sleepers).pow(3) / 128
+    }
 }
 
 impl Receptance for MovingLoadRail {

@@ -615,3 +615,54 @@ fn the_cnossos_filter_never_amplifies() {
     assert_eq!(table[11], -0.1);
     assert_eq!(table[34], -30.2);
 }
+
+/// Found by the extended fuzz harness: the creep receptance at a tiny ω was `Ok(−∞i)`, the
+/// continuous tracks' transfer receptance `Ok(NaN)` at extreme ω, a wheel set on a moving-load
+/// rail blamed wheels off the rail on the track's `response_m`, and its spectra had no limit.
+#[test]
+fn composites_name_and_bound_what_their_parts_refuse() {
+    use wheelrail::lateral::KalkerCreep;
+    use wheelrail::linear::WheelSet;
+    use wheelrail::spectrum::{BandSpectrum, Reference};
+    use wheelrail::track::{
+        EulerBernoulliTrack, MovingLoadRail, TimoshenkoTrack, TransferReceptance,
+    };
+    let creep = KalkerCreep::new(&presets::hertz(), 1e5, 8.1e10).unwrap();
+    for w in [5e-324, 1e-320] {
+        assert_eq!(named(creep.receptance(w, 30.0)), "omega_rad_per_s", "{w:e}");
+    }
+    let tracks: [&dyn TransferReceptance; 2] = [
+        &TimoshenkoTrack::standard(),
+        &EulerBernoulliTrack::standard(),
+    ];
+    for t in tracks {
+        for w in [5e-324, 1e-300, 1e-30, 1e30, 1e300, -1e300, f64::MAX] {
+            for (a, b) in [(0.0, 0.0), (0.0, 2.5)] {
+                match t.transfer_receptance_m_per_n(w, a, b) {
+                    Ok(v) => assert!(v.re.is_finite() && v.im.is_finite(), "{w:e}: {v}"),
+                    Err(e) => assert_eq!(e.parameter(), Some("omega_rad_per_s"), "{e}"),
+                }
+            }
+        }
+    }
+    let rail = MovingLoadRail::builder()
+        .bays(20)
+        .max_frequency_hz(1000.0)
+        .build()
+        .unwrap();
+    let wheel = RigidWheel::default();
+    // 20 bays of 0.6 m: a wheel 100 m from the middle is off the rail
+    let set = WheelSet::new(&wheel, &rail, 1.4e9, vec![0.0, 100.0]).unwrap();
+    assert_eq!(
+        named(set.forces(6000.0, &[1.0.into(), 1.0.into()])),
+        "positions_m[1]"
+    );
+    let set = WheelSet::new(&wheel, &rail, 1.4e9, vec![0.0, 2.5, 5.0, 7.5]).unwrap();
+    let bands = BandSet::new(50.0, 5000.0).unwrap();
+    let r = BandSpectrum::from_levels_db(bands, vec![0.0; bands.len()], Reference::Displacement)
+        .unwrap();
+    match set.force_spectra(&r, 30.0) {
+        Err(Error::TooLarge { name, .. }) => assert_eq!(name, "positions_m"),
+        other => panic!("{:?}", other.map(|s| s.len())),
+    }
+}
