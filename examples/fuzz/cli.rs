@@ -3,7 +3,10 @@
 //! its kind (`docs/scenario.json`, `docs/scenario_bogie.json` for `wheels`,
 //! `docs/scenario_lateral.json` for `lateral`), and `wheelrail run` runs it. The command line
 //! cannot be cancelled, so a run must stay within the CPU budget (its CPU measured as the
-//! waited-for child's); it must exit 0, 1 or 2, and its error must be short and not empty.
+//! waited-for child's) or, for a document whose work the guide documents as longer, within that
+//! documented time: a fit of a `discrete` target is documented as "a few seconds" (it evaluates
+//! the Floquet receptance some 500–1500 times and draws its progress), and is allowed
+//! [`DOCUMENTED_FIT_S`]. A run must exit 0, 1 or 2, and its error must be short and not empty.
 //!
 //! The binary is `$WHEELRAIL_BIN`, or `wheelrail` next to the `examples` folder of this
 //! executable (`cargo build --release --features cli --bin wheelrail` with the same target
@@ -173,8 +176,22 @@ pub fn run(bin: &Path, doc: &str, tag: &str) -> std::io::Result<Outcome> {
     Ok(out)
 }
 
+/// CPU seconds allowed to a run whose document fits a discrete track (documented as a few
+/// seconds in docs/scenario.md).
+pub const DOCUMENTED_FIT_S: f64 = 10.0;
+
+/// The CPU budget of a run of `doc`: [`DOCUMENTED_FIT_S`] for a discrete-track fit, else the
+/// harness's budget.
+pub fn budget_s(doc: &Value) -> f64 {
+    if doc["track"]["fit"]["target"].get("discrete").is_some() {
+        DOCUMENTED_FIT_S
+    } else {
+        CPU_BUDGET_S
+    }
+}
+
 /// The findings of one run: a panic or a signal, the CPU budget, the error text.
-pub fn judge(cx: &mut Cx, call: &str, o: &Outcome) {
+pub fn judge(cx: &mut Cx, call: &str, o: &Outcome, budget_s: f64) {
     let last = o
         .stderr
         .lines()
@@ -183,7 +200,7 @@ pub fn judge(cx: &mut Cx, call: &str, o: &Outcome) {
         .unwrap_or("");
     let last: String = last.chars().take(300).collect();
     cx.tally(call, o.code == Some(0));
-    if o.killed || o.cpu_s > CPU_BUDGET_S {
+    if o.killed || o.cpu_s > budget_s {
         let how = if o.killed { "killed after" } else { "took" };
         cx.find(
             Kind::Slow,
@@ -235,7 +252,7 @@ pub fn cli(cx: &mut Cx) {
         println!("  cli {call}: {doc}");
     }
     match run(bin, &doc.to_string(), &cx.case.to_string()) {
-        Ok(o) => judge(cx, &call, &o),
+        Ok(o) => judge(cx, &call, &o, budget_s(&doc)),
         Err(e) => cx.find(
             Kind::Abort,
             &call,
@@ -253,7 +270,7 @@ pub fn probe_all(cx: &mut Cx) -> Vec<(String, f64)> {
         let call = format!("wheelrail_run(docs/scenario.md:{}:{})", b.line, b.kind);
         match run(bin, &doc.to_string(), &format!("probe{i}")) {
             Ok(o) => {
-                judge(cx, &call, &o);
+                judge(cx, &call, &o, budget_s(&doc));
                 table.push((format!("{call} exit {:?}", o.code), o.cpu_s));
             }
             Err(e) => cx.find(

@@ -273,7 +273,7 @@ impl ContactLaw for Hertz {
                 "gives a static compression that over- or underflows for this Hertz constant",
             ));
         }
-        Ok(d0)
+        crate::contact::check_static_compression(preload_n, d0)
     }
 }
 

@@ -88,7 +88,7 @@ impl ContactLaw for LinearContact {
                 "gives a non-finite compression for this stiffness",
             ));
         }
-        Ok(d)
+        crate::contact::check_static_compression(preload_n, d)
     }
 
     fn can_separate(&self) -> bool {

@@ -556,7 +556,7 @@ impl ContactLaw for MattressContact {
                 "gives a non-finite compression for this stiffness",
             ));
         }
-        Ok(d)
+        crate::contact::check_static_compression(preload_n, d)
     }
     fn force_at(&self, compression_m: f64, t_s: f64) -> f64 {
         self.state(compression_m, t_s).force_n

@@ -173,3 +173,21 @@ impl<C: ContactLaw + ?Sized> ContactLaw for &C {
         (**self).static_compression_at(preload_n, t_s)
     }
 }
+
+/// A static compression `d0` of the crate's laws must lie within
+/// [`MAX_DISPLACEMENT_M`](crate::limits::MAX_DISPLACEMENT_M): beyond it no run, roughness or
+/// defect of the crate is meant to work (a soft law under a heavy preload gives kilometres).
+pub(crate) fn check_static_compression(preload_n: f64, d0: f64) -> Result<f64> {
+    if d0.abs() <= crate::limits::MAX_DISPLACEMENT_M {
+        Ok(d0)
+    } else {
+        Err(Error::param(
+            "preload_n",
+            preload_n,
+            format!(
+                "gives a static compression of {d0:e} m for this law, beyond {:e} m (limits::MAX_DISPLACEMENT_M)",
+                crate::limits::MAX_DISPLACEMENT_M
+            ),
+        ))
+    }
+}

@@ -153,18 +153,27 @@ impl<'a> LinearCoupling<'a> {
         Ok(t)
     }
 
-    /// The wheel's and the track's receptances at `omega` must be finite: a user's model that
-    /// returns ±∞ or NaN is named as the one at fault, before its value is lost in `S`.
+    /// The wheel's and the track's receptances at `omega` must be finite. Within the crate's
+    /// frequencies ([`FREQUENCY_HZ`](crate::limits::FREQUENCY_HZ)), where every model of the
+    /// crate is finite, a model that returns ±∞ or NaN is named as the one at fault (a user's
+    /// model, before its value is lost in `S`); outside them (a free wheel at 0 Hz) the
+    /// frequency is.
     fn check_models(&self, omega: f64) -> Result<()> {
         for (name, a) in [
             ("wheel", self.wheel.receptance(omega)),
             ("track", self.track.receptance(omega)),
         ] {
             if !(a.re.is_finite() && a.im.is_finite()) {
-                return Err(Error::input(
-                    name,
-                    format!("its receptance at {omega:e} rad/s is {a:e} m/N, must be finite"),
-                ));
+                let reason = format!("the {name}'s receptance there is {a:e} m/N");
+                let f_hz = omega / (2.0 * std::f64::consts::PI);
+                return Err(if crate::limits::FREQUENCY_HZ.contains(&f_hz) {
+                    Error::input(
+                        name,
+                        format!("its receptance at {omega:e} rad/s is {a:e} m/N, must be finite"),
+                    )
+                } else {
+                    Error::param("omega_rad_per_s", omega, reason)
+                });
             }
         }
         Ok(())

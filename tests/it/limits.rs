@@ -514,6 +514,9 @@ fn static_compressions_take_the_run_preloads() {
     }
     let d = h.static_compression(1e8).unwrap();
     assert!(d.is_finite() && h.force(d).is_finite());
+    // a compression beyond MAX_DISPLACEMENT_M (the soft Hertz constant 1e3 under 100 MN: 2 km)
+    let soft = wheelrail::contact::Hertz::new(1e3).unwrap();
+    assert_eq!(named(soft.static_compression(1e8)), "preload_n");
     let lin = LinearContact::new(1e9, 0.0).unwrap();
     assert_eq!(named(lin.static_compression(1.79e308)), "preload_n");
 }
@@ -540,6 +543,12 @@ fn infinite_user_receptances_are_named_at_the_linear_boundary() {
         assert_eq!(named(c.transfer(1000.0)), "track", "mass {mass:e}");
         assert_eq!(named(c.rail_spectrum(&r)), "track", "mass {mass:e}");
     }
+    // the crate's own free wheel is infinite at 0 Hz, outside the crate's frequencies: the
+    // frequency is at fault, not the wheel
+    let rigid = RigidWheel::default();
+    let c = LinearCoupling::new(&rigid, &track, 1.4e9).unwrap();
+    assert_eq!(named(c.transfer(0.0)), "omega_rad_per_s");
+    assert_eq!(named(c.transfer(5e-324)), "omega_rad_per_s");
 }
 
 /// Errors name the caller's parameter: `receptance_at` named its inner `load_m`, `fixed_at` the
