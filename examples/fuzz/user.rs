@@ -256,7 +256,7 @@ pub fn check_excitation_refused<F: Fn(f64) -> f64 + Send + Sync>(
     if cx.trace {
         println!("    the excitation's largest |r|: {worst:e} m");
     }
-    if ok && !(worst <= wheelrail::limits::MAX_DISPLACEMENT_M) {
+    if ok && (worst.is_nan() || worst > wheelrail::limits::MAX_DISPLACEMENT_M) {
         cx.find(
             Kind::BadOk,
             name,
