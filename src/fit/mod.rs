@@ -42,7 +42,6 @@
 mod data;
 mod lm;
 mod model;
-pub(crate) mod poly;
 mod report;
 mod start;
 

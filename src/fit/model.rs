@@ -4,7 +4,7 @@
 //! All quantities are in the normalised variable `s' = s/ω_n` and in units of a reference
 //! receptance, so that they are of order one.
 
-use super::poly;
+use crate::system::poly;
 use num_complex::Complex64;
 
 /// A parameter beyond this magnitude has its factor within 5e-5 of a search limit.

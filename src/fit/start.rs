@@ -1,10 +1,11 @@
 //! Starting points of a fit: a Sanathanan–Koerner linearised fit and log-spaced poles.
 
 use super::data::Data;
+use super::lstsq;
 use super::model::Poles;
-use super::{lstsq, poly};
 use crate::error::Result;
 use crate::observe::{self, Observer, Progress, Stage};
+use crate::system::poly;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 

@@ -18,44 +18,7 @@ use num_complex::Complex64;
 use realfft::{RealFftPlanner, RealToComplex};
 use std::sync::Arc;
 
-/// The state of the contact at one output sample.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[non_exhaustive]
-pub struct Sample {
-    /// Time, s.
-    pub time_s: f64,
-    /// Contact force `F`, N.
-    pub force_n: f64,
-    /// Contact compression `d = x_w − x_r − r`, m.
-    pub compression_m: f64,
-    /// Wheel displacement at the contact `x_w`, m (downward).
-    pub wheel_displacement_m: f64,
-    /// Rail displacement `x_r`, m (downward).
-    pub rail_displacement_m: f64,
-    /// The excitation `r`, m.
-    pub excitation_m: f64,
-}
-
-impl Sample {
-    /// A sample (for recorders tested outside a run).
-    pub fn new(
-        time_s: f64,
-        force_n: f64,
-        compression_m: f64,
-        wheel_displacement_m: f64,
-        rail_displacement_m: f64,
-        excitation_m: f64,
-    ) -> Self {
-        Self {
-            time_s,
-            force_n,
-            compression_m,
-            wheel_displacement_m,
-            rail_displacement_m,
-            excitation_m,
-        }
-    }
-}
+pub use crate::observe::Sample;
 
 /// What a recorder is told before a run.
 #[derive(Debug, Clone, Copy, PartialEq)]

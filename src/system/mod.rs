@@ -12,6 +12,7 @@
 //! form a rational fit produces and a [`RationalTrack`](crate::track::RationalTrack) runs.
 
 mod fixed;
+pub(crate) mod poly;
 mod rational;
 mod state_space;
 

@@ -1,9 +1,9 @@
 //! A strictly proper rational receptance (the paper's eq. 4, any order).
 
 use super::fixed::{states, states_mut, Chain4, Part};
+use super::poly;
 use super::{eigenvalues, Receptance, StateSpace};
 use crate::error::{validate, Error, Result};
-use crate::fit::poly;
 use crate::limits::{MAX_RATIONAL_ORDER, MIN_POLE_DAMPING_RATIO, RECEPTANCE_SCALE_M_PER_N};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;

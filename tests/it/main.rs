@@ -9,6 +9,7 @@
 mod common;
 
 mod allocation;
+mod architecture;
 mod cli;
 mod conformance;
 mod defects;

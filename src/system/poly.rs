@@ -1,7 +1,7 @@
 //! Real polynomial algebra for the rational fits and the exact passivity test. Coefficients are
 //! stored in ascending powers.
 
-use crate::system::eigenvalues;
+use super::eigenvalues;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 

@@ -1,0 +1,128 @@
+//! The layering of docs/architecture.md, checked on the source: no top-level module of `src/`
+//! reaches, through its `crate::…` paths, a module that reaches it back, and none uses a module
+//! on a floor above its own.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+/// The floors of docs/architecture.md, lowest first.
+const FLOORS: &[&[&str]] = &[
+    &[
+        "error", "limits", "observe", "spectrum", "special", "units", "macros",
+    ],
+    &[
+        "wheel",
+        "track",
+        "contact",
+        "system",
+        "roughness",
+        "excitation",
+        "defect",
+        "integrate",
+    ],
+    &["linear", "fit", "radiation", "presets"],
+    &["solver", "lateral"],
+    &[
+        "study",
+        "hybrid",
+        "diagnostics",
+        "csv",
+        "presets",
+        "testing",
+    ],
+    &["scenario", "config"],
+];
+
+/// Every top-level module and the top-level modules its code (not its tests or comments) names
+/// as `crate::…`.
+fn uses() -> BTreeMap<String, BTreeSet<String>> {
+    let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut stack = vec![src.clone()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            if path.extension().is_none_or(|e| e != "rs") {
+                continue;
+            }
+            let rel = path.strip_prefix(&src).unwrap();
+            let top = rel
+                .components()
+                .next()
+                .unwrap()
+                .as_os_str()
+                .to_string_lossy();
+            let top = top.trim_end_matches(".rs").to_string();
+            if top == "lib" || top == "bin" || top == "guide" {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            // the unit tests may use anything
+            let code = text.split("#[cfg(test)]\nmod tests").next().unwrap();
+            let set = g.entry(top.clone()).or_default();
+            for line in code.lines().filter(|l| !l.trim_start().starts_with("//")) {
+                for (i, _) in line.match_indices("crate::") {
+                    let name: String = line[i + 7..]
+                        .chars()
+                        .take_while(|c| c.is_ascii_lowercase() || *c == '_')
+                        .collect();
+                    if !name.is_empty() && name != top {
+                        set.insert(name);
+                    }
+                }
+            }
+        }
+    }
+    g
+}
+
+fn floor(module: &str) -> Option<usize> {
+    FLOORS.iter().position(|f| f.contains(&module))
+}
+
+#[test]
+fn modules_use_only_their_floor_and_below() {
+    let g = uses();
+    for (m, used) in &g {
+        let Some(fm) = floor(m) else {
+            panic!("module `{m}` is on no floor of docs/architecture.md")
+        };
+        for u in used {
+            // re-exported crates (`crate::nalgebra`) are not modules of the crate
+            if !g.contains_key(u) {
+                continue;
+            }
+            let fu = floor(u).unwrap_or(usize::MAX);
+            assert!(
+                fu <= fm,
+                "`{m}` (floor {fm}) uses `{u}` (floor {fu}), a floor above"
+            );
+        }
+    }
+}
+
+#[test]
+fn no_module_reaches_itself() {
+    let g = uses();
+    for start in g.keys() {
+        // every module reachable from `start`
+        let mut seen = BTreeSet::new();
+        let mut todo: Vec<&String> = g[start].iter().collect();
+        while let Some(m) = todo.pop() {
+            if !seen.insert(m.clone()) {
+                continue;
+            }
+            if let Some(next) = g.get(m) {
+                todo.extend(next.iter());
+            }
+        }
+        assert!(
+            !seen.contains(start),
+            "`{start}` reaches itself through {seen:?}"
+        );
+    }
+}
