@@ -5,7 +5,7 @@ use crate::contact::ContactLaw;
 use crate::error::{validate, Error, Result};
 use crate::excitation::Excitation;
 use crate::integrate::{Integrator, OdeSystem, Rk4};
-use crate::observe::{self, Observer, Progress, Quiet, Stage};
+use crate::observe::{Observer, Quiet};
 use crate::solver::RunSettings;
 use crate::system::StateSpaceModel;
 use crate::track::{RationalTrack, TrackModel};
@@ -302,14 +302,8 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         for i in 0..total {
             let t = i as f64 * dt;
             crate::excitation::check_value(t, excitation.displacement_m(t))?;
-            if cadence.due(self.integrator.stats(&ws).rhs_evaluations) {
-                let (stage, done, of) = if i < n_settle {
-                    (Stage::Settling, i, n_settle)
-                } else {
-                    (Stage::Recording, i - n_settle, n_rec)
-                };
-                observe::check(observer, "run", Progress::new(stage, done, of, None))?;
-            }
+            let evaluations = self.integrator.stats(&ws).rhs_evaluations;
+            cadence.report(observer, evaluations, i, (n_settle, n_rec), None)?;
             let c = sys.contact_state(t, &y);
             if !(c.fz.is_finite() && c.fy.is_finite()) {
                 return Err(Error::Diverged {

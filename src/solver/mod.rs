@@ -82,6 +82,27 @@ impl Cadence {
         }
         due
     }
+
+    /// Called once per sample `k` of a run of `n_settle` settling and `n_rec` recorded
+    /// samples: reports the stage and its progress to `observer` when a call is due.
+    pub(crate) fn report<O: Observer + ?Sized>(
+        &mut self,
+        observer: &mut O,
+        evaluations: u64,
+        k: u64,
+        (n_settle, n_rec): (u64, u64),
+        sample: Option<&Sample>,
+    ) -> Result<()> {
+        if !self.due(evaluations) {
+            return Ok(());
+        }
+        let (stage, done, of) = if k >= n_settle {
+            (Stage::Recording, k - n_settle, n_rec)
+        } else {
+            (Stage::Settling, k, n_settle)
+        };
+        observe::check(observer, "run", Progress::new(stage, done, of, sample))
+    }
 }
 
 /// The generic interaction solver: a wheel, a track and a contact law, stepped by an
@@ -422,18 +443,7 @@ where
                 if recording {
                     recorder.record(&sample);
                 }
-                if cadence.due(work) {
-                    let (stage, done, of) = if recording {
-                        (Stage::Recording, k - n_settle, n_rec)
-                    } else {
-                        (Stage::Settling, k, n_settle)
-                    };
-                    observe::check(
-                        observer,
-                        "run",
-                        Progress::new(stage, done, of, Some(&sample)),
-                    )?;
-                }
+                cadence.report(observer, work, k, (n_settle, n_rec), Some(&sample))?;
             }
             if let Some(e) = failed {
                 return Err(e);

@@ -6,7 +6,7 @@ use crate::excitation::{check_finite, Excitation};
 use crate::integrate::{Integrator, OdeSystem};
 use crate::limits::MAX_STATES;
 use crate::linear::MAX_WHEELS;
-use crate::observe::{self, Observer, Progress, Quiet, Stage};
+use crate::observe::{Observer, Quiet};
 use crate::system::{StateSpace, StateSpaceModel};
 use crate::track::MovingLoadRail;
 use crate::wheel::WheelModel;
@@ -251,24 +251,7 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
             crate::limits::MAX_RECORDED_SAMPLES,
             "recorded samples",
         )?;
-        // the static state: the rail under every preload, each wheel at rest on its contact
-        let d0 = self.contact.static_compression_at(w, 0.0)?;
-        let mut y = vec![0.0; sys.dim()];
-        for x in &x0 {
-            let unit = self.rail.unit_static_at(*x)?;
-            for (yi, u) in y[..nr].iter_mut().zip(&unit) {
-                *yi += w * u;
-            }
-        }
-        for i in 0..n {
-            let x_r = self.rail.displacement_at(x0[i], &y[..nr])
-                + self.rail.residual_compliance_m_per_n(x0[i]) * w;
-            let (_, rest) = y.split_at_mut(nr + i * nw);
-            self.wheel.rest_state(
-                x_r + d0 + excitations[i].displacement_m(0.0),
-                &mut rest[..nw],
-            );
-        }
+        let mut y = self.static_state(&sys, excitations)?;
         let mut ws = self.integrator.workspace(sys.dim());
         let mut forces = vec![Vec::with_capacity(n_rec as usize); n];
         let mut f = [0.0; MAX_WHEELS];
@@ -278,14 +261,8 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
             for e in excitations {
                 crate::excitation::check_value(t, e.displacement_m(t))?;
             }
-            if cadence.due(self.integrator.stats(&ws).rhs_evaluations) {
-                let (stage, done, of) = if step < n_settle {
-                    (Stage::Settling, step, n_settle)
-                } else {
-                    (Stage::Recording, step - n_settle, n_rec)
-                };
-                observe::check(observer, "run", Progress::new(stage, done, of, None))?;
-            }
+            let evaluations = self.integrator.stats(&ws).rhs_evaluations;
+            cadence.report(observer, evaluations, step, (n_settle, n_rec), None)?;
             sys.forces(t, &y, &mut f[..n]);
             if f[..n].iter().any(|v| !v.is_finite()) {
                 return Err(Error::Diverged {
@@ -308,6 +285,31 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
             start_time_s: n_settle as f64 * dt,
             forces_n: forces,
         })
+    }
+
+    /// The static state: the rail under every preload, each wheel at rest on its contact.
+    fn static_state(
+        &self,
+        sys: &SetSystem<'_, W, C>,
+        excitations: &[&dyn Excitation],
+    ) -> Result<Vec<f64>> {
+        let (w, x0, nr, nw) = (sys.preload_n, &sys.x0, sys.n_rail, sys.n_wheel);
+        let d0 = self.contact.static_compression_at(w, 0.0)?;
+        let mut y = vec![0.0; sys.dim()];
+        for x in x0 {
+            let unit = self.rail.unit_static_at(*x)?;
+            for (yi, u) in y[..nr].iter_mut().zip(&unit) {
+                *yi += w * u;
+            }
+        }
+        for (i, e) in excitations.iter().enumerate() {
+            let x_r = self.rail.displacement_at(x0[i], &y[..nr])
+                + self.rail.residual_compliance_m_per_n(x0[i]) * w;
+            let (_, rest) = y.split_at_mut(nr + i * nw);
+            self.wheel
+                .rest_state(x_r + d0 + e.displacement_m(0.0), &mut rest[..nw]);
+        }
+        Ok(y)
     }
 
     /// The fastest time scale of the coupled system with each contact at the stiffness of
