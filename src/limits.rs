@@ -29,7 +29,7 @@
 //! | [`MAX_FIT_ITERATIONS`] | 10⁴ | iterations of a fit's Sanathanan–Koerner and Levenberg–Marquardt stages |
 //! | [`MAX_SEEDS`] | 10⁴ | roughness realisations averaged per study point |
 //! | [`MAX_SWEEP_POINTS`] | 10⁶ | points of a sweep |
-//! | [`MAX_WHEEL_SET_WORK`] | 2²¹ ≈ 2.1e6 | bands × 64 × wheel pairs × the track's evaluation cost of one linear wheel-set spectrum without an observer (`force_spectra_observed` takes more) |
+//! | [`MAX_WHEEL_SET_WORK`] | 2²² ≈ 4.2e6 | wheel pairs (× bands × 64 for spectra) × the track's evaluation cost of a linear wheel-set call without an observer (`force_spectra_observed` takes more) |
 //! | [`MAX_RADIATION_WORK`] | 2²⁶ ≈ 6.7e7 | force lines × (wheel modes + [`RADIATION_LINE_COST`]) of one narrow-band sound power (600 000 lines with 12 modes, under a second) |
 
 //!
@@ -46,7 +46,7 @@
 //! | [`fit_rational_observed`](crate::fit::fit_rational_observed), `RationalTrack::fit_observed`, scenario builds and runs (`…_observed`), studies and sweeps | observer; [`MAX_FIT_POINTS`], [`MAX_FIT_ITERATIONS`], [`MAX_SEEDS`], [`MAX_SWEEP_POINTS`] |
 //! | [`Mattress::filter_from_profiles_observed`](crate::contact::Mattress::filter_from_profiles_observed) | observer; [`MAX_PROFILE_SAMPLES`] |
 //! | [`WheelSet::force_spectra`](crate::linear::WheelSet::force_spectra) | [`MAX_WHEEL_SET_WORK`] (bands × 64 × wheel pairs × the track's evaluation cost); `force_spectra_observed`: observer |
-//! | `WheelSet::forces`, `matrices`, `effective_rail_receptance` | at most [`MAX_WHEELS`](crate::linear::MAX_WHEELS) (n + 1) / 2 = 136 transfer receptances |
+//! | `WheelSet::forces`, `matrices`, `effective_rail_receptance` | [`MAX_WHEEL_SET_WORK`]: wheel pairs × the track's evaluation cost (16 wheels on continuous or moving-load tracks, 5 over discrete supports) |
 //! | [`DiscreteTrack`](crate::track::DiscreteTrack) receptances | Floquet integral of at most 2²⁰ points, then a direct solution of at most ±256 supports |
 //! | [`DiscreteTrack::transfer_receptance_direct`](crate::track::DiscreteTrack::transfer_receptance_direct) | at most 512 supports each side of the load (one dense solve of 1025 unknowns, about a second) |
 //! | [`MovingLoadRail`](crate::track::MovingLoadRail) build | at most 360 states; its static residual from a direct solution of at most ±256 supports, else a Floquet integral of at most 2²⁴ points for all positions together |
@@ -166,9 +166,9 @@ pub const MAX_RADIATION_WORK: usize = 1 << 26;
 /// Cost-weighted transfer-receptance evaluations of one
 /// [`WheelSet::force_spectra`](crate::linear::WheelSet::force_spectra): bands × 64 × wheel
 /// pairs × the track's [`evaluation_cost`](crate::track::TransferReceptance::evaluation_cost)
-/// (a continuous track's evaluation with the solve that uses it is about 0.4 µs: under a second
-/// of work).
-pub const MAX_WHEEL_SET_WORK: u64 = 1 << 21;
+/// (a unit is a continuous track's evaluation, about 0.25 µs; with the solve that uses it
+/// about 0.45 µs: a second of work or less).
+pub const MAX_WHEEL_SET_WORK: u64 = 1 << 22;
 /// The cost of one force line's track and contact evaluations (the Timoshenko track's
 /// wavenumbers, receptance and decay rate), in units of one wheel mode's evaluation (measured:
 /// about a microsecond against ten nanoseconds).

@@ -155,7 +155,9 @@ impl KalkerCreep {
         validate::in_limits("preload_n", preload_n, &crate::limits::PRELOAD_N)?;
         let patch = hertz.contact_patch(preload_n)?;
         let (a, b) = (patch.semi_axis_rolling_m(), patch.semi_axis_lateral_m());
-        let coefficients = KalkerCoefficients::for_semi_axes(a, b)?;
+        // the patch's shape is the Hertz law's geometry
+        let coefficients = KalkerCoefficients::for_semi_axes(a, b)
+            .map_err(|e| e.renamed("semi-axis ratio", "hertz"))?;
         let f22 = shear_modulus_pa * a * b * coefficients.c22;
         validate::positive("creep coefficient", f22)?;
         Ok(Self {

@@ -113,6 +113,25 @@ impl<'a> WheelSet<'a> {
         })
     }
 
+    /// `evaluations` transfer receptances weighed by the track's
+    /// [`evaluation_cost`](TransferReceptance::evaluation_cost) must stay within
+    /// [`MAX_WHEEL_SET_WORK`](crate::limits::MAX_WHEEL_SET_WORK): a call that cannot be
+    /// cancelled takes about a second at most.
+    fn check_work(&self, evaluations: usize) -> Result<()> {
+        let n = self.positions_m.len();
+        let work = (evaluations as u64).saturating_mul(self.track.evaluation_cost().max(1));
+        if work > crate::limits::MAX_WHEEL_SET_WORK {
+            return Err(Error::TooLarge {
+                name: "positions_m".into(),
+                value: n as f64,
+                what: "cost-weighted transfer-receptance evaluations (wheel pairs, × bands × 64 for spectra, × the track's evaluation cost; force_spectra_observed takes any number)",
+                requested: work as f64,
+                limit: crate::limits::MAX_WHEEL_SET_WORK as f64,
+            });
+        }
+        Ok(())
+    }
+
     /// The wheel positions, m.
     pub fn positions_m(&self) -> &[f64] {
         &self.positions_m
@@ -121,13 +140,29 @@ impl<'a> WheelSet<'a> {
     /// The receptance matrices at `omega` (rad/s).
     ///
     /// # Errors
-    /// A track whose transfer receptance fails; non-finite receptances.
+    /// A track whose transfer receptance fails; non-finite receptances; more work than
+    /// [`MAX_WHEEL_SET_WORK`](crate::limits::MAX_WHEEL_SET_WORK) (wheel pairs × the track's
+    /// evaluation cost: over discrete supports, at most 5 wheels).
     pub fn matrices(&self, omega: f64) -> Result<MatrixCoupling> {
+        let n = self.positions_m.len();
+        self.check_work(n * (n + 1) / 2)?;
+        self.matrices_observed(omega, &mut Quiet, Progress::new(Stage::Fitting, 0, 1, None))
+    }
+
+    /// [`WheelSet::matrices`] without the work limit, `observer` asked before each transfer
+    /// receptance (with `progress`) whether to go on.
+    fn matrices_observed<O: Observer + ?Sized>(
+        &self,
+        omega: f64,
+        observer: &mut O,
+        progress: Progress<'_>,
+    ) -> Result<MatrixCoupling> {
         let n = self.positions_m.len();
         let aw = self.wheel.receptance(omega);
         let mut rail = DMatrix::zeros(n, n);
         for i in 0..n {
             for j in 0..=i {
+                observe::check(observer, "wheel-set force spectra", progress)?;
                 // the track names its own arguments; here they are the caller's positions
                 let a = self
                     .track
@@ -156,14 +191,7 @@ impl<'a> WheelSet<'a> {
     /// # Errors
     /// As [`WheelSet::matrices`]; a roughness vector of the wrong length; a singular system.
     pub fn forces(&self, omega: f64, roughness_m: &[Complex64]) -> Result<Vec<Complex64>> {
-        let r = DVector::from_column_slice(roughness_m);
-        Ok(self
-            .matrices(omega)?
-            .response(&r)?
-            .force()
-            .iter()
-            .copied()
-            .collect())
+        forces_of(&self.matrices(omega)?, roughness_m)
     }
 
     /// The contact forces per unit rail roughness (N/m) at `omega` for a train at
@@ -176,17 +204,21 @@ impl<'a> WheelSet<'a> {
         omega: f64,
         speed_m_per_s: f64,
     ) -> Result<Vec<Complex64>> {
+        self.forces(omega, &self.rail_roughness(omega, speed_m_per_s)?)
+    }
+
+    /// The roughness under each wheel per unit rail roughness, `e^{iω x_i / V}`.
+    fn rail_roughness(&self, omega: f64, speed_m_per_s: f64) -> Result<Vec<Complex64>> {
         validate::in_limits(
             "speed_m_per_s",
             speed_m_per_s,
             &crate::limits::SPEED_M_PER_S,
         )?;
-        let r: Vec<Complex64> = self
+        Ok(self
             .positions_m
             .iter()
             .map(|x| Complex64::cis(omega * x / speed_m_per_s))
-            .collect();
-        self.forces(omega, &r)
+            .collect())
     }
 
     /// The rail receptance under wheel `k` (m/N) with the other wheels resting on the rail
@@ -251,23 +283,13 @@ impl<'a> WheelSet<'a> {
         speed_m_per_s: f64,
     ) -> Result<Vec<BandSpectrum>> {
         let n = self.positions_m.len();
-        let work = (rail_roughness.bands().len() * BAND_POINTS * n * (n + 1) / 2) as u64;
-        let work = work.saturating_mul(self.track.evaluation_cost().max(1));
-        if work > crate::limits::MAX_WHEEL_SET_WORK {
-            return Err(Error::TooLarge {
-                name: "positions_m".into(),
-                value: n as f64,
-                what: "cost-weighted transfer-receptance evaluations (bands × 64 × wheel pairs × the track's evaluation cost; force_spectra_observed takes more)",
-                requested: work as f64,
-                limit: crate::limits::MAX_WHEEL_SET_WORK as f64,
-            });
-        }
+        self.check_work(rail_roughness.bands().len() * BAND_POINTS * n * (n + 1) / 2)?;
         self.force_spectra_observed(rail_roughness, speed_m_per_s, &mut Quiet)
     }
 
-    /// As [`WheelSet::force_spectra`], for any amount of work, reporting to `observer` after
-    /// every frequency point (stage [`Fitting`](crate::observe::Stage), done and total counted in
-    /// points), which may cancel it ([`Error::Cancelled`]).
+    /// As [`WheelSet::force_spectra`], for any amount of work, asking `observer` before every
+    /// transfer receptance (stage [`Fitting`](crate::observe::Stage), done and total counted in
+    /// frequency points), which may cancel it ([`Error::Cancelled`]).
     ///
     /// # Errors
     /// As [`WheelSet::force_spectra`] but for the work limit; [`Error::Cancelled`].
@@ -290,14 +312,10 @@ impl<'a> WheelSet<'a> {
             let mut acc = vec![0.0; n];
             for p in 0..points {
                 let done = (b * points + p) as u64;
-                observe::check(
-                    observer,
-                    "wheel-set force spectra",
-                    Progress::new(Stage::Fitting, done, total, None),
-                )?;
-                let f = lo + (p as f64 + 0.5) * df;
-                let v =
-                    self.forces_for_rail_roughness(2.0 * std::f64::consts::PI * f, speed_m_per_s)?;
+                let progress = Progress::new(Stage::Fitting, done, total, None);
+                let w = 2.0 * std::f64::consts::PI * (lo + (p as f64 + 0.5) * df);
+                let m = self.matrices_observed(w, observer, progress)?;
+                let v = forces_of(&m, &self.rail_roughness(w, speed_m_per_s)?)?;
                 for (a, fi) in acc.iter_mut().zip(&v) {
                     *a += fi.norm_sqr() / points as f64;
                 }
@@ -310,4 +328,10 @@ impl<'a> WheelSet<'a> {
             .map(|m| BandSpectrum::from_mean_squares(bands, m, Reference::Force))
             .collect()
     }
+}
+
+/// The contact forces (N) of a wheel set's matrices for the roughness `r_i` (m) under each wheel.
+fn forces_of(m: &MatrixCoupling, roughness_m: &[Complex64]) -> Result<Vec<Complex64>> {
+    let r = DVector::from_column_slice(roughness_m);
+    Ok(m.response(&r)?.force().iter().copied().collect())
 }

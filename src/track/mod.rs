@@ -130,8 +130,8 @@ pub trait TransferReceptance {
         response_m: f64,
     ) -> crate::Result<Complex64>;
 
-    /// The typical cost of one evaluation, in units of a continuous track's (a Timoshenko
-    /// track's closed form, about a quarter of a microsecond): what the calls that cannot be cancelled
+    /// The cost of one evaluation (at the slow end of its frequencies), in units of a
+    /// continuous track's (a Timoshenko track's closed form, about a quarter of a microsecond): what the calls that cannot be cancelled
     /// ([`WheelSet::force_spectra`](crate::linear::WheelSet::force_spectra)) weigh their work
     /// by before they start. 1 unless a track says otherwise.
     fn evaluation_cost(&self) -> u64 {
@@ -213,16 +213,18 @@ impl TransferReceptance for DiscreteTrack {
     ) -> crate::Result<Complex64> {
         self.transfer_receptance(omega_rad_per_s, load_m, response_m)
     }
-    /// The Floquet integral's thousands of points: measured on the standard track, 0.12 ms
-    /// (5 kHz) to 5.6 ms (50 Hz) per evaluation, 0.85 ms on average over 50 Hz – 5 kHz, against
-    /// 0.24 µs for the Timoshenko track's closed form.
+    /// The Floquet integral's thousands to a million points: measured on the standard track,
+    /// 0.12 ms (5 kHz) to 5.6 ms (50 Hz) per evaluation, 0.85 ms on average over 50 Hz – 5 kHz,
+    /// and about 50 ms where its waves hardly decay (16 wheels took 7 s at one frequency),
+    /// against 0.24 µs for the Timoshenko track's closed form: counted at the slow end, so that
+    /// a call that cannot be cancelled stays within about a second wherever it is asked.
     fn evaluation_cost(&self) -> u64 {
         DISCRETE_EVALUATION_COST
     }
 }
 
-/// [`TransferReceptance::evaluation_cost`] of a [`DiscreteTrack`].
-const DISCRETE_EVALUATION_COST: u64 = 4000;
+/// [`TransferReceptance::evaluation_cost`] of a [`DiscreteTrack`]: about 60 ms of 0.24 µs.
+const DISCRETE_EVALUATION_COST: u64 = 1 << 18;
 
 /// A track modelled as an infinite waveguide, with free-wave wavenumbers and a decay rate.
 pub trait WaveguideTrack: Receptance {

@@ -339,7 +339,15 @@ impl MovingLoadRail {
     pub fn residual_compliance_m_per_n(&self, x: f64) -> f64 {
         let d = self.spec.foundation.spacing_m();
         let n = self.residual.len();
-        let u = ((x - self.middle_support_m()) / d).rem_euclid(1.0) * n as f64;
+        let from_middle = x - self.middle_support_m();
+        let bays = from_middle / d;
+        // near f64::MAX the count of bays overflows; the offset in the bay does not
+        let in_bay = if bays.is_finite() {
+            bays.rem_euclid(1.0)
+        } else {
+            from_middle.rem_euclid(d) / d
+        };
+        let u = in_bay * n as f64;
         let i = (u.floor() as usize).min(n - 1);
         let frac = u - i as f64;
         self.residual[i] * (1.0 - frac) + self.residual[(i + 1) % n] * frac
@@ -708,16 +716,16 @@ impl super::TransferReceptance for MovingLoadRail {
     }
 
     /// One dense complex factorisation of the modes and sleepers per evaluation: counted as
-    /// `(modes + sleepers)³ / 128` continuous-track evaluations (measured, on a loaded machine:
-    /// 15 000–24 000 for the default 60 bays to 5 kHz, counted 39 065; 180–253 for 20 bays to
-    /// 1 kHz, counted 335).
+    /// `(modes + sleepers)³ / 256` continuous-track evaluations (measured, on a loaded machine:
+    /// 15 000–24 000 for the default 60 bays to 5 kHz, counted 19 533; 180–253 for 20 bays to
+    /// 1 kHz, counted 168).
     fn evaluation_cost(&self) -> u64 {
         let sleepers = if self.sleeper.is_some() {
             self.supports() as u64
         } else {
             0
         };
-        1 + (self.n() as u64 + sleepers).pow(3) / 128
+        1 + (self.n() as u64 + sleepers).pow(3) / 256
     }
 }
 

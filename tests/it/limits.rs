@@ -379,6 +379,21 @@ fn wheel_set_spectra_on_a_discrete_track_are_bounded_or_cancellable() {
         .force_spectra_observed(&r, 30.0, &mut wheelrail::observe::Quiet)
         .unwrap();
     assert_eq!(a, b);
+    // over discrete supports a single frequency of 16 wheels took 7 s: refused without an
+    // observer, cancellable within one transfer receptance with one
+    let set = WheelSet::new(
+        &wheel,
+        &discrete,
+        1.4e9,
+        (0..16).map(|i| 2.5 * i as f64).collect(),
+    )
+    .unwrap();
+    match set.forces(6000.0, &[1.0.into(); 16]) {
+        Err(Error::TooLarge { name, .. }) => assert_eq!(name, "positions_m"),
+        other => panic!("{:?}", other.map(|s| s.len())),
+    }
+    let few = WheelSet::new(&wheel, &discrete, 1.4e9, vec![0.0, 2.5, 5.0]).unwrap();
+    assert_eq!(few.forces(6000.0, &[1.0.into(); 3]).unwrap().len(), 3);
 }
 
 /// The direct solution of a discrete track is one dense solve: its size is limited so that it
@@ -666,6 +681,7 @@ fn composites_name_and_bound_what_their_parts_refuse() {
         named(set.forces(6000.0, &[1.0.into(), 1.0.into()])),
         "positions_m[1]"
     );
+    let rail = MovingLoadRail::builder().build().unwrap();
     let set = WheelSet::new(&wheel, &rail, 1.4e9, vec![0.0, 2.5, 5.0, 7.5]).unwrap();
     let bands = BandSet::new(50.0, 5000.0).unwrap();
     let r = BandSpectrum::from_levels_db(bands, vec![0.0; bands.len()], Reference::Displacement)
@@ -674,4 +690,44 @@ fn composites_name_and_bound_what_their_parts_refuse() {
         Err(Error::TooLarge { name, .. }) => assert_eq!(name, "positions_m"),
         other => panic!("{:?}", other.map(|s| s.len())),
     }
+}
+
+/// Found by the 10⁵-case run of the extended harness (seed 101): the moving-load rail's
+/// residual compliance was NaN at x = f64::MAX (its count of bays overflowed), and a creep law
+/// on a patch beyond Kalker's table named the inner `semi-axis ratio`, not the Hertz law.
+#[test]
+fn extreme_positions_and_patch_shapes_are_handled() {
+    use wheelrail::contact::{ContactGeometry, Hertz};
+    use wheelrail::lateral::KalkerCreep;
+    use wheelrail::track::MovingLoadRail;
+    let rail = MovingLoadRail::builder()
+        .bays(8)
+        .max_frequency_hz(500.0)
+        .build()
+        .unwrap();
+    for x in [f64::MAX, -f64::MAX, 1e300, 0.3] {
+        let c = rail.residual_compliance_m_per_n(x);
+        assert!(c.is_finite() && c >= 0.0, "{x:e}: {c:e}");
+    }
+    let mut refused = 0;
+    for rail_radius in [0.3, 3.0, 30.0, 300.0, 1000.0, f64::INFINITY, 1e-3] {
+        let Ok(g) = ContactGeometry::builder()
+            .wheel_rolling_radius_m(0.46)
+            .rail_transverse_radius_m(rail_radius)
+            .build()
+        else {
+            continue;
+        };
+        let Ok(h) = Hertz::from_geometry(&g) else {
+            continue;
+        };
+        if let Err(e) = KalkerCreep::new(&h, 1e5, 8.1e10) {
+            assert_eq!(e.parameter(), Some("hertz"), "{e}");
+            refused += 1;
+        }
+    }
+    assert!(
+        refused > 0,
+        "no patch beyond the table: the test tests nothing"
+    );
 }
