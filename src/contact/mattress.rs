@@ -79,14 +79,22 @@ impl Mattress {
     /// surfaces and the same patch length at that load (cells of 0.1 mm).
     ///
     /// # Errors
-    /// A Hertz contact without geometry (its patch is unknown); a preload it cannot carry.
+    /// A Hertz contact without geometry (its patch is unknown); a preload it cannot carry; a
+    /// geometry whose matched radius or stiffness leaves the mattress's ranges (named `hertz`).
     pub fn matched(hertz: &Hertz, preload_n: f64) -> Result<Self> {
         let patch = hertz.contact_patch(preload_n)?;
         let a = patch.semi_axis_rolling_m();
         let d = hertz.static_compression(preload_n)?;
         let r = a * a / (2.0 * d);
         let k = 3.0 * hertz.hertz_constant() / (4.0 * (2.0 * r).sqrt());
-        Self::new(k, r, 1e-4)
+        // the radius and stiffness follow from the Hertz law's geometry (the radius does not
+        // depend on the preload), not from a parameter of the caller's
+        Self::new(k, r, 1e-4).map_err(|e| {
+            Error::input(
+                "hertz",
+                format!("its patch gives a mattress outside the mattress's ranges: {e}"),
+            )
+        })
     }
 
     /// The same mattress on a grid of `cell_m`.

@@ -731,3 +731,32 @@ fn extreme_positions_and_patch_shapes_are_handled() {
         "no patch beyond the table: the test tests nothing"
     );
 }
+
+/// A mattress matched to a Hertz law whose patch radius leaves the mattress's ranges names the
+/// Hertz law (it named its inner `radius_m`; seed 102 of the extended harness).
+#[test]
+fn a_matched_mattress_names_the_hertz_law() {
+    use wheelrail::contact::{ContactGeometry, Hertz, Mattress};
+    let mut refused = 0;
+    for r in [1e-3, 2e-3, 5e-3, 0.46] {
+        let Ok(g) = ContactGeometry::builder()
+            .wheel_rolling_radius_m(r)
+            .rail_transverse_radius_m(r)
+            .build()
+        else {
+            continue;
+        };
+        let Ok(h) = Hertz::from_geometry(&g) else {
+            continue;
+        };
+        if let Err(e) = Mattress::matched(&h, 1e5) {
+            assert_eq!(e.parameter(), Some("hertz"), "{r:e}: {e}");
+            refused += 1;
+        }
+    }
+    assert!(
+        refused > 0,
+        "no geometry out of the mattress's ranges: the test tests nothing"
+    );
+    assert!(Mattress::matched(&presets::hertz(), 1e5).is_ok());
+}
