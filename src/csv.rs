@@ -27,6 +27,9 @@ use crate::roughness::RoughnessSpectrum;
 use crate::spectrum::BandSpectrum;
 use std::fmt::Write as _;
 
+/// Columns of a CSV table's header at most.
+const MAX_COLUMNS: usize = 1024;
+
 /// Rows of a CSV table at most (a profile of `MAX_FFT_SAMPLES` samples fits).
 const MAX_ROWS: usize = crate::limits::MAX_FFT_SAMPLES;
 
@@ -50,6 +53,13 @@ fn columns(
     // a byte-order mark (spreadsheets write one) is not part of the first column's name
     let header = header.trim_start_matches('\u{feff}');
     let shown = crate::error::quoted(header);
+    // a header of millions of empty columns would take gigabytes of names
+    if header.split(',').nth(MAX_COLUMNS).is_some() {
+        return Err(Error::input(
+            table,
+            format!("the header has more than {MAX_COLUMNS} columns"),
+        ));
+    }
     let names: Vec<String> = header
         .split(',')
         .map(|h| h.trim().trim_matches('"').to_ascii_lowercase())
@@ -76,6 +86,7 @@ fn columns(
         which.push(a);
         index.push(c);
     }
+    let last = index.iter().copied().max().unwrap_or(0);
     let mut out = vec![Vec::new(); wanted.len()];
     for (line, row) in lines {
         if out[0].len() >= max_rows {
@@ -94,7 +105,8 @@ fn columns(
                 ),
             ));
         }
-        let cells: Vec<&str> = row.split(',').map(str::trim).collect();
+        // only the cells up to the last wanted column are kept
+        let cells: Vec<&str> = row.split(',').map(str::trim).take(last + 1).collect();
         for (k, &c) in index.iter().enumerate() {
             let name = &names[c];
             let cell = cells.get(c).ok_or_else(|| {

@@ -211,7 +211,16 @@ impl KalkerCreep {
             speed_m_per_s,
             &crate::limits::SPEED_M_PER_S,
         )?;
-        Ok(self.force_unchecked(normal_force_n, sliding_m_per_s, speed_m_per_s))
+        let f = self.force_unchecked(normal_force_n, sliding_m_per_s, speed_m_per_s);
+        if !f.is_finite() {
+            // an unsaturated law under a huge sliding speed, or μN overflowing
+            return Err(Error::param(
+                "sliding_m_per_s",
+                sliding_m_per_s,
+                format!("gives a creep force of {f:e} N under {normal_force_n:e} N"),
+            ));
+        }
+        Ok(f)
     }
 
     /// [`KalkerCreep::creep_force_n`] for checked inputs (the solver's).

@@ -288,6 +288,13 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         let plan = crate::solver::checked_plan(&self.integrator, &sys, settings)?;
         let mut y = sys.rest_state();
         let mut ws = self.integrator.workspace(sys.dim());
+        // five channels kept per sample: checked before anything is allocated
+        crate::limits::check(
+            "duration_s",
+            usize::try_from(n_rec).unwrap_or(usize::MAX),
+            crate::limits::MAX_RECORDED_SAMPLES,
+            "recorded samples",
+        )?;
         let n = usize::try_from(n_rec).unwrap_or(usize::MAX);
         let mut run = LateralRun {
             sample_rate_hz: fs,

@@ -760,3 +760,45 @@ fn a_matched_mattress_names_the_hertz_law() {
     );
     assert!(Mattress::matched(&presets::hertz(), 1e5).is_ok());
 }
+
+/// Found by an outside harness (helper, this stop): the lateral run allocated its five records
+/// before checking them against `MAX_RECORDED_SAMPLES` (34 GB asked, the process aborted); the
+/// CSV readers kept a name per header column and a cell per row column (a header of 1.5e8
+/// commas asked 6 GB); an unsaturated creep law returned `Ok(inf)`.
+#[test]
+fn lateral_records_csv_columns_and_creep_forces_are_bounded() {
+    use wheelrail::csv::profile_from_csv;
+    use wheelrail::excitation::Smooth;
+    use wheelrail::fit::FitOptions;
+    use wheelrail::lateral::{CoupledWheel, KalkerCreep, LateralSolver, LateralTrack};
+    let o = FitOptions::default();
+    let creep = KalkerCreep::new(&presets::hertz(), 1e5, 8.1e10).unwrap();
+    let track = LateralTrack::standard().fit(&o, &o, &o).unwrap().0;
+    let wheel = CoupledWheel::rigid(600.0, 600.0).unwrap();
+    let solver = LateralSolver::new(wheel, track, presets::hertz(), creep, 30.0).unwrap();
+    let st = RunSettings::builder()
+        .preload_n(1e5)
+        .sample_rate_hz(1e6)
+        .duration_s(4295.0)
+        .build()
+        .unwrap();
+    match solver.run(&Smooth, &st) {
+        Err(Error::TooLarge { name, .. }) => assert_eq!(name, "duration_s"),
+        other => panic!("{:?}", other.map(|r| r.len())),
+    }
+    let wide = format!("distance_m,displacement_m{}\n0,0\n", ",".repeat(5000));
+    assert!(profile_from_csv(&wide).is_err());
+    let long_row = format!(
+        "distance_m,displacement_m\n0,1e-6{}\n",
+        ",".repeat(1_000_000)
+    );
+    let (x, r) = profile_from_csv(&long_row).unwrap();
+    assert_eq!((x, r), (vec![0.0], vec![1e-6]));
+    let free = creep.without_saturation();
+    assert_eq!(
+        named(free.creep_force_n(1e5, 1e300, 1e-6)),
+        "sliding_m_per_s"
+    );
+    let mu = creep.with_friction_coefficient(10.0).unwrap();
+    assert!(mu.creep_force_n(1.7e308, 1e-3, 30.0).is_err());
+}
