@@ -622,6 +622,19 @@ impl Accumulator {
         r_rms: f64,
         d0: f64,
     ) -> Result<StudyResult> {
+        // a preload near the least normal number gives a static deflection whose ratios to
+        // the roughness and the peak force overflow: refused, not returned as ∞
+        let ratio = r_rms / d0;
+        if !(ratio.is_finite() && self.peak.is_finite()) {
+            return Err(Error::param(
+                "preload_n",
+                w,
+                format!(
+                    "gives a static deflection of {d0:e} m: the ratios r_rms/d0 = {ratio:e} and peak/W = {:e} are not finite",
+                    self.peak
+                ),
+            ));
+        }
         let avg = |x: Vec<f64>| x.into_iter().map(|m| m / seeds as f64).collect();
         let nonlinear = BandSpectrum::from_mean_squares(bands, avg(self.nl), Reference::Force)?;
         let linear = BandSpectrum::from_mean_squares(bands, avg(self.lin), Reference::Force)?;

@@ -802,3 +802,36 @@ fn lateral_records_csv_columns_and_creep_forces_are_bounded() {
     let mu = creep.with_friction_coefficient(10.0).unwrap();
     assert!(mu.creep_force_n(1.7e308, 1e-3, 30.0).is_err());
 }
+
+/// A roughness study at the least normal preload returned `Ok` with `ratio()` and
+/// `peak_force_ratio()` infinite (outside check, this stop): refused naming the preload.
+#[test]
+fn a_study_at_a_subnormal_deflection_is_refused() {
+    use wheelrail::contact::LinearContact;
+    use wheelrail::roughness::PaperRoughness;
+    use wheelrail::study::{RoughnessStudy, StudyCase, StudyConfig};
+    let config = StudyConfig::builder()
+        .sample_rate_hz(16384.0)
+        .duration_s(0.25)
+        .settle_s(0.0)
+        .seeds(1)
+        .build()
+        .unwrap();
+    let study = RoughnessStudy::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        LinearContact::new(1.4e9, 0.0).unwrap(),
+        Rk4::default(),
+        config,
+    );
+    let case = StudyCase::new(
+        PaperRoughness::Moderate.spectrum(30.0).unwrap(),
+        f64::MIN_POSITIVE,
+        30.0,
+    )
+    .unwrap();
+    match study.run_case(&case, 0) {
+        Ok(r) => assert!(r.ratio().is_finite() && r.peak_force_ratio().is_finite()),
+        Err(e) => assert_eq!(e.parameter(), Some("preload_n"), "{e}"),
+    }
+}
