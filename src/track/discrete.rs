@@ -494,29 +494,13 @@ impl DiscreteTrack {
         omega_rad_per_s: f64,
         offsets_m: &[f64],
     ) -> Result<Vec<Complex64>> {
-        let w = Self::working_omega(omega_rad_per_s);
-        let g = self.free_rail(w);
-        let ks = self.foundation.support_stiffness(w);
-        let mut last: Option<Vec<Complex64>> = None;
-        let mut half = 16usize;
-        while half <= 256 {
-            let values = self.direct_values(&g, ks, half, offsets_m)?;
-            if let Some(prev) = &last {
-                let settled = values
-                    .iter()
-                    .zip(prev)
-                    .all(|(a, b)| (a - b).norm() <= 10.0 * TOLERANCE * a.norm());
-                if settled && values.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
-                    return Ok(values);
-                }
-            }
-            last = Some(values);
-            half *= 2;
-        }
-        Err(Error::input(
-            "omega_rad_per_s",
-            "the support reactions did not settle within ±256 supports",
-        ))
+        self.direct_settled(omega_rad_per_s, offsets_m, false)
+            .map_err(|_| {
+                Error::input(
+                    "omega_rad_per_s",
+                    "the support reactions did not settle within ±256 supports",
+                )
+            })
     }
 
     /// As [`DiscreteTrack::point_receptances_direct`], each offset settling on its own with the
@@ -527,23 +511,43 @@ impl DiscreteTrack {
         omega_rad_per_s: f64,
         offsets_m: &[f64],
     ) -> Result<Vec<Complex64>> {
+        self.direct_settled(omega_rad_per_s, offsets_m, true)
+    }
+
+    /// The direct solution doubled from ±16 to ±256 supports until the values settle: all
+    /// together without a floor, or (`each`) each on its own with the rounding floor.
+    fn direct_settled(
+        &self,
+        omega_rad_per_s: f64,
+        offsets_m: &[f64],
+        each: bool,
+    ) -> Result<Vec<Complex64>> {
         let w = Self::working_omega(omega_rad_per_s);
         let g = self.free_rail(w);
         let ks = self.foundation.support_stiffness(w);
-        let floor = 1e-13 * g.at(0.0).norm();
+        let floor = if each { 1e-13 * g.at(0.0).norm() } else { 0.0 };
         let mut settled: Vec<Option<Complex64>> = vec![None; offsets_m.len()];
         let mut last: Option<Vec<Complex64>> = None;
         let mut half = 16usize;
         while half <= 256 {
             let values = self.direct_values(&g, ks, half, offsets_m)?;
             if let Some(prev) = &last {
-                for ((s, a), b) in settled.iter_mut().zip(&values).zip(prev) {
-                    if s.is_none() && (a - b).norm() <= 10.0 * TOLERANCE * a.norm() + floor {
-                        *s = Some(*a);
+                let close = |a: &Complex64, b: &Complex64| {
+                    (a - b).norm() <= 10.0 * TOLERANCE * a.norm() + floor
+                };
+                if each {
+                    for ((s, a), b) in settled.iter_mut().zip(&values).zip(prev) {
+                        if s.is_none() && close(a, b) {
+                            *s = Some(*a);
+                        }
                     }
+                } else if values.iter().zip(prev).all(|(a, b)| close(a, b))
+                    && values.iter().all(|v| v.re.is_finite() && v.im.is_finite())
+                {
+                    return Ok(values);
                 }
             }
-            if settled.iter().all(Option::is_some) {
+            if each && settled.iter().all(Option::is_some) {
                 return Ok(settled.into_iter().flatten().collect());
             }
             last = Some(values);
