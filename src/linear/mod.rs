@@ -141,8 +141,9 @@ impl<'a> LinearCoupling<'a> {
     /// (e.g. `S = 0` at an undamped resonance, or a free wheel at `ω = 0`).
     pub fn transfer(&self, omega: f64) -> Result<Transfer> {
         validate::non_negative("omega_rad_per_s", omega)?;
-        self.check_models(omega)?;
-        let t = self.transfer_unchecked(omega);
+        let (aw, ar) = (self.wheel.receptance(omega), self.track.receptance(omega));
+        check_models(omega, aw, ar)?;
+        let t = self.transfer_from(aw, ar);
         if !t.is_finite() {
             return Err(Error::param(
                 "omega_rad_per_s",
@@ -153,34 +154,21 @@ impl<'a> LinearCoupling<'a> {
         Ok(t)
     }
 
-    /// The wheel's and the track's receptances at `omega` must be finite. Within the crate's
-    /// frequencies ([`FREQUENCY_HZ`](crate::limits::FREQUENCY_HZ)), where every model of the
-    /// crate is finite, a model that returns ±∞ or NaN is named as the one at fault (a user's
-    /// model, before its value is lost in `S`); outside them (a free wheel at 0 Hz) the
-    /// frequency is.
-    fn check_models(&self, omega: f64) -> Result<()> {
-        for (name, a) in [
-            ("wheel", self.wheel.receptance(omega)),
-            ("track", self.track.receptance(omega)),
-        ] {
-            if !(a.re.is_finite() && a.im.is_finite()) {
-                let reason = format!("the {name}'s receptance there is {a:e} m/N");
-                let f_hz = omega / (2.0 * std::f64::consts::PI);
-                return Err(if crate::limits::FREQUENCY_HZ.contains(&f_hz) {
-                    Error::input(
-                        name,
-                        format!("its receptance at {omega:e} rad/s is {a:e} m/N, must be finite"),
-                    )
-                } else {
-                    Error::param("omega_rad_per_s", omega, reason)
-                });
-            }
-        }
-        Ok(())
+    /// [`check_models`] at `omega`.
+    fn check_models_at(&self, omega: f64) -> Result<()> {
+        check_models(
+            omega,
+            self.wheel.receptance(omega),
+            self.track.receptance(omega),
+        )
     }
 
     fn transfer_unchecked(&self, omega: f64) -> Transfer {
-        let (aw, ar) = (self.wheel.receptance(omega), self.track.receptance(omega));
+        self.transfer_from(self.wheel.receptance(omega), self.track.receptance(omega))
+    }
+
+    /// Eq. 3 from the wheel's and the track's receptances at one frequency.
+    fn transfer_from(&self, aw: Complex64, ar: Complex64) -> Transfer {
         let s = aw + ar + self.contact_receptance_m_per_n;
         Transfer {
             force_n_per_m: -1.0 / s,
@@ -218,7 +206,7 @@ impl<'a> LinearCoupling<'a> {
             let (lo, hi) = (band.lower_hz(), band.upper_hz());
             for i in 0..64 {
                 let f = lo + (i as f64 + 0.5) * (hi - lo) / 64.0;
-                self.check_models(2.0 * std::f64::consts::PI * f)?;
+                self.check_models_at(2.0 * std::f64::consts::PI * f)?;
             }
             return Err(Error::input(
                 "receptances",
@@ -274,6 +262,28 @@ impl<'a> LinearCoupling<'a> {
             .collect::<Result<Vec<f64>>>()?;
         BandSpectrum::from_mean_squares(bands, ms, reference)
     }
+}
+
+/// The wheel's receptance `aw` and the track's `ar` at `omega` must be finite. Within the crate's
+/// frequencies ([`FREQUENCY_HZ`](crate::limits::FREQUENCY_HZ)), where every model of the crate
+/// is finite, a model that returns ±∞ or NaN is named as the one at fault (a user's model,
+/// before its value is lost in `S`); outside them (a free wheel at 0 Hz) the frequency is.
+fn check_models(omega: f64, aw: Complex64, ar: Complex64) -> Result<()> {
+    for (name, a) in [("wheel", aw), ("track", ar)] {
+        if !(a.re.is_finite() && a.im.is_finite()) {
+            let reason = format!("the {name}'s receptance there is {a:e} m/N");
+            let f_hz = omega / (2.0 * std::f64::consts::PI);
+            return Err(if crate::limits::FREQUENCY_HZ.contains(&f_hz) {
+                Error::input(
+                    name,
+                    format!("its receptance at {omega:e} rad/s is {a:e} m/N, must be finite"),
+                )
+            } else {
+                Error::param("omega_rad_per_s", omega, reason)
+            });
+        }
+    }
+    Ok(())
 }
 
 pub(crate) fn check_displacement(s: &BandSpectrum) -> Result<()> {
