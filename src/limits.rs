@@ -15,6 +15,7 @@
 //! | [`MAX_RUN_SAMPLES`] | 2³³ ≈ 8.6e9 | output samples of one run, settling included (23 h at 102.4 kHz; streaming recorders) |
 //! | [`MAX_TOTAL_STEPS`] | 2³⁶ ≈ 6.9e10 | integrator steps of one run |
 //! | [`MAX_SUBSTEPS`] | 10⁴ | RK4 substeps per output sample |
+//! | [`MAX_INTERVAL_CONTACT_WORK`] | 2²⁵ ≈ 3.4e7 | contact-law work (forces × the law's evaluation cost) within one output interval of a time-domain run, the stretch it cannot be cancelled in (about 0.6 s of mattress cells) |
 //! | [`MAX_SYNTHESIS_SAMPLES`] | 2²³ ≈ 8.4e6 | samples of a synthesised roughness history (82 s at 102.4 kHz) |
 //! | [`MAX_FFT_SAMPLES`] | 2²³ ≈ 8.4e6 | length of one FFT (synthesis, band analysis of a record) whose prime factors are ≤ 7 |
 //! | [`MAX_FFT_SAMPLES_OTHER`] | 2²¹ ≈ 2.1e6 | length of one FFT with a larger prime factor (radix-11 and -13 passes, or Bluestein's algorithm for larger primes: several times slower per sample) |
@@ -31,7 +32,6 @@
 //! | [`MAX_SWEEP_POINTS`] | 10⁶ | points of a sweep |
 //! | [`MAX_WHEEL_SET_WORK`] | 2²² ≈ 4.2e6 | wheel pairs (× bands × 64 for spectra) × the track's evaluation cost of a linear wheel-set call without an observer (`force_spectra_observed` takes more) |
 //! | [`MAX_RADIATION_WORK`] | 2²⁶ ≈ 6.7e7 | force lines × (wheel modes + [`RADIATION_LINE_COST`]) of one narrow-band sound power (600 000 lines with 12 modes, under a second) |
-
 //!
 //! ## Calls whose work grows with their inputs
 //!
@@ -127,6 +127,13 @@ pub const MAX_RUN_SAMPLES: u64 = 1 << 33;
 pub const MAX_TOTAL_STEPS: u64 = 1 << 36;
 /// RK4 substeps per output sample, automatic or fixed.
 pub const MAX_SUBSTEPS: usize = 10_000;
+/// Contact-law work within one output interval of a time-domain run, in units of
+/// [`ContactLaw::evaluation_cost`](crate::contact::ContactLaw::evaluation_cost) (for the
+/// mattress a cell, about 20 ns): 2²⁵, about 0.6 s. An interval is the stretch a run cannot be
+/// cancelled in; a costly law (a mattress, up to 40 000 cells per force) at many substeps per
+/// sample would otherwise take minutes per sample. A run that needs more stops with an error
+/// naming `sample_rate_hz`. Laws of cost 1 (the point laws) are not counted.
+pub const MAX_INTERVAL_CONTACT_WORK: u64 = 1 << 25;
 /// Samples of a synthesised roughness time history or profile.
 pub const MAX_SYNTHESIS_SAMPLES: usize = MAX_FFT_SAMPLES;
 /// Length of one Fourier transform (a synthesis, a band analysis of a record) whose prime factors

@@ -317,6 +317,9 @@ pub fn moving_rail(cx: &mut Cx) -> Option<MovingLoadRail> {
         .speed_m_per_s(speed)
         .start_m(if cx.coin(0.8) { 0.0 } else { cx.num(0.3) })
         .damping_reference_hz(cx.extreme(0.1, &[0.1, 1e6], 500.0));
+    if cx.trace {
+        println!("  {b:?}");
+    }
     cx.call_with("MovingLoadRailBuilder::build", || b.build(), |_| vec![])
 }
 

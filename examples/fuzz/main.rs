@@ -137,7 +137,13 @@ fn run_case(seed: u64, case: u64, trace: bool) -> Cx {
             if trace {
                 println!("case {case}: family {name}, hostility {}", cx.hostility);
             }
+            let t0 = Instant::now();
             f(&mut cx);
+            // time per family, reported by --stats as "family <name>": cases, ms in all
+            let ms = t0.elapsed().as_millis() as u64;
+            let e = cx.stats.entry(format!("family {name}")).or_default();
+            e[0] += 1;
+            e[1] += ms;
             break;
         }
         pick -= w;
@@ -572,7 +578,10 @@ fn main() {
     totals.findings.extend(collect_cli_probe(&args, cli_probes));
     totals.findings.sort_by_key(|(c, f)| (*c, f.kind));
     if args.stats {
-        println!("{:<48} {:>9} {:>9} {:>9}", "call", "calls", "Ok", "Err");
+        println!(
+            "{:<48} {:>9} {:>9} {:>9}",
+            "call (family: cases, ms)", "calls", "Ok", "Err"
+        );
         for (k, v) in &totals.stats {
             println!("{k:<48} {:>9} {:>9} {:>9}", v[0], v[1], v[2]);
         }

@@ -575,9 +575,9 @@ impl ContactLaw for MattressContact {
     fn resolves_profile(&self) -> bool {
         true
     }
-    /// The cells summed per force, at most.
+    /// The cells summed per force, at most (`MAX_CELLS` each side of the patch's centre).
     fn evaluation_cost(&self) -> u64 {
-        MAX_CELLS as u64
+        2 * MAX_CELLS as u64
     }
     fn static_compression_at(&self, preload_n: f64, t_s: f64) -> Result<f64> {
         validate::finite("t_s", t_s)?;

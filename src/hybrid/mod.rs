@@ -77,7 +77,7 @@ pub fn equivalent_roughness(force: &BandSpectrum, simple: &LinearCoupling) -> Re
             Ok(f2 / g)
         })
         .collect::<Result<Vec<f64>>>()?;
-    BandSpectrum::from_mean_squares(bands, ms, Reference::Displacement)
+    BandSpectrum::response_of(bands, ms, Reference::Displacement, "force")
 }
 
 /// The narrow-band equivalent roughness `R_eq(f) = −F(f) S(f)` of complex force lines (N) at

@@ -194,6 +194,15 @@ impl<'a, V: Receptance, L: Receptance, T: Receptance> LateralCoupling<'a, V, L, 
         check_omega(omega_rad_per_s)?;
         let aw = self.wheel.receptance_matrix(omega_rad_per_s);
         let ar = self.track.receptance_matrix(omega_rad_per_s);
+        // a model's own infinite or NaN receptance is that model's, before it is lost in S
+        for (name, m) in [("wheel", &aw), ("track", &ar)] {
+            if let Some(c) = m.iter().find(|c| !(c.re.is_finite() && c.im.is_finite())) {
+                return Err(Error::input(
+                    name,
+                    format!("its receptance matrix at {omega_rad_per_s:e} rad/s holds {c}"),
+                ));
+            }
+        }
         let ac = self.contact_matrix(omega_rad_per_s)?;
         let d = |m: Matrix2<Complex64>| DMatrix::from_iterator(2, 2, m.iter().copied());
         let m = MatrixCoupling::new(d(aw), d(ar), d(ac))?;
@@ -269,8 +278,8 @@ impl<'a, V: Receptance, L: Receptance, T: Receptance> LateralCoupling<'a, V, L, 
             }
         }
         let [v, l, u, rl, ru] = ms;
-        let force = |m| BandSpectrum::from_mean_squares(bands, m, Reference::Force);
-        let disp = |m| BandSpectrum::from_mean_squares(bands, m, Reference::Displacement);
+        let force = |m| BandSpectrum::response_of(bands, m, Reference::Force, "roughness");
+        let disp = |m| BandSpectrum::response_of(bands, m, Reference::Displacement, "roughness");
         Ok(LateralSpectra {
             vertical: force(v)?,
             lateral: force(l)?,

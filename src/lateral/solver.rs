@@ -283,6 +283,7 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
                 })
                 .collect(),
             max_rate: 0.0,
+            budget: crate::solver::IntervalBudget::new(self.contact.evaluation_cost()),
         };
         sys.max_rate = sys.max_rate()?;
         let plan = crate::solver::checked_plan(&self.integrator, &sys, settings)?;
@@ -326,8 +327,10 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
                 run.rail_lateral_m.push(c.u_ry);
             }
             if i + 1 < total {
-                self.integrator
-                    .advance(&sys, &plan, t, (i + 1) as f64 * dt, &mut y, &mut ws)?;
+                let t1 = (i + 1) as f64 * dt;
+                sys.budget.interval(t, t1, || {
+                    self.integrator.advance(&sys, &plan, t, t1, &mut y, &mut ws)
+                })?;
             }
         }
         Ok(run)
@@ -399,6 +402,8 @@ struct System<'a, C, I, E: ?Sized> {
     /// Per wheel mode: `−2ζω_n`, `ω_n²`, `ψ_z`, `ψ_y`.
     modes: Vec<[f64; 4]>,
     max_rate: f64,
+    /// The law's work in the current output interval.
+    budget: crate::solver::IntervalBudget,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -458,7 +463,11 @@ impl<C: ContactLaw, I: Integrator, E: Excitation + ?Sized> System<'_, C, I, E> {
         let g0 = || dot(&self.ca_l, zl) + h * dot(&self.ca_r, zr);
         let (fz, fy) = match forces {
             Forces::Laws => {
-                let fz = s.contact.force(d);
+                let fz = if self.budget.spend(1) {
+                    s.contact.force(d)
+                } else {
+                    f64::NAN
+                };
                 let fy = if s.coupled && fz > 0.0 {
                     let g0 = g0() + self.g_fz * fz;
                     s.creep

@@ -260,7 +260,7 @@ impl<'a> LinearCoupling<'a> {
             .zip(roughness.mean_squares())
             .map(|(b, r2)| Ok(r2 * self.band_average(b, &g)?))
             .collect::<Result<Vec<f64>>>()?;
-        BandSpectrum::from_mean_squares(bands, ms, reference)
+        BandSpectrum::response_of(bands, ms, reference, "roughness")
     }
 }
 

@@ -171,6 +171,14 @@ impl<'a> WheelSet<'a> {
                         e.renamed("load_m", &format!("positions_m[{j}]"))
                             .renamed("response_m", &format!("positions_m[{i}]"))
                     })?;
+                if !(a.re.is_finite() && a.im.is_finite()) {
+                    return Err(Error::input(
+                        "track",
+                        format!(
+                            "its transfer receptance from positions_m[{j}] to positions_m[{i}] at {omega:e} rad/s is {a} m/N"
+                        ),
+                    ));
+                }
                 rail[(i, j)] = a;
                 rail[(j, i)] = a;
             }
@@ -214,11 +222,24 @@ impl<'a> WheelSet<'a> {
             speed_m_per_s,
             &crate::limits::SPEED_M_PER_S,
         )?;
-        Ok(self
-            .positions_m
+        self.positions_m
             .iter()
-            .map(|x| Complex64::cis(omega * x / speed_m_per_s))
-            .collect())
+            .enumerate()
+            .map(|(i, x)| {
+                let phase = omega * x / speed_m_per_s;
+                if phase.is_finite() {
+                    Ok(Complex64::cis(phase))
+                } else {
+                    Err(Error::param(
+                        "omega_rad_per_s",
+                        omega,
+                        format!(
+                            "at speed_m_per_s = {speed_m_per_s:e} gives the roughness under wheel {i} (at {x:e} m) a phase ω x / V that is not finite"
+                        ),
+                    ))
+                }
+            })
+            .collect()
     }
 
     /// The rail receptance under wheel `k` (m/N) with the other wheels resting on the rail
@@ -325,7 +346,7 @@ impl<'a> WheelSet<'a> {
             }
         }
         ms.into_iter()
-            .map(|m| BandSpectrum::from_mean_squares(bands, m, Reference::Force))
+            .map(|m| BandSpectrum::response_of(bands, m, Reference::Force, "rail_roughness"))
             .collect()
     }
 }

@@ -290,18 +290,23 @@ pub struct SoundPower {
 }
 
 impl SoundPower {
+    /// The powers computed from the caller's `input` (named when one is out of range).
     fn new(
         bands: BandSet,
-        rail_w: Vec<f64>,
-        wheel_w: Vec<f64>,
-        sleeper_w: Vec<f64>,
+        [rail_w, wheel_w, sleeper_w]: [Vec<f64>; 3],
+        input: &str,
     ) -> Result<Self> {
         let total: Vec<f64> = (0..bands.len())
             .map(|i| rail_w[i] + wheel_w[i] + sleeper_w[i])
             .collect();
         let spectrum = |name: &str, w: Vec<f64>| {
-            BandSpectrum::from_mean_squares(bands, w, Reference::SoundPower)
-                .map_err(|e| Error::input("sound power", format!("the {name} power: {e}")))
+            BandSpectrum::response_of(bands, w, Reference::SoundPower, input).map_err(|e| match e {
+                Error::InvalidInput { name: n, reason } => Error::InvalidInput {
+                    name: n,
+                    reason: format!("{reason} (the {name} sound power)"),
+                },
+                other => other,
+            })
         };
         Ok(Self {
             rail: spectrum("rail", rail_w)?,
@@ -348,9 +353,8 @@ impl SoundPower {
         let s = |b: &BandSpectrum| b.mean_squares().iter().map(|x| x * f).collect();
         Self::new(
             self.bands(),
-            s(&self.rail),
-            s(&self.wheel),
-            s(&self.sleeper),
+            [s(&self.rail), s(&self.wheel), s(&self.sleeper)],
+            "record_s",
         )
     }
 
@@ -658,8 +662,7 @@ impl<'a> NoiseModel<'a> {
                 out[c].push(p[c] * ms);
             }
         }
-        let [rail, wheel, sleeper] = out;
-        SoundPower::new(bands, rail, wheel, sleeper)
+        SoundPower::new(bands, out, "roughness")
     }
 
     /// The hybrid method from narrow-band lines of the simple model's contact force
@@ -749,12 +752,12 @@ impl<'a> NoiseModel<'a> {
             }
         }
         let [rail, wheel, sleeper] = lines;
-        SoundPower::new(
-            bands,
+        let sums = [
             band_sums(frequencies_hz, &rail, bands)?,
             band_sums(frequencies_hz, &wheel, bands)?,
             band_sums(frequencies_hz, &sleeper, bands)?,
-        )
+        ];
+        SoundPower::new(bands, sums, "force_mean_squares_n2")
     }
 
     /// The hybrid method from a contact-force record `force_n` of the simple non-linear model,
@@ -782,6 +785,7 @@ impl<'a> NoiseModel<'a> {
         let fluct: Vec<f64> = force_n.iter().map(|f| f - preload_n).collect();
         let (f, ms) = crate::spectrum::narrowband_mean_squares(&fluct, sample_rate_hz)?;
         self.from_force_lines(&f, &ms, simple, speed_m_per_s, bands)
+            .map_err(|e| e.renamed("force_mean_squares_n2", "force_n"))
     }
 
     /// Why the power per unit force is not finite at `f_hz`: the track's decay rate (a wave

@@ -114,6 +114,8 @@ pub(crate) struct Coupled<'a, W, T, C, E: ?Sized> {
     pub last_f: Cell<(u64, u64, f64)>,
     /// Whether `last_f` is used.
     pub cache_force: bool,
+    /// The law's work in the current output interval.
+    pub budget: super::IntervalBudget,
 }
 
 impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> Coupled<'_, W, T, C, E> {
@@ -133,7 +135,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> Couple
     /// pass as loss of contact.
     #[inline(always)]
     pub fn point_force(&self, t: f64, d: f64, c: f64) -> f64 {
-        if d.is_nan() {
+        if d.is_nan() || !self.budget.spend(1) {
             return f64::NAN;
         }
         series_force(self.contact, d, t, c)
@@ -255,7 +257,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, E: Excitation + ?Sized> OdeSys
 
     #[inline]
     fn contact_force(&self, t: f64, compression_m: f64) -> (f64, f64) {
-        if compression_m.is_nan() {
+        if compression_m.is_nan() || !self.budget.spend(1) {
             return (f64::NAN, f64::NAN);
         }
         (

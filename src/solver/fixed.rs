@@ -62,8 +62,10 @@ where
 {
     #[inline(always)]
     fn advance(&mut self, t0: f64, t1: f64) -> Result<()> {
-        self.integrator
-            .advance(self.sys, &self.plan, t0, t1, &mut self.y, &mut self.ws)
+        let (sys, plan, y, ws) = (self.sys, &self.plan, &mut self.y, &mut self.ws);
+        let integrator = self.integrator;
+        sys.budget
+            .interval(t0, t1, || integrator.advance(sys, plan, t0, t1, y, ws))
     }
     #[inline(always)]
     fn stats(&self) -> StepStats {

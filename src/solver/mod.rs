@@ -49,6 +49,63 @@ const OBSERVE_WORK: u64 = 1 << 22;
 /// Samples stepped before they are recorded.
 const BLOCK: usize = 64;
 
+/// The contact-law work of one output interval, counted against
+/// [`MAX_INTERVAL_CONTACT_WORK`](crate::limits::MAX_INTERVAL_CONTACT_WORK) (shared by every
+/// time-domain run loop). Laws of cost 1 are not counted. Once the budget is spent the system's
+/// forces are NaN, which ends the interval quickly (a NaN state), and the run loop reports the
+/// budget, not the NaN.
+pub(crate) struct IntervalBudget {
+    cost: u64,
+    used: std::cell::Cell<u64>,
+}
+
+impl IntervalBudget {
+    pub(crate) fn new(cost_per_force: u64) -> Self {
+        Self {
+            cost: cost_per_force,
+            used: std::cell::Cell::new(0),
+        }
+    }
+
+    /// Counts `forces` evaluations of the law; false once the interval's budget is spent.
+    #[inline(always)]
+    pub(crate) fn spend(&self, forces: u64) -> bool {
+        if self.cost <= 1 {
+            return true;
+        }
+        let used = self
+            .used
+            .get()
+            .saturating_add(self.cost.saturating_mul(forces));
+        self.used.set(used);
+        used <= crate::limits::MAX_INTERVAL_CONTACT_WORK
+    }
+
+    /// Advances one output interval `t0 → t1` with `advance`, within the budget.
+    pub(crate) fn interval(
+        &self,
+        t0: f64,
+        t1: f64,
+        advance: impl FnOnce() -> Result<()>,
+    ) -> Result<()> {
+        self.used.set(0);
+        let r = advance();
+        let used = self.used.get();
+        if used > crate::limits::MAX_INTERVAL_CONTACT_WORK {
+            return Err(Error::param(
+                "sample_rate_hz",
+                1.0 / (t1 - t0),
+                format!(
+                    "one output interval (at {t0:e} s) needs more than {:e} units of contact-law work (its evaluation cost {} per force): an interval cannot be cancelled, so this is refused; raise the sample rate, take fewer substeps, or use a law with fewer cells",
+                    crate::limits::MAX_INTERVAL_CONTACT_WORK as f64,
+                    self.cost
+                ),
+            ));
+        }
+        r
+    }
+}
+
 /// When the next observer call is due (shared by every time-domain run loop).
 pub(crate) struct Cadence {
     dim: u64,
@@ -319,6 +376,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             last_r: Cell::new((f64::NAN, 0.0)),
             last_f: Cell::new((f64::NAN.to_bits(), 0, 0.0)),
             cache_force: self.contact.evaluation_cost() > 1,
+            budget: IntervalBudget::new(self.contact.evaluation_cost()),
         };
         let plan = checked_plan(&self.integrator, &sys, settings)?;
         let y = self.static_equilibrium(&sys, excitation)?;

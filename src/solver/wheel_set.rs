@@ -243,6 +243,7 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
             n_rail: nr,
             n_wheel: nw,
             max_rate: self.max_rate(w, &rail_ss, &wheel_ss, &x0)?,
+            budget: super::IntervalBudget::new(self.contact.evaluation_cost()),
         };
         let plan = super::checked_plan(&self.integrator, &sys, settings)?;
         crate::limits::check(
@@ -276,8 +277,10 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
                 }
             }
             if step + 1 < total {
-                self.integrator
-                    .advance(&sys, &plan, t, (step + 1) as f64 * dt, &mut y, &mut ws)?;
+                let t1 = (step + 1) as f64 * dt;
+                sys.budget.interval(t, t1, || {
+                    self.integrator.advance(&sys, &plan, t, t1, &mut y, &mut ws)
+                })?;
             }
         }
         Ok(WheelSetRun {
@@ -363,12 +366,18 @@ struct SetSystem<'a, W, C> {
     n_rail: usize,
     n_wheel: usize,
     max_rate: f64,
+    /// The law's work in the current output interval.
+    budget: super::IntervalBudget,
 }
 
 impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
     /// The contact forces at time `t` for the state `y`.
     #[inline]
     fn forces(&self, t: f64, y: &[f64], f: &mut [f64]) {
+        if !self.budget.spend(f.len() as u64) {
+            f.fill(f64::NAN);
+            return;
+        }
         let (z, ws) = y.split_at(self.n_rail);
         for (i, fi) in f.iter_mut().enumerate() {
             let x = self.x0[i] + self.speed * t;

@@ -86,6 +86,23 @@ impl BandSpectrum {
         })
     }
 
+    /// A spectrum the crate computed from the caller's `input` (a response to a roughness, a
+    /// power from forces): an entry out of range is that input's, and the error names it.
+    pub(crate) fn response_of(
+        bands: BandSet,
+        mean_squares: Vec<f64>,
+        reference: Reference,
+        input: &str,
+    ) -> Result<Self> {
+        Self::from_mean_squares(bands, mean_squares, reference).map_err(|e| match e {
+            Error::InvalidInput { reason, .. } => Error::input(
+                input,
+                format!("gives a response out of range: its {reason}"),
+            ),
+            other => other,
+        })
+    }
+
     /// From levels in dB re `reference` per band.
     ///
     /// # Errors

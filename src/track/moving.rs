@@ -705,8 +705,15 @@ impl super::TransferReceptance for MovingLoadRail {
         response_m: f64,
     ) -> Result<Complex64> {
         let mid = self.middle_support_m();
-        let modal =
-            self.transfer_receptance_at_positions(omega_rad_per_s, mid + load_m, mid + response_m)?;
+        // positions relative to the middle support, checked (and quoted) as the caller gave them
+        validate::in_range("load_m", load_m, -mid, self.length_m - mid)?;
+        validate::in_range("response_m", response_m, -mid, self.length_m - mid)?;
+        let on_rail = |x: f64| (mid + x).clamp(0.0, self.length_m);
+        let modal = self.transfer_receptance_at_positions(
+            omega_rad_per_s,
+            on_rail(load_m),
+            on_rail(response_m),
+        )?;
         // the residual compliance is local: it belongs to the point receptance alone
         Ok(if load_m.to_bits() == response_m.to_bits() {
             modal + self.residual_compliance_m_per_n(mid + load_m)

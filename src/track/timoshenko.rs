@@ -119,12 +119,40 @@ impl TimoshenkoTrack {
     /// force at `x = 0`, m/N; the sum of the two free waves,
     /// `−i/(2κGA(β₂ − β₁)) (β₂ e^{−ik₁|x|}/k₁ − β₁ e^{−ik₂|x|}/k₂)`. At `x = 0` the point
     /// receptance.
+    ///
+    /// Evaluated with `1/βⱼ = (EI kⱼ² + Q)/κGA`, `Q = κGA − ρIω²`, as
+    /// `−i (g(k₁) − g(k₂)) / (2κGA · EI (k₁² − k₂²))` with `g(k) = (EI k² + Q) e^{−ik|x|}/k`: the same
+    /// value, without the pole of `β` where `EI k² + Q` vanishes (the `β` form gives ∞/∞ there);
+    /// where the two roots nearly coincide, the divided difference is taken from `g′`.
     pub fn transfer_receptance(&self, omega_rad_per_s: f64, x_m: f64) -> Complex64 {
-        let (k1, k2, b1, b2, kga) = self.roots(omega_rad_per_s);
+        let (k1, k2, _, _, _) = self.roots(omega_rad_per_s);
+        let r = &self.rail;
+        let ei =
+            r.youngs_modulus_pa() * Complex64::new(1.0, r.loss_factor()) * r.second_moment_m4();
+        let kga = r.shear_coefficient()
+            * r.shear_modulus_pa()
+            * Complex64::new(1.0, r.loss_factor())
+            * r.area_m2();
+        let q = kga - r.density_kg_per_m3() * r.second_moment_m4() * omega_rad_per_s.powi(2);
         let x = x_m.abs();
         let i = Complex64::i();
-        -i / (2.0 * kga * (b2 - b1))
-            * (b2 * (-i * k1 * x).exp() / k1 - b1 * (-i * k2 * x).exp() / k2)
+        -i * wave_slope(k1, k2, x, ei, q) / (2.0 * kga * ei * (k1 + k2))
+    }
+}
+
+/// `(g(k₁) − g(k₂))/(k₁ − k₂)` for `g(k) = (EI k² + Q) e^{−ikx}/k`: directly, or from `g′` at
+/// the midpoint when the roots are so close that the difference would cancel (relative error
+/// about the squared closeness, at most 1e-10, against a cancellation error of 1e-16 over it).
+fn wave_slope(k1: Complex64, k2: Complex64, x: f64, ei: Complex64, q: Complex64) -> Complex64 {
+    let i = Complex64::i();
+    let g = |k: Complex64| (ei * k * k + q) * (-i * k * x).exp() / k;
+    let d = k1 - k2;
+    let mean = 0.5 * (k1 + k2);
+    let closeness = d.norm() * (1.0 / mean.norm() + x);
+    if closeness > 1e-5 {
+        (g(k1) - g(k2)) / d
+    } else {
+        (ei - q / (mean * mean) - i * x * (ei * mean + q / mean)) * (-i * mean * x).exp()
     }
 }
 
@@ -208,6 +236,78 @@ mod tests {
             sum += 1.0 / z(i as f64 * h);
         }
         (sum * h + 1.0 / (kga * k_max)) / PI
+    }
+
+    #[test]
+    fn wave_slope_is_continuous_where_the_roots_meet() {
+        // the two branches of the divided difference agree across their threshold
+        let (ei, q) = (Complex64::new(6.4e6, 6.4e4), Complex64::new(-2.0e8, 1.0e6));
+        let k1 = Complex64::new(3.0, -0.5);
+        for x in [0.0, 0.3, 2.0] {
+            for rel in [1e-4, 1e-5, 1e-6, 1e-7] {
+                let k2 = k1 * (1.0 + rel);
+                let direct = {
+                    let i = Complex64::i();
+                    let g = |k: Complex64| (ei * k * k + q) * (-i * k * x).exp() / k;
+                    (g(k1) - g(k2)) / (k1 - k2)
+                };
+                let used = wave_slope(k1, k2, x, ei, q);
+                // the direct quotient's own error is ε/rel; the Taylor form's rel²
+                let tol = 1e-15 / rel + 10.0 * rel * rel;
+                assert!(
+                    (used - direct).norm() <= tol * direct.norm(),
+                    "x {x}, rel {rel}: {used} vs {direct}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn transfer_receptance_has_no_pole_where_beta_has_one() {
+        // outside check, this stop: E 3.1e15 Pa, G 2.1e7 Pa on stiff viscous pads; EI k₂² + Q
+        // crosses zero near 112 Hz, where the β form gave ∞/∞ = NaN for every x
+        let rail = Rail::builder()
+            .youngs_modulus_pa(3.135915685149153e15)
+            .shear_modulus_pa(2.111998107299328e7)
+            .build()
+            .unwrap();
+        let pad = SupportLayer::viscous(7.785867879244033e13, 4.471246623302189e9).unwrap();
+        let f = Foundation::new(FoundationSpec::OneLayer {
+            pad,
+            spacing_m: 0.6865461484069207,
+        })
+        .unwrap();
+        let t = TimoshenkoTrack::new(rail, f).unwrap();
+        for k in 0..400 {
+            let w = 2.0 * std::f64::consts::PI * (100.0 + 0.05 * k as f64);
+            let point = t.receptance(w);
+            let at0 = t.transfer_receptance(w, 0.0);
+            assert!(
+                (at0 - point).norm() <= 1e-12 * point.norm(),
+                "{w}: {at0} vs {point}"
+            );
+            // the β form of the two free waves, where it is finite
+            let (k1, k2, b1, b2, kga) = t.roots(w);
+            let i = Complex64::i();
+            let beta_form = |x: f64| {
+                -i / (2.0 * kga * (b2 - b1))
+                    * (b2 * (-i * k1 * x).exp() / k1 - b1 * (-i * k2 * x).exp() / k2)
+            };
+            for x in [1e-3, 0.1, 2.8157351809135367, 7.72] {
+                let u = t.transfer_receptance(w, x);
+                assert!(
+                    u.re.is_finite() && u.im.is_finite(),
+                    "{w} rad/s, {x} m: {u}"
+                );
+                let b = beta_form(x);
+                if b.re.is_finite() && b.im.is_finite() && b2.norm() < 1e30 {
+                    // relative to the value and to the point receptance's scale (a value 18
+                    // orders below it carries the roots' rounding in either form)
+                    let tol = 1e-6 * b.norm() + 1e-12 * point.norm();
+                    assert!((u - b).norm() <= tol, "{w} rad/s, {x} m: {u} vs {b}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -835,3 +835,161 @@ fn a_study_at_a_subnormal_deflection_is_refused() {
         Err(e) => assert_eq!(e.parameter(), Some("preload_n"), "{e}"),
     }
 }
+
+/// Responses above 400 dB named the inner `mean_squares` of the result (outside check, this
+/// stop); they name the caller's input that drives them.
+#[test]
+fn responses_out_of_range_name_the_input_that_drives_them() {
+    use wheelrail::hybrid;
+    use wheelrail::lateral::{CoupledWheel, KalkerCreep, LateralCoupling, LateralTrack};
+    use wheelrail::linear::{LinearCoupling, WheelSet};
+    use wheelrail::radiation::{NoiseModel, Radiation};
+    use wheelrail::spectrum::{BandSpectrum, Reference};
+    use wheelrail::track::TimoshenkoTrack;
+    let level = |bands: BandSet, db: f64, r: Reference| {
+        BandSpectrum::from_levels_db(bands, vec![db; bands.len()], r).unwrap()
+    };
+    let track = TimoshenkoTrack::standard();
+    let low = BandSet::new(1e-3, 1e-3).unwrap();
+    let heavy = RigidWheel::new(1e12).unwrap();
+    let c = LinearCoupling::new(&heavy, &track, 1.4e9).unwrap();
+    let r = level(low, 400.0, Reference::Displacement);
+    assert_eq!(named(c.force_spectrum(&r)), "roughness");
+    let light = RigidWheel::new(1e-9).unwrap();
+    let c = LinearCoupling::new(&light, &track, 1e-3).unwrap();
+    assert_eq!(named(c.wheel_spectrum(&r)), "roughness");
+    let f = level(low, 100.0, Reference::Force);
+    assert_eq!(named(hybrid::equivalent_roughness(&f, &c)), "force");
+    let mid = BandSet::new(50.0, 5000.0).unwrap();
+    let wheel = RigidWheel::default();
+    let set = WheelSet::new(&wheel, &track, 1e16, vec![0.0, 0.001]).unwrap();
+    let r300 = level(mid, 300.0, Reference::Displacement);
+    assert_eq!(named(set.force_spectra(&r300, 1e-6)), "rail_roughness");
+    let hertz = presets::hertz();
+    let creep = KalkerCreep::new(&hertz, 1.0, 8.1e10).unwrap();
+    let cw = CoupledWheel::rigid(600.0, 600.0).unwrap();
+    let lt = LateralTrack::standard();
+    let lc = LateralCoupling::new(&cw, &lt, &hertz, &creep, 1e-6).unwrap();
+    let r400 = level(mid, 400.0, Reference::Displacement);
+    assert_eq!(named(lc.force_spectra(&r400)), "roughness");
+    let simple = LinearCoupling::from_contact(&wheel, &track, &hertz, 1e5).unwrap();
+    let modal = presets::modal_wheel();
+    let noise = NoiseModel::new(&modal, &track, &hertz, 1e5, Radiation::reference()).unwrap();
+    let lines = noise.from_force_lines(&[100.0, 1000.0], &[1e300, 1e300], &simple, 30.0, mid);
+    match lines {
+        Ok(p) => assert!(p.total().mean_squares().iter().all(|v| v.is_finite())),
+        Err(e) => assert_eq!(e.parameter(), Some("force_mean_squares_n2"), "{e}"),
+    }
+}
+
+/// `forces_for_rail_roughness(1.7e308, 1e-6)` named the inner `roughness` (its phase ω x / V
+/// overflowed); it names the frequency.
+#[test]
+fn a_roughness_phase_that_overflows_names_the_frequency() {
+    use wheelrail::linear::WheelSet;
+    use wheelrail::track::DiscreteTrack;
+    let wheel = RigidWheel::default();
+    let track = DiscreteTrack::standard();
+    let set = WheelSet::new(&wheel, &track, 1e-3, vec![0.0, 2.5]).unwrap();
+    assert_eq!(
+        named(set.forces_for_rail_roughness(1.7e308, 1e-6)),
+        "omega_rad_per_s"
+    );
+}
+
+/// A user's track that returns ±∞ was named `rail` (the inner matrix) by the wheel set and the
+/// lateral coupling; it is the track's.
+#[test]
+fn an_infinite_user_track_is_named_track_by_the_composites() {
+    use num_complex::Complex64;
+    use wheelrail::lateral::{CoupledWheel, KalkerCreep, LateralCoupling, LateralTrack};
+    use wheelrail::linear::WheelSet;
+    use wheelrail::system::FnReceptance;
+    use wheelrail::track::TransferReceptance;
+    let inf = || FnReceptance(|_w: f64| Complex64::new(f64::INFINITY, -0.1 * f64::INFINITY));
+    struct Infinite;
+    impl TransferReceptance for Infinite {
+        fn transfer_receptance_m_per_n(
+            &self,
+            _: f64,
+            _: f64,
+            _: f64,
+        ) -> wheelrail::Result<Complex64> {
+            Ok(Complex64::new(f64::INFINITY, f64::NEG_INFINITY))
+        }
+    }
+    let wheel = RigidWheel::default();
+    let set = WheelSet::new(&wheel, &Infinite, 1.4e9, vec![0.0, 2.5]).unwrap();
+    let w = 2.0 * std::f64::consts::PI * 2000.0;
+    assert_eq!(named(set.matrices(w)), "track");
+    assert_eq!(named(set.effective_rail_receptance(w, 0)), "track");
+    let hertz = presets::hertz();
+    let creep = KalkerCreep::new(&hertz, 1e5, 8.1e10).unwrap();
+    let cw = CoupledWheel::rigid(600.0, 600.0).unwrap();
+    let lt = LateralTrack::new(inf(), inf(), inf(), 0.05, 0.13).unwrap();
+    let lc = LateralCoupling::new(&cw, &lt, &hertz, &creep, 30.0).unwrap();
+    assert_eq!(named(lc.transfer(w)), "track");
+}
+
+/// A wheel set on a moving-load rail quoted the rail's own coordinate (the caller's position
+/// plus the middle support's) when a wheel was off the rail.
+#[test]
+fn a_wheel_off_a_moving_load_rail_is_quoted_as_given() {
+    use wheelrail::linear::WheelSet;
+    use wheelrail::track::MovingLoadRail;
+    let rail = MovingLoadRail::builder()
+        .bays(20)
+        .max_frequency_hz(1000.0)
+        .build()
+        .unwrap();
+    let wheel = RigidWheel::default();
+    let set = WheelSet::new(&wheel, &rail, 1.4e9, vec![0.0, 30.0]).unwrap();
+    match set.forces(6000.0, &[1.0.into(), 1.0.into()]) {
+        Err(Error::InvalidParameter { name, value, .. }) => {
+            assert_eq!((name.as_str(), value), ("positions_m[1]", 30.0));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// RK4 at 10⁴ substeps per sample on a mattress of 0.1 µm cells took about 30 s inside one
+/// sample, where no observer is asked (outside check, this stop; Dormand–Prince 16 s): one
+/// output interval's contact work is limited, and the run says so naming the sample rate.
+#[test]
+fn a_costly_contact_law_cannot_hold_one_sample_for_long() {
+    use wheelrail::contact::{Mattress, MattressContact};
+    use wheelrail::excitation::{ProfileAtSpeed, SampledProfile, Smooth};
+    use wheelrail::integrate::DormandPrince;
+    use wheelrail::observe::Deadline;
+    use wheelrail::solver::PeakRecorder;
+    let m = Mattress::new(1e11, 1e3, 1e-7).unwrap();
+    let p = SampledProfile::new(0.0, 1e-4, vec![0.0; 1 << 20]).unwrap();
+    let mc = MattressContact::new(m, ProfileAtSpeed::new(p, 1.0, 50.0).unwrap()).unwrap();
+    let st = RunSettings::builder()
+        .preload_n(1e5)
+        .sample_rate_hz(1000.0)
+        .duration_s(1.0)
+        .build()
+        .unwrap();
+    let deadline = || Deadline::after(std::time::Duration::from_millis(300));
+    let rk = InteractionSolver::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        &mc,
+        Rk4::with_substeps(10_000).unwrap(),
+    );
+    let r = rk.run_with(&Smooth, &st, PeakRecorder::default(), &mut deadline());
+    assert_eq!(named(r), "sample_rate_hz");
+    let dp = InteractionSolver::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        &mc,
+        DormandPrince::default(),
+    );
+    // cancelled by the deadline, or refused for the interval's work: never minutes
+    match dp.run_with(&Smooth, &st, PeakRecorder::default(), &mut deadline()) {
+        Ok(s) => assert!(s.peak_force_n().is_finite()),
+        Err(Error::Cancelled { .. }) => {}
+        Err(e) => assert_eq!(e.parameter(), Some("sample_rate_hz"), "{e}"),
+    }
+}
