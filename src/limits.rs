@@ -49,7 +49,7 @@
 //! | `WheelSet::forces`, `matrices`, `effective_rail_receptance` | [`MAX_WHEEL_SET_WORK`]: wheel pairs × the track's evaluation cost (16 wheels on continuous or moving-load tracks, 5 over discrete supports) |
 //! | [`DiscreteTrack`](crate::track::DiscreteTrack) receptances | Floquet integral of at most 2²⁰ points, then a direct solution of at most ±256 supports |
 //! | [`DiscreteTrack::transfer_receptance_direct`](crate::track::DiscreteTrack::transfer_receptance_direct) | at most 512 supports each side of the load (one dense solve of 1025 unknowns, about a second) |
-//! | [`MovingLoadRail`](crate::track::MovingLoadRail) build | at most 360 states; its static residual from a direct solution of at most ±256 supports, else a Floquet integral of at most 2²⁴ points for all positions together |
+//! | [`MovingLoadRail`](crate::track::MovingLoadRail) build | at most 360 states; its static residual from a direct solution of at most ±256 supports (all positions together, then each on its own), else a Floquet integral of at most 2²² points for all positions together |
 //! | narrow-band sound power ([`radiation`](crate::radiation)) | [`MAX_RADIATION_WORK`] |
 //! | FFT-based spectra and syntheses | [`MAX_FFT_SAMPLES`], [`MAX_FFT_SAMPLES_OTHER`], [`MAX_SYNTHESIS_SAMPLES`] |
 //! | CSV readers ([`csv`](crate::csv)) | rows: [`MAX_SPECTRUM_ENTRIES`] for a roughness spectrum, [`MAX_FFT_SAMPLES`] for a profile (refused as the row past the limit is reached; linear in the text, about 0.2 µs a row) |

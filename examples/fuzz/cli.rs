@@ -234,18 +234,25 @@ pub fn judge(cx: &mut Cx, call: &str, o: &Outcome, budget_s: f64) {
     }
 }
 
-/// The family: one block of the guide (mutated with the case's hostility, its recorded
-/// duration kept to 0.1 s) through `wheelrail run`.
+/// The family: one block of the guide (mutated with the case's hostility, its simulated
+/// durations kept to 0.1 s) through `wheelrail run`.
 pub fn cli(cx: &mut Cx) {
     let Ok(bin) = binary() else { return };
     let all = blocks();
     let b = &all[cx.rng_index(all.len())];
     let Some(mut doc) = document(b) else { return };
-    if let Some(d) = doc["settings"]["duration_s"].as_f64() {
-        doc["settings"]["duration_s"] = serde_json::json!(d.min(0.1));
-    }
     if cx.hostility > 0.0 && cx.coin(0.5) {
         crate::json::mutate(cx, &mut doc, true);
+    }
+    // a run lasts as long as the caller asks (the command line draws its progress and is
+    // stopped by the user): the simulated times are kept to 0.1 s each, mutated ones included,
+    // except those beyond 10⁶ s, which the run limits refuse
+    for key in ["duration_s", "settle_s"] {
+        if let Some(d) = doc["settings"][key].as_f64() {
+            if d > 0.1 && d <= 1e6 {
+                doc["settings"][key] = serde_json::json!(0.1);
+            }
+        }
     }
     let call = format!("wheelrail_run(docs/scenario.md:{}:{})", b.line, b.kind);
     if cx.trace {

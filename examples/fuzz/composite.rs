@@ -394,11 +394,19 @@ fn exercise_moving_rail(cx: &mut Cx, r: &MovingLoadRail) {
         cx.touch("MovingLoadRail::derivative_at", || {
             r.derivative_at(t, &st, 1e5, &mut d)
         });
-        if let Some(bad) = st.iter().chain(&d).find(|v| !v.is_finite()) {
+        if let Some(i) = st.iter().chain(&d).position(|v| !v.is_finite()) {
+            let (what, j) = if i < n {
+                ("state", i)
+            } else {
+                ("derivative", i - n)
+            };
             cx.find(
                 Kind::NonFinite,
                 "MovingLoadRail::static_state",
-                format!("{bad}"),
+                format!(
+                    "{what}[{j}] of {n} is {} (t = {t:e})",
+                    st.iter().chain(&d).nth(i).unwrap()
+                ),
             );
         }
         cx.eval("MovingLoadRail::output_at", || r.output_at(t, &st));

@@ -12,8 +12,8 @@ use std::f64::consts::PI;
 /// [`MAX_STATES`](crate::limits::MAX_STATES)).
 const MAX_RAIL_STATES: usize = 360;
 /// Floquet quadrature points for the residual table's static receptances, all positions
-/// together, when the direct solution does not settle (about a second).
-const RESIDUAL_FLOQUET_POINTS: usize = 1 << 24;
+/// together, when the direct solution does not settle (measured 0.4 s; 2²⁴ took 1.5–2.2 s).
+const RESIDUAL_FLOQUET_POINTS: usize = 1 << 22;
 
 /// A wheel rolling over discrete supports, in the time domain: a finite Euler–Bernoulli rail,
 /// pinned at both ends, on pad – sleeper – ballast supports (or pads alone) at every sleeper,
@@ -313,10 +313,16 @@ impl MovingLoadRail {
         self.spec.speed_m_per_s / self.spec.foundation.spacing_m()
     }
 
-    /// The contact position along the rail at time `t`, m from the rail's left end.
+    /// The contact position along the rail at time `t`, m from the rail's left end (a
+    /// stationary load, speed 0, stays at its start whatever `t`, ±∞ included).
     #[inline]
     pub fn contact_position_m(&self, time_s: f64) -> f64 {
-        self.middle_support_m() + self.spec.start_m + self.spec.speed_m_per_s * time_s
+        let travelled = if self.spec.speed_m_per_s > 0.0 {
+            self.spec.speed_m_per_s * time_s
+        } else {
+            0.0
+        };
+        self.middle_support_m() + self.spec.start_m + travelled
     }
 
     /// The contact position at `time_s` as the trait methods use it: kept on the rail (a time
@@ -626,14 +632,15 @@ impl MovingLoadRail {
         let d = p.foundation.spacing_m();
         let n = 128;
         let offsets: Vec<f64> = (0..n).map(|i| d * i as f64 / n as f64).collect();
-        // one factorisation for every position; if that does not settle, the Floquet integral
-        // within a budget of points for all positions (a build cannot be cancelled), then the
-        // direct solution with its rounding floor, each position settling on its own
+        // one factorisation for every position; if that does not settle, the direct solution
+        // with its rounding floor, each position settling on its own (a few tenths of a second
+        // at most), then the Floquet integral within a budget of points for all positions (a
+        // build cannot be cancelled; the integral was first, and took 2 s where it then failed)
         let w0 = 2.0 * PI * 0.1;
         let full: Vec<f64> = exact
             .point_receptances_direct(w0, &offsets)
-            .or_else(|_| exact.point_receptances_floquet(w0, &offsets, RESIDUAL_FLOQUET_POINTS))
-            .or_else(|_| exact.point_receptances_direct_each(w0, &offsets))?
+            .or_else(|_| exact.point_receptances_direct_each(w0, &offsets))
+            .or_else(|_| exact.point_receptances_floquet(w0, &offsets, RESIDUAL_FLOQUET_POINTS))?
             .iter()
             .map(|a| a.re)
             .collect();

@@ -993,3 +993,55 @@ fn a_costly_contact_law_cannot_hold_one_sample_for_long() {
         Err(e) => assert_eq!(e.parameter(), Some("sample_rate_hz"), "{e}"),
     }
 }
+
+/// A stationary load on a moving-load rail was placed at `0 · t`, NaN for a time of ±∞, and its
+/// derivative and output were NaN (seed 102 of the extended harness); it stays at its start.
+/// The rail of seed 102, case 77680 (4 bays of 0.174 m, E 1e3 Pa) took 2.2 s to build, most of
+/// it in a Floquet integral tried before the direct solution that settles.
+#[test]
+fn a_stationary_load_stays_put_and_a_soft_rail_builds_quickly() {
+    use wheelrail::system::StateSpaceModel;
+    use wheelrail::track::TrackModel;
+    use wheelrail::track::{Foundation, FoundationSpec, MovingLoadRail, Rail, SupportLayer};
+    let two_layer = |spacing_m: f64| {
+        Foundation::new(FoundationSpec::TwoLayer {
+            pad: SupportLayer::hysteretic(3.5e8, 0.25).unwrap(),
+            sleeper_mass_kg: 162.0,
+            ballast: SupportLayer::hysteretic(5e7, 1.0).unwrap(),
+            spacing_m,
+        })
+        .unwrap()
+    };
+    let rail = MovingLoadRail::builder()
+        .rail(Rail::builder().youngs_modulus_pa(7.08e11).build().unwrap())
+        .foundation(two_layer(5.0))
+        .bays(4)
+        .max_frequency_hz(2500.0)
+        .speed_m_per_s(0.0)
+        .damping_reference_hz(0.1)
+        .build()
+        .unwrap();
+    let n = rail.state_space().unwrap().dim();
+    let mut st = vec![0.0; n];
+    rail.static_state(1e5, &mut st);
+    let x0 = rail.contact_position_m(0.0);
+    for t in [f64::NEG_INFINITY, f64::INFINITY, -1e300, 5e-324] {
+        assert_eq!(rail.contact_position_m(t), x0, "{t:e}");
+        let mut d = vec![0.0; n];
+        rail.derivative_at(t, &st, 1e5, &mut d);
+        assert!(d.iter().all(|v| v.is_finite()), "{t:e}");
+        assert!(rail.output_at(t, &st).is_finite(), "{t:e}");
+    }
+    // the soft rail: built (each position's direct solution settles)
+    let soft = MovingLoadRail::builder()
+        .rail(Rail::builder().youngs_modulus_pa(1e3).build().unwrap())
+        .foundation(two_layer(0.174))
+        .bays(4)
+        .max_frequency_hz(638.1167980232871)
+        .speed_m_per_s(76.91815285964762)
+        .damping_reference_hz(518.2584785440073)
+        .build()
+        .unwrap();
+    let c = soft.residual_compliance_m_per_n(soft.middle_support_m());
+    assert!(c.is_finite() && c >= 0.0, "{c:e}");
+}
