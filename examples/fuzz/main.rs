@@ -517,15 +517,22 @@ fn main() {
         findings: Vec::new(),
         stats: BTreeMap::new(),
     };
-    // two workers side by side, each over interleaved chunks
+    // two workers side by side, each taking the next chunk when it is done with one (a fixed
+    // split left one idle for the last chunks: 1.6 of 2 cores busy over 10⁴ cases)
     let chunks: Vec<(u64, u64)> = (0..args.cases)
         .step_by(args.chunk as usize)
         .map(|a| (a, (a + args.chunk).min(args.cases)))
         .collect();
+    let next = std::sync::atomic::AtomicUsize::new(0);
     let results: Vec<std::io::Result<Totals>> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..2)
-            .map(|w| {
-                let chunks: Vec<(u64, u64)> = chunks.iter().copied().skip(w).step_by(2).collect();
+            .map(|_| {
+                let (chunks, next) = (&chunks, &next);
+                let chunks = std::iter::from_fn(move || {
+                    chunks
+                        .get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed))
+                        .copied()
+                });
                 let args = &args;
                 let exe = &exe;
                 s.spawn(move || {
