@@ -1,0 +1,283 @@
+//! What a run of a scenario gives: summaries and outputs of the single-wheel, wheel-set and lateral runs.
+
+use super::*;
+
+/// The summary written next to the time history.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    pub(super) peak_force_n: f64,
+    pub(super) min_force_n: f64,
+    pub(super) contact_loss_fraction: f64,
+    pub(super) force_spectrum: BandSpectrum,
+    pub(super) lwa_db: Option<f64>,
+    pub(super) diagnostics: Vec<Diagnostic>,
+}
+
+impl Summary {
+    /// Peak contact force, N.
+    pub fn peak_force_n(&self) -> f64 {
+        self.peak_force_n
+    }
+    /// Minimum contact force, N.
+    pub fn min_force_n(&self) -> f64 {
+        self.min_force_n
+    }
+    /// Fraction of samples with `F ≤ 0`.
+    pub fn contact_loss_fraction(&self) -> f64 {
+        self.contact_loss_fraction
+    }
+    /// One-third-octave spectrum of `F − W`, dB re 1 N.
+    pub fn force_spectrum(&self) -> &BandSpectrum {
+        &self.force_spectrum
+    }
+    /// The A-weighted sound power level, dB(A) re 1 pW, when sound was asked for (and is not
+    /// silence).
+    pub fn lwa_db(&self) -> Option<f64> {
+        self.lwa_db
+    }
+    /// The warnings of the run ([`crate::diagnostics`]).
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.diagnostics
+    }
+}
+
+/// The outcome of [`Scenario::run`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioOutput {
+    pub(super) simulation: Simulation,
+    pub(super) summary: Summary,
+    pub(super) linear_force_spectrum: Option<BandSpectrum>,
+    pub(super) equivalent_roughness: Option<BandSpectrum>,
+    pub(super) advice: Option<Advice>,
+    pub(super) fit_report: Option<FitReport>,
+    pub(super) sound: Option<SoundPower>,
+}
+
+impl ScenarioOutput {
+    /// The time histories.
+    pub fn simulation(&self) -> &Simulation {
+        &self.simulation
+    }
+    /// The summary.
+    pub fn summary(&self) -> &Summary {
+        &self.summary
+    }
+    /// The warnings of the run (also in the summary).
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.summary.diagnostics
+    }
+    /// The linear prediction of the force spectrum (paper eq. 3), when asked for.
+    pub fn linear_force_spectrum(&self) -> Option<&BandSpectrum> {
+        self.linear_force_spectrum.as_ref()
+    }
+    /// The equivalent roughness of the non-linear force spectrum, when asked for.
+    pub fn equivalent_roughness(&self) -> Option<&BandSpectrum> {
+        self.equivalent_roughness.as_ref()
+    }
+    /// The advisor's verdict, when asked for.
+    pub fn advice(&self) -> Option<&Advice> {
+        self.advice.as_ref()
+    }
+    /// The track fit's report, when asked for.
+    pub fn fit_report(&self) -> Option<&FitReport> {
+        self.fit_report.as_ref()
+    }
+    /// The sound power, when asked for.
+    pub fn sound(&self) -> Option<&SoundPower> {
+        self.sound.as_ref()
+    }
+}
+
+/// The summary of a [`Scenario::run_wheel_set`] (`summary.json` of `wheelrail run`): the
+/// offsets, one [`Summary`] per wheel (in the order of the offsets, the leading wheel first;
+/// no sound level), and the warnings of the excitation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WheelSetSummary {
+    pub(super) offsets_m: Vec<f64>,
+    pub(super) wheels: Vec<Summary>,
+    pub(super) diagnostics: Vec<Diagnostic>,
+}
+
+impl WheelSetSummary {
+    /// The wheels' offsets, m (the leading wheel first).
+    pub fn offsets_m(&self) -> &[f64] {
+        &self.offsets_m
+    }
+    /// The summary of each wheel, in the order of the offsets (each with the warnings of its
+    /// own force record).
+    pub fn wheels(&self) -> &[Summary] {
+        &self.wheels
+    }
+    /// The warnings of the excitation (shared by the wheels).
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.diagnostics
+    }
+}
+
+/// The outcome of [`Scenario::run_wheel_set`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelSetOutput {
+    pub(super) run: WheelSetRun,
+    pub(super) summary: WheelSetSummary,
+}
+
+impl WheelSetOutput {
+    /// The force records.
+    pub fn run(&self) -> &WheelSetRun {
+        &self.run
+    }
+    /// The summary.
+    pub fn summary(&self) -> &WheelSetSummary {
+        &self.summary
+    }
+    /// Number of wheels.
+    pub fn wheels(&self) -> usize {
+        self.run.wheels()
+    }
+    /// The summary of each wheel, the leading wheel first.
+    pub fn summaries(&self) -> &[Summary] {
+        &self.summary.wheels
+    }
+    /// Every warning of the run: the excitation's, then each wheel's.
+    pub fn diagnostics(&self) -> Vec<Diagnostic> {
+        let mut all = self.summary.diagnostics.clone();
+        for w in &self.summary.wheels {
+            all.extend(w.diagnostics.iter().cloned());
+        }
+        all
+    }
+    /// The time history as CSV: `time_s` and each wheel's contact force,
+    /// `wheel_0_force_n,wheel_1_force_n,…` (numbers that read back exactly).
+    pub fn time_history_csv(&self) -> String {
+        use std::fmt::Write;
+        let r = &self.run;
+        let mut s = String::from("time_s");
+        for i in 0..r.wheels() {
+            let _ = write!(s, ",wheel_{i}_force_n");
+        }
+        s.push('\n');
+        for k in 0..r.len() {
+            let _ = write!(s, "{:e}", r.start_time_s() + k as f64 / r.sample_rate_hz());
+            for i in 0..r.wheels() {
+                let _ = write!(s, ",{:e}", r.force_n(i)[k]);
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// The summary of a [`Scenario::run_lateral`] (`summary.json` of `wheelrail run`): the vertical
+/// force as [`Summary`] gives it (peak, minimum, contact-loss fraction, band spectrum of
+/// `F_z − W`), the lateral creep force on the rail (peak magnitude, largest `|F_y| / F_z` in
+/// contact, band spectrum of `F_y`), and the run's warnings.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LateralSummary {
+    pub(super) peak_vertical_force_n: f64,
+    pub(super) min_vertical_force_n: f64,
+    pub(super) contact_loss_fraction: f64,
+    pub(super) vertical_force_spectrum: BandSpectrum,
+    pub(super) peak_lateral_force_n: f64,
+    pub(super) max_lateral_to_normal_ratio: f64,
+    pub(super) lateral_force_spectrum: BandSpectrum,
+    pub(super) diagnostics: Vec<Diagnostic>,
+}
+
+impl LateralSummary {
+    /// Peak vertical (normal) contact force, N.
+    pub fn peak_vertical_force_n(&self) -> f64 {
+        self.peak_vertical_force_n
+    }
+    /// Minimum vertical contact force, N.
+    pub fn min_vertical_force_n(&self) -> f64 {
+        self.min_vertical_force_n
+    }
+    /// Fraction of samples with `F_z ≤ 0`.
+    pub fn contact_loss_fraction(&self) -> f64 {
+        self.contact_loss_fraction
+    }
+    /// One-third-octave spectrum of `F_z − W`, dB re 1 N.
+    pub fn vertical_force_spectrum(&self) -> &BandSpectrum {
+        &self.vertical_force_spectrum
+    }
+    /// Peak `|F_y|` of the lateral creep force, N.
+    pub fn peak_lateral_force_n(&self) -> f64 {
+        self.peak_lateral_force_n
+    }
+    /// The largest `|F_y| / F_z` over the samples in contact
+    /// ([`LateralRun::max_lateral_to_normal_ratio`]).
+    pub fn max_lateral_to_normal_ratio(&self) -> f64 {
+        self.max_lateral_to_normal_ratio
+    }
+    /// One-third-octave spectrum of `F_y`, dB re 1 N.
+    pub fn lateral_force_spectrum(&self) -> &BandSpectrum {
+        &self.lateral_force_spectrum
+    }
+    /// The warnings of the run ([`crate::diagnostics`]).
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.diagnostics
+    }
+}
+
+/// The reports of the three rational fits of a lateral scenario's track (`fit_report.json` of
+/// `wheelrail run`): the vertical one is the scenario's own track fit (the preset report for
+/// `standard_fit`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LateralFitReports {
+    /// The vertical bending receptance's fit.
+    pub vertical: FitReport,
+    /// The lateral bending receptance's fit (order 6).
+    pub lateral: FitReport,
+    /// The roll receptance's fit.
+    pub roll: FitReport,
+}
+
+/// The outcome of [`Scenario::run_lateral`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LateralOutput {
+    pub(super) run: LateralRun,
+    pub(super) summary: LateralSummary,
+    pub(super) fit_reports: Option<LateralFitReports>,
+}
+
+impl LateralOutput {
+    /// The time histories.
+    pub fn run(&self) -> &LateralRun {
+        &self.run
+    }
+    /// The summary.
+    pub fn summary(&self) -> &LateralSummary {
+        &self.summary
+    }
+    /// The warnings of the run (also in the summary).
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.summary.diagnostics
+    }
+    /// The three track fits' reports, when `outputs.fit_report` asked for them.
+    pub fn fit_reports(&self) -> Option<&LateralFitReports> {
+        self.fit_reports.as_ref()
+    }
+    /// The time history as CSV,
+    /// `time_s,vertical_force_n,lateral_force_n,compression_m,wheel_lateral_m,rail_lateral_m`
+    /// (numbers that read back exactly).
+    pub fn time_history_csv(&self) -> String {
+        use std::fmt::Write;
+        let r = &self.run;
+        let mut s = String::from(
+            "time_s,vertical_force_n,lateral_force_n,compression_m,wheel_lateral_m,rail_lateral_m\n",
+        );
+        for k in 0..r.len() {
+            let _ = writeln!(
+                s,
+                "{:e},{:e},{:e},{:e},{:e},{:e}",
+                r.start_time_s() + k as f64 / r.sample_rate_hz(),
+                r.vertical_force_n()[k],
+                r.lateral_force_n()[k],
+                r.compression_m()[k],
+                r.wheel_lateral_m()[k],
+                r.rail_lateral_m()[k]
+            );
+        }
+        s
+    }
+}

@@ -1,0 +1,440 @@
+//! Running a scenario: the single-wheel, wheel-set and lateral paths and the sound they share.
+
+use super::*;
+
+impl Scenario {
+    /// Builds the models and runs the scenario.
+    ///
+    /// # Errors
+    /// Any invalid parameter (named), or a failing run.
+    pub fn run(&self) -> Result<ScenarioOutput> {
+        self.run_observed(&mut Quiet)
+    }
+
+    /// As [`Scenario::run`], reporting the fit (if any) and the run to `observer`, which may
+    /// cancel.
+    ///
+    /// # Errors
+    /// As [`Scenario::run`]; [`Error::Cancelled`].
+    pub fn run_observed<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<ScenarioOutput> {
+        self.run_on_track(observer, None)
+    }
+
+    /// [`Scenario::run_observed`], on `track` (the track this scenario's config builds) if
+    /// given: a sweep's points share one fit.
+    pub(super) fn run_on_track<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+        track: Option<&(AnyTrack, Option<FitReport>)>,
+    ) -> Result<ScenarioOutput> {
+        if self.s.wheels.is_some() {
+            return Err(Error::input(
+                "wheels",
+                "a scenario with several wheels runs with Scenario::run_wheel_set",
+            ));
+        }
+        if self.s.lateral.is_some() {
+            return Err(Error::input(
+                "lateral",
+                "a scenario with lateral coupling runs with Scenario::run_lateral",
+            ));
+        }
+        match &self.s.track {
+            TrackConfig::MovingLoadRail(b) => {
+                let rail = moving_load_rail(b, self.s.speed_m_per_s)?;
+                self.run_on(&rail, None, observer)
+            }
+            t => match track {
+                Some((track, report)) => self.run_on(track, report.clone(), observer),
+                None => {
+                    let (track, report) = t.build_with_report_observed(observer)?;
+                    self.run_on(&track, report, observer)
+                }
+            },
+        }
+    }
+
+    /// The single-wheel run on a built track.
+    pub(super) fn run_on<T: TrackModel, O: Observer + ?Sized>(
+        &self,
+        track: &T,
+        report: Option<FitReport>,
+        observer: &mut O,
+    ) -> Result<ScenarioOutput> {
+        let s = &self.s;
+        let (w, fs, v, bands) = (
+            s.settings.preload_n(),
+            s.settings.sample_rate_hz(),
+            s.speed_m_per_s,
+            s.bands,
+        );
+        let built = self.build()?;
+        let contact = if s.linearise_contact {
+            AnyContact::Linear(s.contact.linearised(w)?)
+        } else {
+            s.contact.clone()
+        };
+        let solver = InteractionSolver::new(&s.wheel, track, &contact, &s.integrator);
+        let simulation = solver.run_with(
+            &built.excitation,
+            &s.settings,
+            FullRecorder::default(),
+            observer,
+        )?;
+        // one transform of the force record serves its band spectrum and the sound
+        let lines = crate::hybrid::ForceLines::of(simulation.force_n(), fs, w, bands)?;
+        let mut diagnostics = built.diagnostics;
+        if s.excitation.is_impact() {
+            diagnostics.extend(diagnostics::sampled_peak(simulation.force_n(), fs, w));
+        }
+        let o = &s.outputs;
+        let coupling = if o.linear || o.equivalent_roughness || o.sound.is_some() {
+            Some(LinearCoupling::from_contact(&s.wheel, track, &contact, w)?)
+        } else {
+            None
+        };
+        let linear_force_spectrum = match (&coupling, o.linear) {
+            (Some(c), true) => {
+                let r = match &built.spectrum {
+                    Some(sp) => sp.to_frequency_bands(v, bands)?,
+                    None => BandSpectrum::from_signal(
+                        simulation.excitation_m(),
+                        fs,
+                        bands,
+                        Reference::Displacement,
+                    )?,
+                };
+                Some(c.force_spectrum(&r)?)
+            }
+            _ => None,
+        };
+        let equivalent_roughness = match (&coupling, o.equivalent_roughness) {
+            (Some(c), true) => Some(crate::hybrid::equivalent_roughness(&lines.spectrum, c)?),
+            _ => None,
+        };
+        let advice = match (&built.spectrum, o.advice) {
+            (Some(sp), true) => Some(
+                Advisor::new(&s.wheel, track, contact.clone())
+                    .bands(bands)
+                    .advise(sp, v, w)?,
+            ),
+            _ => None,
+        };
+        let sound = match (&coupling, &o.sound) {
+            (Some(c), Some(spec)) => Some(self.sound(spec, &lines, c, &contact)?),
+            _ => None,
+        };
+        let summary = Summary {
+            peak_force_n: simulation.peak_force_n(),
+            min_force_n: simulation.min_force_n(),
+            contact_loss_fraction: simulation.contact_loss_fraction(),
+            force_spectrum: lines.spectrum,
+            // silence (−∞) is no level: the summary and the sweep rows stay finite
+            lwa_db: sound
+                .as_ref()
+                .map(SoundPower::lwa_db)
+                .filter(|l| l.is_finite()),
+            diagnostics,
+        };
+        Ok(ScenarioOutput {
+            simulation,
+            summary,
+            linear_force_spectrum,
+            equivalent_roughness,
+            advice,
+            fit_report: if o.fit_report { report } else { None },
+            sound,
+        })
+    }
+
+    /// Runs a scenario with several [`wheels`](ScenarioSpec::wheels) on its moving-load rail
+    /// ([`WheelSetSolver`]), each wheel meeting the excitation at its own time (see
+    /// [`WheelsConfig`]); the summary per wheel as [`Scenario::run`]'s (peak and minimum force,
+    /// contact-loss fraction, force band spectrum; a warning for a peak between samples).
+    ///
+    /// ```
+    /// use wheelrail::scenario::Scenario;
+    /// let json = r#"{
+    ///   "wheel": { "rigid": { "mass_kg": 600.0 } },
+    ///   "track": { "moving_load_rail": { "bays": 40, "max_frequency_hz": 1500.0 } },
+    ///   "contact": { "hertz": { "hertz_constant_n_per_m1_5": 9.41e10 } },
+    ///   "excitation": "smooth",
+    ///   "settings": { "preload_n": 100000.0, "duration_s": 0.1, "sample_rate_hz": 5120.0 },
+    ///   "speed_m_per_s": 20.0,
+    ///   "bands": { "low_hz": 100.0, "high_hz": 1000.0 },
+    ///   "wheels": { "offsets_m": [0.0, -2.5] }
+    /// }"#;
+    /// let out = Scenario::from_json(json)?.run_wheel_set()?;
+    /// assert_eq!(out.wheels(), 2);
+    /// // on a smooth rail each wheel's force varies only as it passes the sleepers
+    /// for w in out.summaries() {
+    ///     assert!(w.min_force_n() > 90e3 && w.peak_force_n() < 110e3);
+    /// }
+    /// # Ok::<(), wheelrail::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// A scenario without `wheels` (run it with [`Scenario::run`]); as [`Scenario::run`];
+    /// [`WheelSetSolver::run`]'s errors.
+    pub fn run_wheel_set(&self) -> Result<WheelSetOutput> {
+        self.run_wheel_set_observed(&mut Quiet)
+    }
+
+    /// As [`Scenario::run_wheel_set`], reporting the run to `observer`, which may cancel it
+    /// ([`WheelSetSolver::run_observed`]).
+    ///
+    /// # Errors
+    /// As [`Scenario::run_wheel_set`]; [`Error::Cancelled`].
+    pub fn run_wheel_set_observed<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+    ) -> Result<WheelSetOutput> {
+        let s = &self.s;
+        let (wheels, b) = match (&s.wheels, &s.track) {
+            (Some(w), TrackConfig::MovingLoadRail(b)) => (w, b),
+            _ => {
+                return Err(Error::input(
+                    "wheels",
+                    "the scenario has no `wheels` (on a moving_load_rail track): run it with Scenario::run",
+                ))
+            }
+        };
+        let (w, fs, v, bands) = (
+            s.settings.preload_n(),
+            s.settings.sample_rate_hz(),
+            s.speed_m_per_s,
+            s.bands,
+        );
+        let rail = moving_load_rail(b, v)?;
+        let offsets = wheels.offsets_m.clone();
+        // the offsets are validated and listed from the leading wheel back
+        let (lead, last) = (offsets[0], offsets[offsets.len() - 1]);
+        let window = Window {
+            before_s: (-last).max(0.0) / v,
+            after_s: lead.max(0.0) / v,
+        };
+        let built = self.build_in(window)?;
+        let contact = if s.linearise_contact {
+            AnyContact::Linear(s.contact.linearised(w)?)
+        } else {
+            s.contact.clone()
+        };
+        let shifted: Vec<Shifted> = offsets
+            .iter()
+            .map(|o| Shifted {
+                inner: &built.excitation,
+                shift_s: built.origin_s + o / v,
+            })
+            .collect();
+        let leading_only = wheels.excited == ExcitedWheels::Leading;
+        let excitations: Vec<&dyn Excitation> = shifted
+            .iter()
+            .enumerate()
+            .map(|(i, e)| {
+                if leading_only && i > 0 {
+                    &crate::excitation::Smooth as &dyn Excitation
+                } else {
+                    e as &dyn Excitation
+                }
+            })
+            .collect();
+        let solver = WheelSetSolver::new(&s.wheel, rail, &contact, s.integrator, offsets.clone())
+            .map_err(|e| e.within("wheels"))?;
+        let run = solver.run_observed(&excitations, &s.settings, observer)?;
+        let mut summaries = Vec::with_capacity(run.wheels());
+        for i in 0..run.wheels() {
+            let force = run.force_n(i);
+            let lines = crate::hybrid::ForceLines::of(force, fs, w, bands)?;
+            let mut diagnostics = Vec::new();
+            if s.excitation.is_impact() {
+                diagnostics.extend(diagnostics::sampled_peak(force, fs, w));
+            }
+            summaries.push(Summary {
+                peak_force_n: run.peak_force_n(i),
+                min_force_n: force.iter().copied().fold(f64::INFINITY, f64::min),
+                contact_loss_fraction: run.samples_without_contact(i) as f64 / run.len() as f64,
+                force_spectrum: lines.spectrum,
+                lwa_db: None,
+                diagnostics,
+            });
+        }
+        Ok(WheelSetOutput {
+            run,
+            summary: WheelSetSummary {
+                offsets_m: offsets,
+                wheels: summaries,
+                diagnostics: built.diagnostics,
+            },
+        })
+    }
+
+    /// Runs a scenario with [`lateral`](ScenarioSpec::lateral) coupling ([`LateralSolver`]):
+    /// the scenario's rational track fit is the rail's vertical receptance, the lateral bending
+    /// and roll receptances of [`LateralTrack::standard`] are fitted here (order 6 and the
+    /// default options, about half a second), the contact offset and height are the
+    /// [`LateralConfig`]'s. The summary gives the vertical force as [`Scenario::run`]'s does and
+    /// the lateral creep force beside it.
+    ///
+    /// ```
+    /// use wheelrail::scenario::Scenario;
+    /// let json = r#"{
+    ///   "wheel": { "rigid": { "mass_kg": 600.0 } },
+    ///   "track": "standard_fit",
+    ///   "contact": { "hertz": { "geometry": { "wheel_rolling_radius_m": 0.46, "rail_transverse_radius_m": 0.30 } } },
+    ///   "excitation": { "sinusoid": { "amplitude_m": 5e-6, "frequency_hz": 500.0 } },
+    ///   "settings": { "preload_n": 100000.0, "duration_s": 0.02, "sample_rate_hz": 51200.0 },
+    ///   "speed_m_per_s": 27.8,
+    ///   "bands": { "low_hz": 200.0, "high_hz": 2000.0 },
+    ///   "lateral": { "contact_offset_m": 0.01 }
+    /// }"#;
+    /// let s = Scenario::from_json(json)?;
+    /// assert!(s.run().is_err()); // the vertical-only run refuses it
+    /// let out = s.run_lateral()?;
+    /// assert!(out.summary().peak_vertical_force_n() > 100e3);
+    /// assert!(out.summary().peak_lateral_force_n() > 0.0);
+    /// # Ok::<(), wheelrail::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// A scenario without `lateral` (run it with [`Scenario::run`]); a fit that fails (named
+    /// `track.fit`, `lateral.lateral_fit`, `lateral.roll_fit`); as [`Scenario::run`];
+    /// [`LateralSolver::run`]'s errors.
+    pub fn run_lateral(&self) -> Result<LateralOutput> {
+        self.run_lateral_observed(&mut Quiet)
+    }
+
+    /// As [`Scenario::run_lateral`], reporting the fits and the run to `observer`, which may
+    /// cancel them ([`LateralSolver::run_observed`]).
+    ///
+    /// # Errors
+    /// As [`Scenario::run_lateral`]; [`Error::Cancelled`].
+    pub fn run_lateral_observed<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+    ) -> Result<LateralOutput> {
+        let s = &self.s;
+        let Some(l) = &s.lateral else {
+            return Err(Error::input(
+                "lateral",
+                "the scenario has no `lateral` coupling: run it with Scenario::run",
+            ));
+        };
+        let parts = lateral_parts(s, l)?;
+        let (w, fs, v, bands) = (
+            s.settings.preload_n(),
+            s.settings.sample_rate_hz(),
+            s.speed_m_per_s,
+            s.bands,
+        );
+        // the scenario's own track fit is the vertical part
+        let (vertical, vertical_report) = match s.track.build_with_report_observed(observer)? {
+            (AnyTrack::Rational(t), Some(report)) => (t, report),
+            // refused when the scenario was read
+            _ => {
+                return Err(Error::input(
+                    "track",
+                    "with `lateral` the track is standard_fit or a fit of a timoshenko or euler_bernoulli track",
+                ))
+            }
+        };
+        let st = LateralTrack::standard();
+        let (lateral, lateral_report) = RationalTrack::fit_observed(
+            st.lateral(),
+            &FitOptions::builder().order(6).build()?,
+            observer,
+        )
+        .map_err(|e| e.within("lateral.lateral_fit"))?;
+        let (roll, roll_report) =
+            RationalTrack::fit_observed(st.torsion(), &FitOptions::default(), observer)
+                .map_err(|e| e.within("lateral.roll_fit"))?;
+        let track: RationalLateralTrack = LateralTrack::new(
+            vertical,
+            lateral,
+            roll,
+            l.contact_offset_m,
+            l.contact_height_m,
+        )
+        .map_err(|e| e.within("lateral"))?;
+        let contact = if s.linearise_contact {
+            AnyContact::Linear(s.contact.linearised(w)?)
+        } else {
+            AnyContact::Hertz(parts.hertz)
+        };
+        let mut solver = LateralSolver::new(parts.wheel, track, contact, parts.creep, v)?;
+        if !l.coupled {
+            solver = solver.without_lateral_coupling();
+        }
+        let built = self.build()?;
+        let run = solver.with_integrator(s.integrator).run_observed(
+            &built.excitation,
+            &s.settings,
+            observer,
+        )?;
+        let (fz, fy) = (run.vertical_force_n(), run.lateral_force_n());
+        let vertical_lines = crate::hybrid::ForceLines::of(fz, fs, w, bands)?;
+        let lateral_lines = crate::hybrid::ForceLines::of(fy, fs, 0.0, bands)?;
+        let mut diagnostics = built.diagnostics;
+        if s.excitation.is_impact() {
+            diagnostics.extend(diagnostics::sampled_peak(fz, fs, w));
+        }
+        let lost = run.samples_without_contact();
+        let summary = LateralSummary {
+            peak_vertical_force_n: fz.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            min_vertical_force_n: fz.iter().copied().fold(f64::INFINITY, f64::min),
+            contact_loss_fraction: lost as f64 / run.len().max(1) as f64,
+            vertical_force_spectrum: vertical_lines.spectrum,
+            peak_lateral_force_n: run.peak_lateral_force_n(),
+            max_lateral_to_normal_ratio: run.max_lateral_to_normal_ratio(),
+            lateral_force_spectrum: lateral_lines.spectrum,
+            diagnostics,
+        };
+        Ok(LateralOutput {
+            run,
+            summary,
+            fit_reports: s.outputs.fit_report.then_some(LateralFitReports {
+                vertical: vertical_report,
+                lateral: lateral_report,
+                roll: roll_report,
+            }),
+        })
+    }
+
+    /// The sound power of a finished run through the hybrid chain.
+    pub(super) fn sound(
+        &self,
+        spec: &SoundSpec,
+        lines: &crate::hybrid::ForceLines,
+        coupling: &LinearCoupling,
+        contact: &AnyContact,
+    ) -> Result<SoundPower> {
+        let s = &self.s;
+        let w = s.settings.preload_n();
+        let wheel = spec
+            .detailed_wheel
+            .clone()
+            .unwrap_or_else(crate::presets::modal_wheel);
+        let track = spec
+            .detailed_track
+            .unwrap_or_else(TimoshenkoTrack::standard);
+        let mut model = NoiseModel::new(&wheel, &track, contact, w, Radiation::reference())?;
+        if spec.sleepers {
+            model = model
+                .with_sleepers(&track, SleeperRadiation::reference())
+                .map_err(|e| e.within("outputs.sound.sleepers"))?;
+        }
+        let filter = spec.filter.build(w)?;
+        let run = |m: &NoiseModel| {
+            m.from_force_lines(
+                &lines.frequencies_hz,
+                &lines.mean_squares_n2,
+                coupling,
+                s.speed_m_per_s,
+                s.bands,
+            )
+        };
+        match &filter {
+            Some(f) => run(&model.with_filter(f.as_ref())),
+            None => run(&model),
+        }
+    }
+}

@@ -1,0 +1,383 @@
+//! Sweeps: one scenario over speeds, loads and seeds, in parallel or by shard.
+
+use super::*;
+
+/// The serialised form of a [`Sweep`]: one scenario run over every combination of speeds, loads
+/// and seeds (an empty list keeps the scenario's own value).
+///
+/// ```json
+/// {"scenario": { … }, "speeds_m_per_s": [8.33, 13.9, 22.2], "loads_n": [50000, 100000], "seeds": [1, 2, 3]}
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// The scenario each point modifies.
+    pub scenario: Scenario,
+    /// Speeds, m/s (outermost loop).
+    #[serde(default)]
+    pub speeds_m_per_s: Vec<f64>,
+    /// Static wheel loads, N.
+    #[serde(default)]
+    pub loads_n: Vec<f64>,
+    /// Roughness seeds (innermost loop); only for a synthesised roughness excitation.
+    #[serde(default)]
+    pub seeds: Vec<u64>,
+}
+
+/// The track of a sweep's points (with its fit's report), built (fitted) once before they run.
+pub(super) type SharedTrack = Result<(AnyTrack, Option<FitReport>)>;
+
+/// A validated sweep: point `i` is speed `i / (loads · seeds)`, load `(i / seeds) % loads`,
+/// seed `i % seeds`, so that any machine computes any point alone and a sweep split into shards
+/// (`i % n == k`) and merged equals the whole sweep bit for bit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "SweepSpec", into = "SweepSpec")]
+pub struct Sweep {
+    pub(super) s: SweepSpec,
+}
+
+impl TryFrom<SweepSpec> for Sweep {
+    type Error = Error;
+    fn try_from(mut s: SweepSpec) -> Result<Self> {
+        if s.scenario.s.wheels.is_some() {
+            return Err(Error::input(
+                "scenario.wheels",
+                "a sweep runs one wheel per point (leave out `wheels`)",
+            ));
+        }
+        if s.scenario.s.lateral.is_some() {
+            return Err(Error::input(
+                "scenario.lateral",
+                "a sweep runs the vertical model (leave out `lateral`)",
+            ));
+        }
+        // a moving contact must stay clear of its rail's ends at every speed of the sweep
+        let room = match &s.scenario.s.track {
+            TrackConfig::MovingLoadRail(b) => {
+                let v = s.scenario.s.speed_m_per_s;
+                Some(moving_load_rail(b, v)?.valid_until_s() * v)
+            }
+            _ => None,
+        };
+        let end = run_end_s(&s.scenario.s.settings);
+        for (i, v) in s.speeds_m_per_s.iter().enumerate() {
+            let name = format!("speeds_m_per_s[{i}]");
+            validate::in_limits(&name, *v, &crate::limits::SPEED_M_PER_S)?;
+            if let Some(room_m) = room {
+                if end * v > room_m {
+                    return Err(Error::param(
+                        &name,
+                        *v,
+                        format!(
+                            "the contact would roll {:e} m in the run ({end:e} s with the settling time), but the moving-load rail leaves room for {room_m:e} m: use more bays or a shorter run",
+                            end * v
+                        ),
+                    ));
+                }
+            }
+        }
+        for (i, w) in s.loads_n.iter().enumerate() {
+            s.scenario
+                .s
+                .settings
+                .with_preload_n(*w)
+                .map_err(|e| e.within(&format!("loads_n[{i}]")))?;
+            if let Some(sound) = &s.scenario.s.outputs.sound {
+                sound
+                    .filter
+                    .build(*w)
+                    .map_err(|e| e.within(&format!("loads_n[{i}]")))?;
+            }
+        }
+        let seeded = s.scenario.s.excitation.is_spectrum();
+        if !s.seeds.is_empty() && !seeded {
+            return Err(Error::input(
+                "seeds",
+                "the scenario's excitation has no seed (only a synthesised roughness has)",
+            ));
+        }
+        let n = [s.speeds_m_per_s.len(), s.loads_n.len(), s.seeds.len()]
+            .iter()
+            .try_fold(1usize, |acc, k| acc.checked_mul((*k).max(1)))
+            .unwrap_or(usize::MAX);
+        crate::limits::check("points", n, crate::limits::MAX_SWEEP_POINTS, "sweep points")?;
+        // an empty list stands for the scenario's own value
+        if s.speeds_m_per_s.is_empty() {
+            s.speeds_m_per_s.push(s.scenario.s.speed_m_per_s);
+        }
+        if s.loads_n.is_empty() {
+            s.loads_n.push(s.scenario.s.settings.preload_n());
+        }
+        Ok(Self { s })
+    }
+}
+
+impl From<Sweep> for SweepSpec {
+    fn from(s: Sweep) -> Self {
+        s.s
+    }
+}
+
+/// One computed point of a [`Sweep`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SweepRow {
+    /// The point's index in the sweep.
+    pub index: usize,
+    /// Speed, m/s.
+    pub speed_m_per_s: f64,
+    /// Static load, N.
+    pub load_n: f64,
+    /// Roughness seed (`None`: not a seeded excitation).
+    pub seed: Option<u64>,
+    /// Peak contact force, N.
+    pub peak_force_n: f64,
+    /// Minimum contact force, N.
+    pub min_force_n: f64,
+    /// Fraction of the record without contact.
+    pub contact_loss_fraction: f64,
+    /// A-weighted sound power level, dB(A) re 1 pW (`None`: sound not asked for).
+    pub lwa_db: Option<f64>,
+    /// The number of warnings of the point's run (run the point's scenario alone,
+    /// [`Sweep::scenario_at`], to read them).
+    pub warnings: usize,
+}
+
+impl SweepRow {
+    /// The CSV header of [`SweepRow::to_csv_line`].
+    pub const CSV_HEADER: &'static str =
+        "index,speed_m_per_s,load_n,seed,peak_force_n,min_force_n,contact_loss_fraction,lwa_db,warnings";
+
+    /// The row as a CSV line (numbers that read back exactly; an empty field for `None`).
+    pub fn to_csv_line(&self) -> String {
+        format!(
+            "{},{:e},{:e},{},{:e},{:e},{:e},{},{}",
+            self.index,
+            self.speed_m_per_s,
+            self.load_n,
+            self.seed.map(|s| s.to_string()).unwrap_or_default(),
+            self.peak_force_n,
+            self.min_force_n,
+            self.contact_loss_fraction,
+            self.lwa_db.map(|l| format!("{l:e}")).unwrap_or_default(),
+            self.warnings
+        )
+    }
+
+    /// A row from a line written by [`SweepRow::to_csv_line`].
+    ///
+    /// # Errors
+    /// A line that does not hold nine fields of the right types.
+    pub fn from_csv_line(line: &str) -> Result<Self> {
+        let c: Vec<&str> = line.trim().split(',').collect();
+        let shown: String = line.chars().take(80).collect();
+        let bad = || Error::input("sweep row", format!("`{shown}` is not a sweep row"));
+        if c.len() != 9 {
+            return Err(bad());
+        }
+        let f = |s: &str| {
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(bad)
+        };
+        let optional = |s: &str| {
+            if s.is_empty() {
+                Ok(None)
+            } else {
+                f(s).map(Some)
+            }
+        };
+        Ok(Self {
+            index: c[0].parse().map_err(|_| bad())?,
+            speed_m_per_s: f(c[1])?,
+            load_n: f(c[2])?,
+            seed: if c[3].is_empty() {
+                None
+            } else {
+                Some(c[3].parse().map_err(|_| bad())?)
+            },
+            peak_force_n: f(c[4])?,
+            min_force_n: f(c[5])?,
+            contact_loss_fraction: f(c[6])?,
+            lwa_db: optional(c[7])?,
+            warnings: c[8].parse().map_err(|_| bad())?,
+        })
+    }
+}
+
+impl Sweep {
+    /// From its parts.
+    ///
+    /// # Errors
+    /// A speed or load that the scenario refuses (named by index), seeds for an excitation
+    /// without one, more than [`MAX_SWEEP_POINTS`](crate::limits::MAX_SWEEP_POINTS) points.
+    pub fn new(spec: SweepSpec) -> Result<Self> {
+        Self::try_from(spec)
+    }
+
+    /// A fingerprint of the sweep (16 hex digits, FNV-1a of its JSON form): shard files carry
+    /// it, so that shards of different sweeps are not merged.
+    pub fn fingerprint(&self) -> String {
+        let text = serde_json::to_string(self).unwrap_or_default();
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in text.bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        format!("{h:016x}")
+    }
+
+    /// The number of points.
+    pub fn len(&self) -> usize {
+        self.s.speeds_m_per_s.len() * self.s.loads_n.len() * self.s.seeds.len().max(1)
+    }
+
+    /// Whether the sweep has no points (never: every list holds at least the scenario's value).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The indices of shard `k` of `n` (`i % n == k`).
+    ///
+    /// # Errors
+    /// `n = 0` or `k ≥ n`.
+    pub fn shard(&self, k: usize, n: usize) -> Result<Vec<usize>> {
+        if n == 0 || k >= n {
+            return Err(Error::input("shard", format!("{k}/{n}: needs 0 ≤ K < N")));
+        }
+        Ok((k..self.len()).step_by(n).collect())
+    }
+
+    /// The scenario of point `index`.
+    ///
+    /// # Errors
+    /// An index beyond the sweep.
+    pub fn scenario_at(&self, index: usize) -> Result<(Scenario, Option<u64>)> {
+        if index >= self.len() {
+            return Err(Error::param(
+                "index",
+                index as f64,
+                format!("the sweep has {} points", self.len()),
+            ));
+        }
+        let seeds = self.s.seeds.len().max(1);
+        let loads = self.s.loads_n.len();
+        let (iv, il, is) = (
+            index / (loads * seeds),
+            (index / seeds) % loads,
+            index % seeds,
+        );
+        let mut spec = self.s.scenario.s.clone();
+        spec.speed_m_per_s = self.s.speeds_m_per_s[iv];
+        // a moving-load rail given its speed runs at the point's
+        if let TrackConfig::MovingLoadRail(b) = &mut spec.track {
+            if *b != b.speed_m_per_s(0.0) {
+                *b = b.speed_m_per_s(spec.speed_m_per_s);
+            }
+        }
+        spec.settings = spec.settings.with_preload_n(self.s.loads_n[il])?;
+        let mut seed = None;
+        if let Some(s) = spec.excitation.seed_mut() {
+            if let Some(v) = self.s.seeds.get(is) {
+                *s = *v;
+            }
+            seed = Some(*s);
+        }
+        let base = self.s.scenario.base.clone();
+        Ok((Scenario::new(spec)?.with_base_dir(base), seed))
+    }
+
+    /// Runs point `index`.
+    ///
+    /// # Errors
+    /// As [`Sweep::scenario_at`] and [`Scenario::run_observed`] (the error names the point).
+    pub fn run_point_observed<O: Observer + ?Sized>(
+        &self,
+        index: usize,
+        observer: &mut O,
+    ) -> Result<SweepRow> {
+        self.run_point_on(index, observer, None)
+    }
+
+    /// [`Sweep::run_point_observed`], on the track of `shared` (built once for all points)
+    /// unless the track is a moving-load rail (built at each point's speed).
+    pub(super) fn run_point_on<O: Observer + ?Sized>(
+        &self,
+        index: usize,
+        observer: &mut O,
+        shared: Option<&SharedTrack>,
+    ) -> Result<SweepRow> {
+        let (sc, seed) = self.scenario_at(index)?;
+        let o = match (shared, &sc.s.track) {
+            // the points differ in speed, load and seed, never in their track
+            (Some(built), t) if !matches!(t, TrackConfig::MovingLoadRail(_)) => built
+                .as_ref()
+                .map_err(Clone::clone)
+                .and_then(|track| sc.run_on_track(observer, Some(track))),
+            _ => sc.run_observed(observer),
+        }
+        .map_err(|e| e.within(&format!("points[{index}]")))?;
+        Ok(SweepRow {
+            index,
+            speed_m_per_s: sc.s.speed_m_per_s,
+            load_n: sc.s.settings.preload_n(),
+            seed,
+            peak_force_n: o.summary().peak_force_n(),
+            min_force_n: o.summary().min_force_n(),
+            contact_loss_fraction: o.summary().contact_loss_fraction(),
+            lwa_db: o.summary().lwa_db(),
+            warnings: o.diagnostics().len(),
+        })
+    }
+
+    /// Runs the points `indices` (e.g. a [`Sweep::shard`]), on a rayon pool with the
+    /// `parallel` feature (serially otherwise), reporting each finished point to `observer`
+    /// (which may stop the sweep). The rows are in the order of `indices` and equal a serial
+    /// run's bit for bit; an error is that of the first failing point in that order. The track
+    /// is built (fitted) once, before the points run, and shared by all (a moving-load rail is
+    /// built at each point's speed); a failed or cancelled fit is every point's error.
+    ///
+    /// # Errors
+    /// As [`Sweep::run_point_observed`]; [`Error::Cancelled`].
+    pub fn run_observed<S: SweepObserver + ?Sized>(
+        &self,
+        indices: &[usize],
+        observer: &S,
+    ) -> Result<Vec<SweepRow>> {
+        crate::limits::check(
+            "indices",
+            indices.len(),
+            crate::limits::MAX_SWEEP_POINTS,
+            "points",
+        )?;
+        // built before the points run, not lazily by the first of them: a thread running a
+        // lazy fit whose observer enters rayon could take up another point, which would wait
+        // for that same fit on the same thread
+        let shared = match &self.s.scenario.s.track {
+            TrackConfig::MovingLoadRail(_) => None,
+            _ if indices.is_empty() => None,
+            t => Some(t.build_with_report_observed(&mut PollSweep(observer))),
+        };
+        crate::study::sweep_points(
+            indices.len(),
+            observer,
+            || (),
+            |(), j| self.run_point_on(indices[j], &mut PollSweep(observer), shared.as_ref()),
+        )
+    }
+
+    /// Reads a JSON sweep file; relative file paths in its scenario are taken from its folder.
+    ///
+    /// # Errors
+    /// [`Error::Scenario`]: a file that cannot be read, or an invalid sweep.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref();
+        let text = read_text(".", path)?;
+        let mut sweep: Sweep = from_json_str(&text)?;
+        sweep.s.scenario = sweep
+            .s
+            .scenario
+            .with_base_dir(path.parent().map(Path::to_path_buf));
+        Ok(sweep)
+    }
+}
