@@ -43,7 +43,7 @@
 //! |---|---|
 //! | [`InteractionSolver::run_with`](crate::solver::InteractionSolver::run_with), [`WheelSetSolver::run_observed`](crate::solver::WheelSetSolver::run_observed), [`LateralSolver::run_observed`](crate::lateral::LateralSolver::run_observed) | observer (every 1024 samples and every few ms of integration); [`MAX_RUN_SAMPLES`], [`MAX_TOTAL_STEPS`], [`MAX_RECORDED_SAMPLES`] |
 //! | `InteractionSolver::run`, `WheelSetSolver::run`, `LateralSolver::run` | the same limits, no observer: a long run is the caller's choice of duration and rate |
-//! | [`fit_rational_observed`](crate::fit::fit_rational_observed), `RationalTrack::fit_observed`, scenario builds and runs (`…_observed`), studies and sweeps | observer; [`MAX_FIT_POINTS`], [`MAX_FIT_ITERATIONS`], [`MAX_SEEDS`], [`MAX_SWEEP_POINTS`] |
+//! | [`fit_rational_observed`](crate::fit::fit_rational_observed), `RationalTrack::fit_observed`, [`LateralTrack::fit_observed`](crate::lateral::LateralTrack::fit_observed), scenario builds and runs (`…_observed`), studies and sweeps | observer; [`MAX_FIT_POINTS`], [`MAX_FIT_ITERATIONS`], [`MAX_SEEDS`], [`MAX_SWEEP_POINTS`] |
 //! | [`Mattress::filter_from_profiles_observed`](crate::contact::Mattress::filter_from_profiles_observed) | observer; [`MAX_PROFILE_SAMPLES`] |
 //! | [`WheelSet::force_spectra`](crate::linear::WheelSet::force_spectra) | [`MAX_WHEEL_SET_WORK`] (bands × 64 × wheel pairs × the track's evaluation cost); `force_spectra_observed`: observer |
 //! | `WheelSet::forces`, `matrices`, `effective_rail_receptance` | [`MAX_WHEEL_SET_WORK`]: wheel pairs × the track's evaluation cost (16 wheels on continuous or moving-load tracks, 5 over discrete supports) |

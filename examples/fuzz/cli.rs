@@ -245,12 +245,19 @@ pub fn cli(cx: &mut Cx) {
         crate::json::mutate(cx, &mut doc, true);
     }
     // a run lasts as long as the caller asks (the command line draws its progress and is
-    // stopped by the user): the simulated times are kept to 0.1 s each, mutated ones included,
-    // except those beyond 10⁶ s, which the run limits refuse
+    // stopped by the user): the simulated times are kept to 0.1 s each and to 10 240 samples
+    // at the (possibly mutated) sample rate, except those beyond 10⁶ s, which the run limits
+    // refuse
+    let fs = doc["settings"]["sample_rate_hz"].as_f64().unwrap_or(0.0);
+    let cap = if fs.is_finite() && fs > 0.0 {
+        0.1f64.min(10_240.0 / fs)
+    } else {
+        0.1
+    };
     for key in ["duration_s", "settle_s"] {
         if let Some(d) = doc["settings"][key].as_f64() {
-            if d > 0.1 && d <= 1e6 {
-                doc["settings"][key] = serde_json::json!(0.1);
+            if d > cap && d <= 1e6 {
+                doc["settings"][key] = serde_json::json!(cap);
             }
         }
     }

@@ -1496,12 +1496,19 @@ fn contact_filters(cx: &mut Cx) {
             };
             let d = cx.num(1e-4);
             let t = cx.rng_f64(0.0, 0.1);
-            cx.eval("MattressContact::force_at", || {
-                c.force_at(d.clamp(-1.0, 1.0), t)
-            });
-            cx.eval("MattressContact::separation_at", || {
-                c.separation_at(d.clamp(-1.0, 1.0), t)
-            });
+            if cx.trace {
+                println!("  d {d:e} at t {t:e}; profile of {n} samples of {amp:e} m at {dx:e} m, speed {v:e}, start {x0:e}, preload {w:e}");
+            }
+            // a NaN compression gives a NaN force by design (it must not pass as loss of
+            // contact): audited only for a number
+            let d = d.clamp(-1.0, 1.0);
+            if d.is_nan() {
+                cx.touch("MattressContact::force_at", || c.force_at(d, t));
+                cx.touch("MattressContact::separation_at", || c.separation_at(d, t));
+            } else {
+                cx.eval("MattressContact::force_at", || c.force_at(d, t));
+                cx.eval("MattressContact::separation_at", || c.separation_at(d, t));
+            }
             cx.call("MattressContact::static_compression_at", || {
                 c.static_compression_at(w, t)
             });

@@ -181,11 +181,28 @@ impl<V: Receptance, L: Receptance, T: Receptance> LateralTrack<V, L, T> {
         lateral: &FitOptions,
         roll: &FitOptions,
     ) -> Result<(super::RationalLateralTrack, [FitReport; 3])> {
-        let (v, rv) =
-            RationalTrack::fit(&self.vertical, vertical).map_err(|e| e.within("vertical"))?;
-        let (l, rl) =
-            RationalTrack::fit(&self.lateral, lateral).map_err(|e| e.within("lateral"))?;
-        let (r, rr) = RationalTrack::fit(&self.torsion, roll).map_err(|e| e.within("roll"))?;
+        self.fit_observed(vertical, lateral, roll, &mut crate::observe::Quiet)
+    }
+
+    /// [`LateralTrack::fit`] with `observer` told of each fit's progress and asked whether to go
+    /// on (three fits of up to [`MAX_FIT_ITERATIONS`](crate::limits::MAX_FIT_ITERATIONS) each
+    /// can take tens of seconds at the highest orders).
+    ///
+    /// # Errors
+    /// As [`LateralTrack::fit`]; [`Error::Cancelled`](crate::Error::Cancelled).
+    pub fn fit_observed<O: crate::observe::Observer + ?Sized>(
+        &self,
+        vertical: &FitOptions,
+        lateral: &FitOptions,
+        roll: &FitOptions,
+        observer: &mut O,
+    ) -> Result<(super::RationalLateralTrack, [FitReport; 3])> {
+        let (v, rv) = RationalTrack::fit_observed(&self.vertical, vertical, observer)
+            .map_err(|e| e.within("vertical"))?;
+        let (l, rl) = RationalTrack::fit_observed(&self.lateral, lateral, observer)
+            .map_err(|e| e.within("lateral"))?;
+        let (r, rr) = RationalTrack::fit_observed(&self.torsion, roll, observer)
+            .map_err(|e| e.within("roll"))?;
         Ok((
             LateralTrack::new(v, l, r, self.offset_m, self.height_m)?,
             [rv, rl, rr],

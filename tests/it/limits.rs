@@ -1045,3 +1045,40 @@ fn a_stationary_load_stays_put_and_a_soft_rail_builds_quickly() {
     let c = soft.residual_compliance_m_per_n(soft.middle_support_m());
     assert!(c.is_finite() && c >= 0.0, "{c:e}");
 }
+
+/// `LateralTrack::fit` had no observed form: three fits of order 24 with 10⁴ iterations each ran
+/// beyond 30 s with no way to stop them (outside check, last stop). `fit_observed` reports every
+/// fit's progress and stops when asked; its result is `fit`'s.
+#[test]
+fn a_lateral_track_fit_is_observed_and_cancellable() {
+    use std::ops::ControlFlow;
+    use wheelrail::lateral::LateralTrack;
+    use wheelrail::observe::{Progress, Quiet};
+    let track = LateralTrack::standard();
+    let heavy = FitOptions::builder()
+        .order(24)
+        .sk_iterations(10_000)
+        .lm_iterations(10_000)
+        .build()
+        .unwrap();
+    let mut calls = 0u32;
+    let mut stop_at_third = |_: &Progress<'_>| {
+        calls += 1;
+        if calls >= 3 {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    };
+    match track.fit_observed(&heavy, &heavy, &heavy, &mut stop_at_third) {
+        Err(Error::Cancelled { .. }) => {}
+        other => panic!("expected a cancellation, got {:?}", other.map(|r| r.1)),
+    }
+    assert_eq!(calls, 3);
+    let o = FitOptions::default();
+    let (plain, plain_reports) = track.fit(&o, &o, &o).unwrap();
+    let (seen, seen_reports) = track.fit_observed(&o, &o, &o, &mut Quiet).unwrap();
+    assert_eq!(format!("{plain_reports:?}"), format!("{seen_reports:?}"));
+    let w = 2.0 * std::f64::consts::PI * 500.0;
+    assert_eq!(plain.receptance_matrix(w), seen.receptance_matrix(w));
+}
