@@ -444,8 +444,8 @@ fn run_rail(cx: &mut Cx, speed: f64) -> Option<MovingLoadRail> {
     }
 }
 
-/// `WheelSetSolver::run` (no observer: within the CPU budget) with 1–4 wheels on a moving-load
-/// rail, every wheel on a hostile excitation (off-grid 2 m spikes at 19 kHz, NaN, ∞ …): a run
+/// `WheelSetSolver::run` (no observer: within the CPU budget for short records, observed under
+/// the deadline for longer ones) with 1–4 wheels on a moving-load rail, every wheel on a hostile excitation (off-grid 2 m spikes at 19 kHz, NaN, ∞ …): a run
 /// whose excitation left ±1 m must be refused.
 pub fn wheel_set_runs(cx: &mut Cx) {
     use wheelrail::integrate::Rk4;
@@ -514,17 +514,27 @@ pub fn wheel_set_runs(cx: &mut Cx) {
         })
         .collect();
     let refs: Vec<&dyn Excitation> = exc.iter().map(|e| e as &dyn Excitation).collect();
-    let ok = cx
-        .call_with(
-            "WheelSetSolver::run",
-            || solver.run(&refs, &st),
-            |run| {
-                (0..run.wheels())
-                    .flat_map(|i| run.force_n(i).to_vec())
-                    .collect()
-            },
+    let forces = |run: &wheelrail::solver::WheelSetRun| {
+        (0..run.wheels())
+            .flat_map(|i| run.force_n(i).to_vec())
+            .collect()
+    };
+    // a plain run lasts as long as its caller asks, its model included (the limits page): it
+    // is timed against the CPU budget only for a record of a few samples; any longer one is run
+    // observed, under the deadline (a mutated rate, 4.7e8 Hz for 3.8 ms on seed 307; the
+    // outside harness's 950 samples on a 90-bay rail made stiff by a damping reference of
+    // 0.1 Hz, about 50 ms a sample, 9.5 s, on seed 308)
+    let samples = fs * (dur + st.settle_s());
+    let ok = if samples <= 64.0 {
+        cx.call_with("WheelSetSolver::run", || solver.run(&refs, &st), forces)
+    } else {
+        cx.cancellable_with(
+            "WheelSetSolver::run_observed",
+            |d| solver.run_observed(&refs, &st, d),
+            forces,
         )
-        .is_some();
+    }
+    .is_some();
     for e in &exc {
         user::check_excitation_refused(cx, "WheelSetSolver::run", ok, e);
     }

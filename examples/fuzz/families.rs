@@ -1802,6 +1802,9 @@ fn discrete_supports(cx: &mut Cx) {
         return;
     };
     let beam = cx.pick(&[BeamTheory::Timoshenko, BeamTheory::EulerBernoulli]);
+    if cx.trace {
+        println!("  {r:?} on {f:?}, {beam:?}");
+    }
     match cx.pick(&[0, 1, 2, 3]) {
         0 => {
             let Some(t) = cx.call_with(
@@ -1813,6 +1816,9 @@ fn discrete_supports(cx: &mut Cx) {
             };
             let w = 2.0 * PI * 10f64.powf(cx.rng_f64(-2.0, 5.0));
             let (x, y) = (cx.num(0.3), cx.num(2.0));
+            if cx.trace {
+                println!("  ω {w:e} rad/s, x {x:e} m, y {y:e} m");
+            }
             let w2 = if cx.coin(0.2) { cx.special() } else { w };
             cx.call_with(
                 "DiscreteTrack::receptance_at",
@@ -1945,15 +1951,23 @@ fn discrete_supports(cx: &mut Cx) {
                 |_| vec![],
             ) {
                 let ex: Vec<&dyn Excitation> = vec![&Smooth; n];
-                cx.call_with(
-                    "WheelSetSolver::run",
-                    || solver.run(&ex, &st),
-                    |run| {
-                        (0..run.wheels())
-                            .flat_map(|i| run.force_n(i).to_vec())
-                            .collect()
-                    },
-                );
+                let forces = |run: &wheelrail::solver::WheelSetRun| {
+                    (0..run.wheels())
+                        .flat_map(|i| run.force_n(i).to_vec())
+                        .collect()
+                };
+                // a plain run lasts as long as its caller asks (the limits page): it is timed
+                // against the CPU budget only for a short record; a longer one (a mutated rate
+                // or duration, seed 305) is run observed, under the deadline
+                if fs * dur <= 64.0 {
+                    cx.call_with("WheelSetSolver::run", || solver.run(&ex, &st), forces);
+                } else {
+                    cx.cancellable_with(
+                        "WheelSetSolver::run_observed",
+                        |d| solver.run_observed(&ex, &st, d),
+                        forces,
+                    );
+                }
             }
         }
     }

@@ -787,12 +787,20 @@ impl DiscreteTrackPoint {
 impl Receptance for DiscreteTrackPoint {
     /// As [`DiscreteTrack::receptance_at`], except that where neither method converges the
     /// Floquet estimate with the most points is returned instead of an error (use
-    /// `receptance_at` to know); NaN only for a non-finite frequency.
+    /// `receptance_at` to know), if it is passive (`Im ≤ 0`, as every receptance of this
+    /// passive track is); an estimate that is not, and a non-finite frequency, give NaN. (An
+    /// active estimate was returned at 1.55 Hz on a track whose waves hardly decay: harness
+    /// seed 302.)
     fn receptance(&self, w: f64) -> Complex64 {
-        self.track
+        const NAN: Complex64 = Complex64::new(f64::NAN, f64::NAN);
+        match self
+            .track
             .transfer_best_effort(w, self.position_m, self.position_m)
-            .map(|(a, _)| a)
-            .unwrap_or(Complex64::new(f64::NAN, f64::NAN))
+        {
+            Ok((a, true)) => a,
+            Ok((a, false)) if a.im <= 1e-9 * a.norm() => a,
+            _ => NAN,
+        }
     }
 }
 

@@ -1082,3 +1082,40 @@ fn a_lateral_track_fit_is_observed_and_cancellable() {
     let w = 2.0 * std::f64::consts::PI * 500.0;
     assert_eq!(plain.receptance_matrix(w), seen.receptance_matrix(w));
 }
+
+/// A discrete track's point receptance (the `Receptance` of `DiscreteTrack::at`) returned its
+/// best unconverged Floquet estimate where neither method converged, and that estimate was
+/// active (Im > 0: 2.9e-7 + 1.6e-7i m/N at 1.55 Hz on supports 4.2 mm apart; harness seed 302,
+/// case 4925). An estimate that is not passive is NaN; a converged value is unchanged.
+#[test]
+fn an_unconverged_discrete_receptance_is_never_active() {
+    use wheelrail::system::Receptance;
+    use wheelrail::track::{
+        BeamTheory, DiscreteTrack, Foundation, FoundationSpec, Rail, SupportLayer,
+    };
+    let f = Foundation::new(FoundationSpec::TwoLayer {
+        pad: SupportLayer::viscous(192921117.82467213, 1e-12).unwrap(),
+        sleeper_mass_kg: 96.74935147358063,
+        ballast: SupportLayer::hysteretic(16165782784.309607, 0.08388751244089415).unwrap(),
+        spacing_m: 0.004235257039378225,
+    })
+    .unwrap();
+    let t = DiscreteTrack::new(Rail::uic60(), f, BeamTheory::EulerBernoulli).unwrap();
+    let w = 9.739959607479422;
+    let x = 1.5938009723653806e4;
+    assert_eq!(named(t.receptance_at(w, x)), "omega_rad_per_s");
+    let a = t.at(x).unwrap().receptance(w);
+    assert!(
+        a.re.is_nan() || (a.re.is_finite() && a.im <= 1e-9 * a.norm()),
+        "{a}"
+    );
+    // where the methods converge, the trait's value is receptance_at's
+    let std = DiscreteTrack::standard();
+    for f_hz in [100.0, 1000.0] {
+        let w = 2.0 * std::f64::consts::PI * f_hz;
+        assert_eq!(
+            std.at(0.2).unwrap().receptance(w),
+            std.receptance_at(w, 0.2).unwrap()
+        );
+    }
+}
