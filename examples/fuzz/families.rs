@@ -1839,7 +1839,12 @@ fn discrete_supports(cx: &mut Cx) {
             if let Some(p) = cx.call_with("DiscreteTrack::at", || t.at(x), |_| vec![]) {
                 let a = cx.touch("DiscreteTrackPoint::receptance", || p.receptance(w));
                 if let Some(a) = a {
-                    if !(a.re.is_finite() && a.im.is_finite()) || a.im > 1e-9 * a.norm() {
+                    // NaN is the documented answer where neither method converges (as
+                    // `receptance_at` says); an active value never is
+                    let unconverged = t.receptance_at(w, x).is_err();
+                    let nan = a.re.is_nan() && a.im.is_nan();
+                    let finite = a.re.is_finite() && a.im.is_finite();
+                    if !(finite || nan && unconverged) || a.im > 1e-9 * a.norm() {
                         cx.find(
                             Kind::NonFinite,
                             "DiscreteTrackPoint::receptance",
