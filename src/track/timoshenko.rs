@@ -125,18 +125,20 @@ impl TimoshenkoTrack {
     /// value, without the pole of `β` where `EI k² + Q` vanishes (the `β` form gives ∞/∞ there);
     /// where the two roots nearly coincide, the divided difference is taken from `g′`.
     pub fn transfer_receptance(&self, omega_rad_per_s: f64, x_m: f64) -> Complex64 {
-        let (k1, k2, _, _, _) = self.roots(omega_rad_per_s);
+        let (k1, k2, _, _, kga) = self.roots(omega_rad_per_s);
+        let (ei, q) = self.ei_q(kga, omega_rad_per_s);
+        -Complex64::i() * wave_slope(k1, k2, x_m.abs(), ei, q) / (2.0 * kga * ei * (k1 + k2))
+    }
+
+    /// `(EI, Q)` with the loss factor, `Q = κGA − ρIω²`, for the rail's `κGA` at `w` rad/s.
+    fn ei_q(&self, kga: Complex64, w: f64) -> (Complex64, Complex64) {
         let r = &self.rail;
         let ei =
             r.youngs_modulus_pa() * Complex64::new(1.0, r.loss_factor()) * r.second_moment_m4();
-        let kga = r.shear_coefficient()
-            * r.shear_modulus_pa()
-            * Complex64::new(1.0, r.loss_factor())
-            * r.area_m2();
-        let q = kga - r.density_kg_per_m3() * r.second_moment_m4() * omega_rad_per_s.powi(2);
-        let x = x_m.abs();
-        let i = Complex64::i();
-        -i * wave_slope(k1, k2, x, ei, q) / (2.0 * kga * ei * (k1 + k2))
+        (
+            ei,
+            kga - r.density_kg_per_m3() * r.second_moment_m4() * w * w,
+        )
     }
 }
 
@@ -162,10 +164,7 @@ impl Receptance for TimoshenkoTrack {
     /// algebraically; the first loses every digit when `β₁ ≈ β₂`).
     fn receptance(&self, w: f64) -> Complex64 {
         let (k1, k2, _, _, kga) = self.roots(w);
-        let r = &self.rail;
-        let ei =
-            r.youngs_modulus_pa() * Complex64::new(1.0, r.loss_factor()) * r.second_moment_m4();
-        let q = kga - r.density_kg_per_m3() * r.second_moment_m4() * w * w;
+        let (ei, q) = self.ei_q(kga, w);
         let p = k1 * k2;
         -Complex64::i() * (ei * p - q) / (2.0 * kga * ei * (k1 + k2) * p)
     }

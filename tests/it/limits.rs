@@ -681,6 +681,15 @@ fn composites_name_and_bound_what_their_parts_refuse() {
         named(set.forces(6000.0, &[1.0.into(), 1.0.into()])),
         "positions_m[1]"
     );
+    // a wheel off the rail was quoted in the rail's own coordinate (42 m for the caller's 30 m,
+    // outside check): positions are checked as the caller gave them
+    let set = WheelSet::new(&wheel, &rail, 1.4e9, vec![0.0, 30.0]).unwrap();
+    match set.forces(6000.0, &[1.0.into(), 1.0.into()]) {
+        Err(Error::InvalidParameter { name, value, .. }) => {
+            assert_eq!((name.as_str(), value), ("positions_m[1]", 30.0));
+        }
+        other => panic!("{other:?}"),
+    }
     let rail = MovingLoadRail::builder().build().unwrap();
     let set = WheelSet::new(&wheel, &rail, 1.4e9, vec![0.0, 2.5, 5.0, 7.5]).unwrap();
     let bands = BandSet::new(50.0, 5000.0).unwrap();
@@ -929,27 +938,6 @@ fn an_infinite_user_track_is_named_track_by_the_composites() {
     let lt = LateralTrack::new(inf(), inf(), inf(), 0.05, 0.13).unwrap();
     let lc = LateralCoupling::new(&cw, &lt, &hertz, &creep, 30.0).unwrap();
     assert_eq!(named(lc.transfer(w)), "track");
-}
-
-/// A wheel set on a moving-load rail quoted the rail's own coordinate (the caller's position
-/// plus the middle support's) when a wheel was off the rail.
-#[test]
-fn a_wheel_off_a_moving_load_rail_is_quoted_as_given() {
-    use wheelrail::linear::WheelSet;
-    use wheelrail::track::MovingLoadRail;
-    let rail = MovingLoadRail::builder()
-        .bays(20)
-        .max_frequency_hz(1000.0)
-        .build()
-        .unwrap();
-    let wheel = RigidWheel::default();
-    let set = WheelSet::new(&wheel, &rail, 1.4e9, vec![0.0, 30.0]).unwrap();
-    match set.forces(6000.0, &[1.0.into(), 1.0.into()]) {
-        Err(Error::InvalidParameter { name, value, .. }) => {
-            assert_eq!((name.as_str(), value), ("positions_m[1]", 30.0));
-        }
-        other => panic!("{other:?}"),
-    }
 }
 
 /// RK4 at 10⁴ substeps per sample on a mattress of 0.1 µm cells took about 30 s inside one
