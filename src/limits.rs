@@ -42,7 +42,8 @@
 //! | call | how it is bounded |
 //! |---|---|
 //! | [`InteractionSolver::run_with`](crate::solver::InteractionSolver::run_with), [`WheelSetSolver::run_observed`](crate::solver::WheelSetSolver::run_observed), [`LateralSolver::run_observed`](crate::lateral::LateralSolver::run_observed) | observer (every 1024 samples and every few ms of integration); [`MAX_RUN_SAMPLES`], [`MAX_TOTAL_STEPS`], [`MAX_RECORDED_SAMPLES`] |
-//! | `InteractionSolver::run`, `WheelSetSolver::run`, `LateralSolver::run` | the same limits, no observer: a long run is the caller's choice of duration and rate |
+//! | `InteractionSolver::run`, `WheelSetSolver::run`, `LateralSolver::run` | the same limits and no observer: the work is the caller's choice, samples (duration × rate) × the integrator's steps per sample × the model's states, and a stiff model raises the steps (automatic RK4 substeps up to [`MAX_SUBSTEPS`]); use the observed forms for a run that may take more than a second |
+//! | `wheelrail run` (command line) | observer (a progress bar); `--time-limit-s` stops it at a wall time (exit 1) |
 //! | [`fit_rational_observed`](crate::fit::fit_rational_observed), `RationalTrack::fit_observed`, [`LateralTrack::fit_observed`](crate::lateral::LateralTrack::fit_observed), scenario builds and runs (`…_observed`), studies and sweeps | observer; [`MAX_FIT_POINTS`], [`MAX_FIT_ITERATIONS`], [`MAX_SEEDS`], [`MAX_SWEEP_POINTS`] |
 //! | [`Mattress::filter_from_profiles_observed`](crate::contact::Mattress::filter_from_profiles_observed) | observer; [`MAX_PROFILE_SAMPLES`] |
 //! | [`WheelSet::force_spectra`](crate::linear::WheelSet::force_spectra) | [`MAX_WHEEL_SET_WORK`] (bands × 64 × wheel pairs × the track's evaluation cost); `force_spectra_observed`: observer |

@@ -1,9 +1,11 @@
 //! The `wheelrail` command line (feature `cli`) on every JSON block of `docs/scenario.md`: a
 //! scenario block is written as it stands, any other block is spliced into the base document of
 //! its kind (`docs/scenario.json`, `docs/scenario_bogie.json` for `wheels`,
-//! `docs/scenario_lateral.json` for `lateral`), and `wheelrail run` runs it. The command line
-//! cannot be cancelled, so a run must stay within the CPU budget (its CPU measured as the
-//! waited-for child's) or, for a document whose work the guide documents as longer, within that
+//! `docs/scenario_lateral.json` for `lateral`), and `wheelrail run` runs it with
+//! `--time-limit-s` ([`TIME_LIMIT_S`], or a hostile value that must be refused), so a run must
+//! stay within the CPU budget (its CPU measured as the waited-for child's). Every block as it
+//! stands is also run once without a limit (the probe beside the cases) and must finish within
+//! the same budget or, for a document whose work the guide documents as longer, within that
 //! documented time: a fit of a `discrete` target is documented as "a few seconds" (it evaluates
 //! the Floquet receptance some 500–1500 times and draws its progress), and is allowed
 //! [`DOCUMENTED_FIT_S`]. A run must exit 0, 1 or 2, and its error must be short and not empty.
@@ -24,6 +26,12 @@ use std::time::{Duration, Instant};
 const GUIDE: &str = include_str!("../../docs/scenario.md");
 const BOGIE: &str = include_str!("../../docs/scenario_bogie.json");
 const LATERAL: &str = include_str!("../../docs/scenario_lateral.json");
+/// The `--time-limit-s` of the family's runs: it must stop any run within [`CPU_BUDGET_S`].
+const TIME_LIMIT_S: f64 = 1.5;
+/// Time limits that must be refused (exit 2) or stop a run at once.
+const HOSTILE_TIME_LIMITS: [&str; 9] = [
+    "nan", "-1", "0", "inf", "-inf", "5e-324", "1e-300", "abc", "",
+];
 /// Wall time after which a run is killed (and reported `slow`), s.
 const KILL_AFTER_S: f64 = 30.0;
 
@@ -131,8 +139,9 @@ pub struct Outcome {
     pub stderr: String,
 }
 
-/// Runs `wheelrail run` on `doc` in a fresh folder (removed afterwards).
-pub fn run(bin: &Path, doc: &str, tag: &str) -> std::io::Result<Outcome> {
+/// Runs `wheelrail run` on `doc` in a fresh folder (removed afterwards), with
+/// `--time-limit-s time_limit` when one is given.
+pub fn run(bin: &Path, doc: &str, tag: &str, time_limit: Option<&str>) -> std::io::Result<Outcome> {
     let dir = std::env::temp_dir().join(format!("wheelrail-fuzz-cli-{}-{tag}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
     std::fs::write(dir.join("scenario.json"), doc)?;
@@ -140,6 +149,7 @@ pub fn run(bin: &Path, doc: &str, tag: &str) -> std::io::Result<Outcome> {
     let t0 = Instant::now();
     let mut child = Command::new(bin)
         .args(["run", "scenario.json", "--out", "out"])
+        .args(time_limit.map(|t| format!("--time-limit-s={t}")))
         .current_dir(&dir)
         .stdin(Stdio::null())
         .stdout(Stdio::null())
@@ -244,10 +254,12 @@ pub fn cli(cx: &mut Cx) {
     if cx.hostility > 0.0 && cx.coin(0.5) {
         crate::json::mutate(cx, &mut doc, true);
     }
-    // a run lasts as long as the caller asks (the command line draws its progress and is
-    // stopped by the user): the simulated times are kept to 0.1 s each and to 10 240 samples
-    // at the (possibly mutated) sample rate, except those beyond 10⁶ s, which the run limits
-    // refuse
+    // a run lasts as long as the caller asks, its model included (a wheel spring mutated to
+    // 9e15 N/m makes a 0.2 s run on a 60-bay rail take hours, seed 310): every run is given
+    // the time limit TIME_LIMIT_S, which must stop it within the CPU budget (or a hostile
+    // limit, which must be refused or stop it at once); the simulated times are kept to 0.1 s
+    // each and to 10 240 samples at the (possibly mutated) sample rate, except those beyond
+    // 10⁶ s, which the run limits refuse, so that most runs finish
     let fs = doc["settings"]["sample_rate_hz"].as_f64().unwrap_or(0.0);
     let cap = if fs.is_finite() && fs > 0.0 {
         0.1f64.min(10_240.0 / fs)
@@ -265,7 +277,15 @@ pub fn cli(cx: &mut Cx) {
     if cx.trace {
         println!("  cli {call}: {doc}");
     }
-    match run(bin, &doc.to_string(), &cx.case.to_string()) {
+    let limit = if cx.hostility > 0.0 && cx.coin(0.1) {
+        HOSTILE_TIME_LIMITS[cx.rng_index(HOSTILE_TIME_LIMITS.len())].to_string()
+    } else {
+        TIME_LIMIT_S.to_string()
+    };
+    if cx.trace {
+        println!("  --time-limit-s={limit}");
+    }
+    match run(bin, &doc.to_string(), &cx.case.to_string(), Some(&limit)) {
         Ok(o) => judge(cx, &call, &o, budget_s(&doc)),
         Err(e) => cx.find(
             Kind::Abort,
@@ -282,7 +302,7 @@ pub fn probe_all(cx: &mut Cx) -> Vec<(String, f64)> {
     for (i, b) in blocks().iter().enumerate() {
         let Some(doc) = document(b) else { continue };
         let call = format!("wheelrail_run(docs/scenario.md:{}:{})", b.line, b.kind);
-        match run(bin, &doc.to_string(), &format!("probe{i}")) {
+        match run(bin, &doc.to_string(), &format!("probe{i}"), None) {
             Ok(o) => {
                 judge(cx, &call, &o, budget_s(&doc));
                 table.push((format!("{call} exit {:?}", o.code), o.cpu_s));

@@ -519,22 +519,16 @@ pub fn wheel_set_runs(cx: &mut Cx) {
             .flat_map(|i| run.force_n(i).to_vec())
             .collect()
     };
-    // a plain run lasts as long as its caller asks, its model included (the limits page): it
-    // is timed against the CPU budget only for a record of a few samples; any longer one is run
-    // observed, under the deadline (a mutated rate, 4.7e8 Hz for 3.8 ms on seed 307; the
-    // outside harness's 950 samples on a 90-bay rail made stiff by a damping reference of
-    // 0.1 Hz, about 50 ms a sample, 9.5 s, on seed 308)
     let samples = fs * (dur + st.settle_s());
-    let ok = if samples <= 64.0 {
-        cx.call_with("WheelSetSolver::run", || solver.run(&refs, &st), forces)
-    } else {
-        cx.cancellable_with(
-            "WheelSetSolver::run_observed",
+    let ok = cx
+        .run_call(
+            ("WheelSetSolver::run", "WheelSetSolver::run_observed"),
+            samples,
+            || solver.run(&refs, &st),
             |d| solver.run_observed(&refs, &st, d),
             forces,
         )
-    }
-    .is_some();
+        .is_some();
     for e in &exc {
         user::check_excitation_refused(cx, "WheelSetSolver::run", ok, e);
     }

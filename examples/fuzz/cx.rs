@@ -11,6 +11,8 @@ use wheelrail::observe::Deadline;
 
 /// CPU budget of one call, s: the "more than 2 s of CPU" criterion.
 pub const CPU_BUDGET_S: f64 = 2.0;
+/// Output samples up to which a plain (unobserved) time-domain run is timed (see [`Cx::run_call`]).
+pub const PLAIN_RUN_SAMPLES: f64 = 64.0;
 /// Wall-clock deadline given to every cancellable call.
 pub const DEADLINE: Duration = Duration::from_millis(300);
 /// How long after its deadline a cancellable call may take to return.
@@ -302,6 +304,27 @@ impl Cx {
     ) -> Option<T> {
         let mut d = Deadline::after(DEADLINE);
         self.result(name, true, move || f(&mut d), |v| non_finite_in(&floats(v)))
+    }
+
+    /// A time-domain run of `samples` output samples (settling included): a plain run lasts as
+    /// long as its caller asks, its model included (the limits page), so it is timed against the
+    /// CPU budget only for a record of at most [`PLAIN_RUN_SAMPLES`] samples; a longer one is
+    /// run observed, under the deadline (seeds 305, 307, 308: a mutated rate or duration; seed
+    /// 308: 950 samples on a 90-bay rail at about 50 ms a sample; seed 309: a lateral run of
+    /// 279 s at 44 kHz).
+    pub fn run_call<T>(
+        &mut self,
+        (plain_name, observed_name): (&str, &str),
+        samples: f64,
+        plain: impl FnOnce() -> wheelrail::Result<T>,
+        observed: impl FnOnce(&mut Deadline) -> wheelrail::Result<T>,
+        floats: impl FnOnce(&T) -> Vec<f64>,
+    ) -> Option<T> {
+        if samples <= PLAIN_RUN_SAMPLES {
+            self.call_with(plain_name, plain, floats)
+        } else {
+            self.cancellable_with(observed_name, observed, floats)
+        }
     }
 
     fn result<T>(

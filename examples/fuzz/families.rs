@@ -1961,18 +1961,13 @@ fn discrete_supports(cx: &mut Cx) {
                         .flat_map(|i| run.force_n(i).to_vec())
                         .collect()
                 };
-                // a plain run lasts as long as its caller asks (the limits page): it is timed
-                // against the CPU budget only for a short record; a longer one (a mutated rate
-                // or duration, seed 305) is run observed, under the deadline
-                if fs * dur <= 64.0 {
-                    cx.call_with("WheelSetSolver::run", || solver.run(&ex, &st), forces);
-                } else {
-                    cx.cancellable_with(
-                        "WheelSetSolver::run_observed",
-                        |d| solver.run_observed(&ex, &st, d),
-                        forces,
-                    );
-                }
+                cx.run_call(
+                    ("WheelSetSolver::run", "WheelSetSolver::run_observed"),
+                    fs * (dur + st.settle_s()),
+                    || solver.run(&ex, &st),
+                    |d| solver.run_observed(&ex, &st, d),
+                    forces,
+                );
             }
         }
     }
@@ -2147,14 +2142,19 @@ fn lateral(cx: &mut Cx) {
         let Some(exc) = cx.call_with("Sinusoid::new", || Sinusoid::new(amp, f), |_| vec![]) else {
             return;
         };
+        if cx.trace {
+            println!("    lateral run: fs {fs:e} Hz, duration {dur:e} s, speed {speed:e}, sinusoid {amp:e} m at {f:e} Hz");
+        }
         let solver = if cx.coin(0.3) {
             solver.without_lateral_coupling()
         } else {
             solver
         };
-        cx.call_with(
-            "LateralSolver::run",
+        cx.run_call(
+            ("LateralSolver::run", "LateralSolver::run_observed"),
+            fs * (dur + st.settle_s()),
             || solver.run(&exc, &st),
+            |d| solver.run_observed(&exc, &st, d),
             |run| {
                 let mut v = run.vertical_force_n().to_vec();
                 v.extend_from_slice(run.lateral_force_n());

@@ -17,6 +17,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Instant;
 use wheelrail::fit::FitOptions;
 use wheelrail::observe::{Observer, Progress, SweepObserver};
 use wheelrail::roughness::{ProfileAnalysis, ProfileAnalysisSpec, RoughnessSpectrum};
@@ -45,6 +46,11 @@ enum Command {
         /// Output folder (created).
         #[arg(long)]
         out: PathBuf,
+        /// Stop the run (exit 1, nothing written) once it has taken this many seconds of wall
+        /// time, model building included: a limit for batch jobs. The run is checked at least
+        /// every 1024 samples and every few milliseconds of integration work.
+        #[arg(long, value_name = "SECONDS")]
+        time_limit_s: Option<f64>,
     },
     /// Run a sweep file (a scenario over speeds × loads × seeds), all points or one shard;
     /// writes `sweep.csv`, or `sweep-K-of-N.csv` for a shard.
@@ -173,15 +179,67 @@ fn bar(total: u64, what: &str) -> ProgressBar {
     b
 }
 
-/// The progress of one run (a fit, then the time steps) on a bar.
-struct RunBar(ProgressBar);
+/// The progress of one run (a fit, then the time steps) on a bar, stopped at the time limit
+/// (`--time-limit-s`) if one is given.
+struct RunBar {
+    bar: ProgressBar,
+    /// The start and the limit, s.
+    limit: Option<(Instant, f64)>,
+    /// Whether the limit stopped the run.
+    stopped: bool,
+}
+
+impl RunBar {
+    /// A bar for a run; a time limit that is not a positive finite number of seconds is a bad
+    /// argument.
+    fn new(time_limit_s: Option<f64>) -> Result<Self, Failure> {
+        if let Some(t) = time_limit_s {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(Failure(
+                    2,
+                    format!("--time-limit-s {t}: must be a positive number of seconds"),
+                ));
+            }
+        }
+        Ok(Self {
+            bar: bar(0, "run"),
+            limit: time_limit_s.map(|t| (Instant::now(), t)),
+            stopped: false,
+        })
+    }
+
+    /// The run's result, the bar cleared; a run the limit stopped says so.
+    fn finish<T>(self, r: wheelrail::Result<T>) -> Result<T, Failure> {
+        self.bar.finish_and_clear();
+        match (r, self.limit) {
+            (Err(wheelrail::Error::Cancelled { task, done, total }), Some((_, t)))
+                if self.stopped =>
+            {
+                Err(Failure(
+                    1,
+                    format!(
+                        "error: stopped at the time limit of {t} s (--time-limit-s), the {task} \
+                         at {done} of {total}; nothing written"
+                    ),
+                ))
+            }
+            (r, _) => r.map_err(computation),
+        }
+    }
+}
 
 impl Observer for RunBar {
     fn observe(&mut self, p: &Progress<'_>) -> ControlFlow<()> {
-        self.0.set_length(p.total());
-        self.0.set_position(p.done());
-        self.0.set_message(format!("{:?}", p.stage()));
-        ControlFlow::Continue(())
+        self.bar.set_length(p.total());
+        self.bar.set_position(p.done());
+        self.bar.set_message(format!("{:?}", p.stage()));
+        match self.limit {
+            Some((start, t)) if start.elapsed().as_secs_f64() > t => {
+                self.stopped = true;
+                ControlFlow::Break(())
+            }
+            _ => ControlFlow::Continue(()),
+        }
     }
 }
 
@@ -202,11 +260,9 @@ fn to_json<T: serde::Serialize>(what: &str, value: &T) -> Result<String, Failure
 /// `wheelrail run` for a scenario with several wheels: the forces of every wheel in
 /// `time_history.csv`, a summary per wheel in `summary.json`, `force_bands_wheel_I.csv` per
 /// wheel.
-fn run_wheel_set(s: &Scenario, out: &Path) -> Result<(), Failure> {
-    let mut progress = RunBar(bar(0, "run"));
+fn run_wheel_set(s: &Scenario, out: &Path, mut progress: RunBar) -> Result<(), Failure> {
     let o = s.run_wheel_set_observed(&mut progress);
-    progress.0.finish_and_clear();
-    let o = o.map_err(computation)?;
+    let o = progress.finish(o)?;
     if s.spec().outputs.time_history {
         write(&out.join("time_history.csv"), &o.time_history_csv())?;
     }
@@ -238,11 +294,9 @@ fn run_wheel_set(s: &Scenario, out: &Path) -> Result<(), Failure> {
 /// lateral displacements in `time_history.csv`, the summary of both forces in `summary.json`,
 /// `force_bands.csv` (vertical) and `lateral_force_bands.csv`, the three fits' reports in
 /// `fit_report.json` when asked for.
-fn run_lateral(s: &Scenario, out: &Path) -> Result<(), Failure> {
-    let mut progress = RunBar(bar(0, "run"));
+fn run_lateral(s: &Scenario, out: &Path, mut progress: RunBar) -> Result<(), Failure> {
     let o = s.run_lateral_observed(&mut progress);
-    progress.0.finish_and_clear();
-    let o = o.map_err(computation)?;
+    let o = progress.finish(o)?;
     if s.spec().outputs.time_history {
         write(&out.join("time_history.csv"), &o.time_history_csv())?;
     }
@@ -279,342 +333,374 @@ fn run_lateral(s: &Scenario, out: &Path) -> Result<(), Failure> {
 
 fn run(command: Command) -> Result<(), Failure> {
     match command {
-        Command::Run { scenario, out } => {
-            let s =
-                Scenario::from_file(&scenario).map_err(|e| file_error(&scenario, "invalid", e))?;
-            // an output folder that cannot be made is found before the computation
-            std::fs::create_dir_all(&out).map_err(|e| file_error(&out, "cannot create", e))?;
-            if s.spec().wheels.is_some() {
-                return run_wheel_set(&s, &out);
-            }
-            if s.spec().lateral.is_some() {
-                return run_lateral(&s, &out);
-            }
-            let mut progress = RunBar(bar(0, "run"));
-            let o = s.run_observed(&mut progress);
-            progress.0.finish_and_clear();
-            let o = o.map_err(computation)?;
-            std::fs::create_dir_all(&out).map_err(|e| file_error(&out, "cannot create", e))?;
-            let sim = o.simulation();
-            if s.spec().outputs.time_history {
-                write(
-                    &out.join("time_history.csv"),
-                    &wheelrail::csv::time_history_to_csv(sim),
-                )?;
-            }
-            write(&out.join("summary.json"), &to_json("summary", o.summary())?)?;
-            let bands = |name: &str, b: &wheelrail::spectrum::BandSpectrum| {
-                write(&out.join(name), &wheelrail::csv::band_spectrum_to_csv(b))
-            };
-            bands("force_bands.csv", o.summary().force_spectrum())?;
-            if let Some(b) = o.linear_force_spectrum() {
-                bands("linear_force_bands.csv", b)?;
-            }
-            if let Some(b) = o.equivalent_roughness() {
-                bands("equivalent_roughness.csv", b)?;
-            }
-            if let Some(a) = o.advice() {
-                write(&out.join("advice.json"), &to_json("advice", a)?)?;
-            }
-            if let Some(r) = o.fit_report() {
-                write(&out.join("fit_report.json"), &to_json("fit report", r)?)?;
-            }
-            if let Some(p) = o.sound() {
-                write(
-                    &out.join("sound_power.csv"),
-                    &wheelrail::csv::sound_power_to_csv(p),
-                )?;
-            }
-            for d in o.diagnostics() {
-                note!("warning: {d}");
-            }
-            say!(
-                "peak force {:.1} N ({:.3} W), minimum {:.1} N, contact lost {:.2} % of the time{}; \
-                 written to {}",
-                o.summary().peak_force_n(),
-                o.summary().peak_force_n() / sim.preload_n(),
-                o.summary().min_force_n(),
-                100.0 * o.summary().contact_loss_fraction(),
-                o.summary()
-                    .lwa_db()
-                    .map(|l| format!(", L_WA {l:.1} dB(A)"))
-                    .unwrap_or_default(),
-                out.display()
-            );
-            Ok(())
-        }
-        Command::Sweep { sweep, out, shard } => {
-            let sw = Sweep::from_file(&sweep).map_err(|e| file_error(&sweep, "invalid", e))?;
-            let (k, n) = match &shard {
-                None => (0, 1),
-                Some(t) => {
-                    let parsed = t
-                        .split_once('/')
-                        .and_then(|(a, b)| Some((a.parse().ok()?, b.parse().ok()?)));
-                    parsed
-                        .ok_or_else(|| Failure(2, format!("--shard {t}: expected K/N, e.g. 0/4")))?
-                }
-            };
-            // a bad shard is a bad argument, like one that does not parse
-            let indices = sw
-                .shard(k, n)
-                .map_err(|e| Failure(2, format!("--shard: {e}")))?;
-            let progress = SweepBar(bar(indices.len() as u64, "sweep"));
-            let rows = sw.run_observed(&indices, &progress);
-            progress.0.finish_and_clear();
-            let rows = rows.map_err(computation)?;
-            let mut csv = format!(
-                "# points {} sweep {}\n{}\n",
-                sw.len(),
-                sw.fingerprint(),
-                SweepRow::CSV_HEADER
-            );
-            for row in &rows {
-                csv.push_str(&row.to_csv_line());
-                csv.push('\n');
-            }
-            std::fs::create_dir_all(&out).map_err(|e| file_error(&out, "cannot create", e))?;
-            let name = if shard.is_some() {
-                format!("sweep-{k}-of-{n}.csv")
-            } else {
-                "sweep.csv".to_string()
-            };
-            write(&out.join(&name), &csv)?;
-            let warned = rows.iter().filter(|r| r.warnings > 0).count();
-            if warned > 0 {
-                note!(
-                    "warning: {warned} points have warnings (column `warnings`); run a point's \
-                     scenario alone to read them"
-                );
-            }
-            note!(
-                "{} of {} points written to {}",
-                rows.len(),
-                sw.len(),
-                out.join(&name).display()
-            );
-            Ok(())
-        }
-        Command::Merge { dirs, out } => {
-            let mut total: Option<(usize, String)> = None;
-            let mut rows: Vec<Option<String>> = Vec::new();
-            for dir in &dirs {
-                let entries =
-                    std::fs::read_dir(dir).map_err(|e| file_error(dir, "cannot read", e))?;
-                let mut names: Vec<PathBuf> = entries
-                    .filter_map(|e| e.ok().map(|e| e.path()))
-                    .filter(|p| {
-                        p.file_name()
-                            .and_then(|n| n.to_str())
-                            .is_some_and(|n| n.starts_with("sweep-") && n.ends_with(".csv"))
-                    })
-                    .collect();
-                names.sort();
-                for path in names {
-                    let text = read(&path)?;
-                    let mut lines = text.lines();
-                    // `# points N sweep FINGERPRINT`
-                    let head: Vec<&str> = lines.next().unwrap_or("").split_whitespace().collect();
-                    let (points, print) = match head.as_slice() {
-                        ["#", "points", n, "sweep", f] => (
-                            n.parse::<usize>().map_err(|_| {
-                                file_error(
-                                    &path,
-                                    "invalid",
-                                    "the `# points N` count is not a number",
-                                )
-                            })?,
-                            f.to_string(),
-                        ),
-                        _ => return Err(file_error(
-                            &path,
-                            "invalid",
-                            "no `# points N sweep FINGERPRINT` line (a shard of wheelrail sweep?)",
-                        )),
-                    };
-                    if points > wheelrail::limits::MAX_SWEEP_POINTS {
-                        return Err(file_error(
-                            &path,
-                            "invalid",
-                            format!(
-                                "claims {points} points, more than a sweep can have ({})",
-                                wheelrail::limits::MAX_SWEEP_POINTS
-                            ),
-                        ));
-                    }
-                    let expected = total.get_or_insert((points, print.clone()));
-                    if expected.0 != points || expected.1 != print {
-                        return Err(file_error(
-                            &path,
-                            "invalid",
-                            "belongs to another sweep (its point count or fingerprint differs)",
-                        ));
-                    }
-                    rows.resize(points, None);
-                    if lines.next() != Some(SweepRow::CSV_HEADER) {
-                        return Err(file_error(
-                            &path,
-                            "invalid",
-                            "the second line is not the sweep header",
-                        ));
-                    }
-                    for (ln, line) in lines.enumerate() {
-                        let row = SweepRow::from_csv_line(line)
-                            .map_err(|e| file_error(&path, &format!("line {}", ln + 3), e))?;
-                        match rows.get_mut(row.index) {
-                            Some(slot @ None) => *slot = Some(line.to_string()),
-                            Some(Some(_)) => {
-                                return Err(file_error(
-                                    &path,
-                                    "invalid",
-                                    format!("point {} appears twice", row.index),
-                                ))
-                            }
-                            None => {
-                                return Err(file_error(
-                                    &path,
-                                    "invalid",
-                                    format!("point {} is beyond the sweep", row.index),
-                                ))
-                            }
-                        }
-                    }
-                }
-            }
-            let Some((points, print)) = total else {
-                return Err(Failure(
-                    2,
-                    "merge: no sweep-K-of-N.csv files in the folders given".into(),
-                ));
-            };
-            if let Some(i) = rows.iter().position(Option::is_none) {
-                return Err(Failure(
-                    2,
-                    format!("merge: point {i} of {points} is missing"),
-                ));
-            }
-            let mut csv = format!(
-                "# points {points} sweep {print}\n{}\n",
-                SweepRow::CSV_HEADER
-            );
-            for r in rows.into_iter().flatten() {
-                csv.push_str(&r);
-                csv.push('\n');
-            }
-            write(&out, &csv)?;
-            note!("{points} points merged into {}", out.display());
-            Ok(())
-        }
+        Command::Run {
+            scenario,
+            out,
+            time_limit_s,
+        } => run_scenario(&scenario, &out, time_limit_s),
+        Command::Sweep { sweep, out, shard } => run_sweep(&sweep, &out, shard.as_deref()),
+        Command::Merge { dirs, out } => merge(&dirs, &out),
         Command::Roughness {
             record,
             segment_m,
             spike_curvature_per_m,
             speed_kmh,
             out,
-        } => {
-            let text = read(&record)?;
-            let (x, r) = wheelrail::csv::profile_from_csv(&text)
-                .map_err(|e| file_error(&record, "invalid", e))?;
-            let analysis = ProfileAnalysis::new(ProfileAnalysisSpec {
-                segment_length_m: segment_m,
-                // exactly 0 switches spike removal off; anything else is validated
-                spike_curvature_per_m: (spike_curvature_per_m != 0.0)
-                    .then_some(spike_curvature_per_m),
-                ..ProfileAnalysisSpec::default()
-            })
-            .map_err(computation)?;
-            let m = analysis.analyse_record(&x, &r).map_err(|e| {
-                Failure(1, format!("{}: cannot be analysed: {e}", record.display()))
-            })?;
-            let iso = m
-                .compare(&RoughnessSpectrum::iso3095_limit())
-                .map_err(computation)?;
-            let csv = wheelrail::csv::roughness_spectrum_to_csv(m.spectrum());
-            match &out {
-                Some(p) => write(p, &csv)?,
-                None => out_text(&csv)?,
-            }
-            if let Some(kmh) = speed_kmh {
-                if !(kmh > 0.0 && kmh <= 3600.0) {
-                    return Err(Failure(
-                        2,
-                        format!("--speed-kmh {kmh}: must lie in (0, 3600] km/h"),
-                    ));
-                }
-                let v = wheelrail::units::km_per_h(kmh);
-                let rms = m.spectrum().rms_m(v, 250.0, 5000.0).map_err(computation)?;
-                note!(
-                    "r_rms over 250–5000 Hz at {kmh} km/h: {:.3} µm (the bands the record \
-                     resolves)",
-                    1e6 * rms
-                );
-                let bands =
-                    wheelrail::spectrum::BandSet::new(250.0, 5000.0).map_err(computation)?;
-                let kept = m
-                    .spectrum()
-                    .to_frequency_bands_conserving(v, bands)
-                    .map_err(computation)?
-                    .rms();
-                if (20.0 * (kept / rms).log10()).abs() > 1.0 || (rms == 0.0 && kept > 0.0) {
-                    note!(
-                        "note: with the energy of each wavelength band conserved it is {:.3} µm \
-                         (a narrow-band roughness between band centres; see \
-                         RoughnessSpectrum::to_frequency_bands_conserving)",
-                        1e6 * kept
-                    );
-                }
-            }
-            let worst = iso.worst();
-            note!(
-                "{} segments of {} m, {} spikes removed, longest resolved wavelength {:.1} mm; \
-                 ISO 3095:2013 limit {} (worst band {:.1} mm: {:+.1} dB)",
-                m.segments(),
-                m.segment_length_m(),
-                m.spikes_removed(),
-                1e3 * m.longest_resolved_wavelength_m(),
-                if iso.complies() { "met" } else { "exceeded" },
-                1e3 * worst.wavelength_m,
-                worst.excess_db()
-            );
-            Ok(())
-        }
+        } => roughness(
+            &record,
+            segment_m,
+            spike_curvature_per_m,
+            speed_kmh,
+            out.as_deref(),
+        ),
         Command::Fit {
             track,
             order,
             low_hz,
             high_hz,
             out,
-        } => {
-            let text = read(&track)?;
-            let t: TimoshenkoTrack = wheelrail::scenario::from_json_str(&text)
-                .map_err(|e| file_error(&track, "invalid", e))?;
-            let options = FitOptions::builder()
-                .order(order)
-                .low_hz(low_hz)
-                .high_hz(high_hz)
-                .build()
-                .map_err(computation)?;
-            let (fitted, report) =
-                wheelrail::track::RationalTrack::fit(&t, &options).map_err(computation)?;
-            let json = serde_json::to_string_pretty(&serde_json::json!({
-                "track": fitted,
-                "report": report,
-            }))
-            .map_err(|e| Failure(1, format!("error: fit: {e}")))?;
-            match &out {
-                Some(p) => write(p, &json)?,
-                None => out_text(&format!("{json}\n"))?,
+        } => fit(&track, order, low_hz, high_hz, out.as_deref()),
+    }
+}
+
+/// `wheelrail run`: one scenario, by its configuration (one wheel, several, lateral coupling).
+fn run_scenario(scenario: &Path, out: &Path, time_limit_s: Option<f64>) -> Result<(), Failure> {
+    let progress = RunBar::new(time_limit_s)?;
+    let s = Scenario::from_file(scenario).map_err(|e| file_error(scenario, "invalid", e))?;
+    // an output folder that cannot be made is found before the computation
+    std::fs::create_dir_all(out).map_err(|e| file_error(out, "cannot create", e))?;
+    if s.spec().wheels.is_some() {
+        return run_wheel_set(&s, out, progress);
+    }
+    if s.spec().lateral.is_some() {
+        return run_lateral(&s, out, progress);
+    }
+    run_single(&s, out, progress)
+}
+
+/// `wheelrail run` for a scenario with one wheel: `time_history.csv`, `summary.json`,
+/// `force_bands.csv` and the optional results' files.
+fn run_single(s: &Scenario, out: &Path, mut progress: RunBar) -> Result<(), Failure> {
+    let o = s.run_observed(&mut progress);
+    let o = progress.finish(o)?;
+    let sim = o.simulation();
+    if s.spec().outputs.time_history {
+        write(
+            &out.join("time_history.csv"),
+            &wheelrail::csv::time_history_to_csv(sim),
+        )?;
+    }
+    write(&out.join("summary.json"), &to_json("summary", o.summary())?)?;
+    let bands = |name: &str, b: &wheelrail::spectrum::BandSpectrum| {
+        write(&out.join(name), &wheelrail::csv::band_spectrum_to_csv(b))
+    };
+    bands("force_bands.csv", o.summary().force_spectrum())?;
+    if let Some(b) = o.linear_force_spectrum() {
+        bands("linear_force_bands.csv", b)?;
+    }
+    if let Some(b) = o.equivalent_roughness() {
+        bands("equivalent_roughness.csv", b)?;
+    }
+    if let Some(a) = o.advice() {
+        write(&out.join("advice.json"), &to_json("advice", a)?)?;
+    }
+    if let Some(r) = o.fit_report() {
+        write(&out.join("fit_report.json"), &to_json("fit report", r)?)?;
+    }
+    if let Some(p) = o.sound() {
+        write(
+            &out.join("sound_power.csv"),
+            &wheelrail::csv::sound_power_to_csv(p),
+        )?;
+    }
+    for d in o.diagnostics() {
+        note!("warning: {d}");
+    }
+    say!(
+        "peak force {:.1} N ({:.3} W), minimum {:.1} N, contact lost {:.2} % of the time{}; \
+         written to {}",
+        o.summary().peak_force_n(),
+        o.summary().peak_force_n() / sim.preload_n(),
+        o.summary().min_force_n(),
+        100.0 * o.summary().contact_loss_fraction(),
+        o.summary()
+            .lwa_db()
+            .map(|l| format!(", L_WA {l:.1} dB(A)"))
+            .unwrap_or_default(),
+        out.display()
+    );
+    Ok(())
+}
+
+/// `wheelrail sweep`: all points, or the shard `K/N`.
+fn run_sweep(sweep: &Path, out: &Path, shard: Option<&str>) -> Result<(), Failure> {
+    let sw = Sweep::from_file(sweep).map_err(|e| file_error(sweep, "invalid", e))?;
+    let (k, n) = match shard {
+        None => (0, 1),
+        Some(t) => {
+            let parsed = t
+                .split_once('/')
+                .and_then(|(a, b)| Some((a.parse().ok()?, b.parse().ok()?)));
+            parsed.ok_or_else(|| Failure(2, format!("--shard {t}: expected K/N, e.g. 0/4")))?
+        }
+    };
+    // a bad shard is a bad argument, like one that does not parse
+    let indices = sw
+        .shard(k, n)
+        .map_err(|e| Failure(2, format!("--shard: {e}")))?;
+    let progress = SweepBar(bar(indices.len() as u64, "sweep"));
+    let rows = sw.run_observed(&indices, &progress);
+    progress.0.finish_and_clear();
+    let rows = rows.map_err(computation)?;
+    let mut csv = format!(
+        "# points {} sweep {}\n{}\n",
+        sw.len(),
+        sw.fingerprint(),
+        SweepRow::CSV_HEADER
+    );
+    for row in &rows {
+        csv.push_str(&row.to_csv_line());
+        csv.push('\n');
+    }
+    std::fs::create_dir_all(out).map_err(|e| file_error(out, "cannot create", e))?;
+    let name = if shard.is_some() {
+        format!("sweep-{k}-of-{n}.csv")
+    } else {
+        "sweep.csv".to_string()
+    };
+    write(&out.join(&name), &csv)?;
+    let warned = rows.iter().filter(|r| r.warnings > 0).count();
+    if warned > 0 {
+        note!(
+            "warning: {warned} points have warnings (column `warnings`); run a point's \
+             scenario alone to read them"
+        );
+    }
+    note!(
+        "{} of {} points written to {}",
+        rows.len(),
+        sw.len(),
+        out.join(&name).display()
+    );
+    Ok(())
+}
+
+/// The rows of a sweep's merge so far: the sweep's point count and fingerprint (from the first
+/// shard read), and each point's line once.
+#[derive(Default)]
+struct Merged {
+    sweep: Option<(usize, String)>,
+    rows: Vec<Option<String>>,
+}
+
+impl Merged {
+    /// Adds the shard file `path`.
+    fn add(&mut self, path: &Path) -> Result<(), Failure> {
+        let invalid = |what: String| file_error(path, "invalid", what);
+        let text = read(path)?;
+        let mut lines = text.lines();
+        // `# points N sweep FINGERPRINT`
+        let head: Vec<&str> = lines.next().unwrap_or("").split_whitespace().collect();
+        let (points, print) = match head.as_slice() {
+            ["#", "points", n, "sweep", f] => (
+                n.parse::<usize>()
+                    .map_err(|_| invalid("the `# points N` count is not a number".into()))?,
+                f.to_string(),
+            ),
+            _ => {
+                return Err(invalid(
+                    "no `# points N sweep FINGERPRINT` line (a shard of wheelrail sweep?)".into(),
+                ))
             }
-            note!(
-                "order {order} over {low_hz}–{high_hz} Hz: {:.2} dB rms, {:.2} dB max, static \
-                 error {:+.2} %",
-                report.rms_error_db(),
-                report.max_error_db(),
-                100.0 * report.static_error()
-            );
-            Ok(())
+        };
+        if points > wheelrail::limits::MAX_SWEEP_POINTS {
+            return Err(invalid(format!(
+                "claims {points} points, more than a sweep can have ({})",
+                wheelrail::limits::MAX_SWEEP_POINTS
+            )));
+        }
+        let expected = self.sweep.get_or_insert((points, print.clone()));
+        if expected.0 != points || expected.1 != print {
+            return Err(invalid(
+                "belongs to another sweep (its point count or fingerprint differs)".into(),
+            ));
+        }
+        self.rows.resize(points, None);
+        if lines.next() != Some(SweepRow::CSV_HEADER) {
+            return Err(invalid("the second line is not the sweep header".into()));
+        }
+        for (ln, line) in lines.enumerate() {
+            let row = SweepRow::from_csv_line(line)
+                .map_err(|e| file_error(path, &format!("line {}", ln + 3), e))?;
+            match self.rows.get_mut(row.index) {
+                Some(slot @ None) => *slot = Some(line.to_string()),
+                Some(Some(_)) => return Err(invalid(format!("point {} appears twice", row.index))),
+                None => return Err(invalid(format!("point {} is beyond the sweep", row.index))),
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `wheelrail merge`: the shard files of the folders into one `sweep.csv`.
+fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), Failure> {
+    let mut merged = Merged::default();
+    for dir in dirs {
+        let entries = std::fs::read_dir(dir).map_err(|e| file_error(dir, "cannot read", e))?;
+        let mut names: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.starts_with("sweep-") && n.ends_with(".csv"))
+            })
+            .collect();
+        names.sort();
+        for path in names {
+            merged.add(&path)?;
         }
     }
+    let Some((points, print)) = merged.sweep else {
+        return Err(Failure(
+            2,
+            "merge: no sweep-K-of-N.csv files in the folders given".into(),
+        ));
+    };
+    if let Some(i) = merged.rows.iter().position(Option::is_none) {
+        return Err(Failure(
+            2,
+            format!("merge: point {i} of {points} is missing"),
+        ));
+    }
+    let mut csv = format!(
+        "# points {points} sweep {print}\n{}\n",
+        SweepRow::CSV_HEADER
+    );
+    for r in merged.rows.into_iter().flatten() {
+        csv.push_str(&r);
+        csv.push('\n');
+    }
+    write(out, &csv)?;
+    note!("{points} points merged into {}", out.display());
+    Ok(())
+}
+
+/// `wheelrail roughness`: the wavelength levels of a measured record, with the ISO 3095 limit
+/// comparison.
+fn roughness(
+    record: &Path,
+    segment_m: f64,
+    spike_curvature_per_m: f64,
+    speed_kmh: Option<f64>,
+    out: Option<&Path>,
+) -> Result<(), Failure> {
+    let text = read(record)?;
+    let (x, r) =
+        wheelrail::csv::profile_from_csv(&text).map_err(|e| file_error(record, "invalid", e))?;
+    let analysis = ProfileAnalysis::new(ProfileAnalysisSpec {
+        segment_length_m: segment_m,
+        // exactly 0 switches spike removal off; anything else is validated
+        spike_curvature_per_m: (spike_curvature_per_m != 0.0).then_some(spike_curvature_per_m),
+        ..ProfileAnalysisSpec::default()
+    })
+    .map_err(computation)?;
+    let m = analysis
+        .analyse_record(&x, &r)
+        .map_err(|e| Failure(1, format!("{}: cannot be analysed: {e}", record.display())))?;
+    let iso = m
+        .compare(&RoughnessSpectrum::iso3095_limit())
+        .map_err(computation)?;
+    let csv = wheelrail::csv::roughness_spectrum_to_csv(m.spectrum());
+    match out {
+        Some(p) => write(p, &csv)?,
+        None => out_text(&csv)?,
+    }
+    if let Some(kmh) = speed_kmh {
+        rms_at_speed(&m, kmh)?;
+    }
+    let worst = iso.worst();
+    note!(
+        "{} segments of {} m, {} spikes removed, longest resolved wavelength {:.1} mm; \
+         ISO 3095:2013 limit {} (worst band {:.1} mm: {:+.1} dB)",
+        m.segments(),
+        m.segment_length_m(),
+        m.spikes_removed(),
+        1e3 * m.longest_resolved_wavelength_m(),
+        if iso.complies() { "met" } else { "exceeded" },
+        1e3 * worst.wavelength_m,
+        worst.excess_db()
+    );
+    Ok(())
+}
+
+/// The r.m.s. roughness of a measured record over 250–5000 Hz at `kmh` (`--speed-kmh`), and
+/// the energy-conserving value where it differs by more than 1 dB.
+fn rms_at_speed(m: &wheelrail::roughness::MeasuredRoughness, kmh: f64) -> Result<(), Failure> {
+    if !(kmh > 0.0 && kmh <= 3600.0) {
+        return Err(Failure(
+            2,
+            format!("--speed-kmh {kmh}: must lie in (0, 3600] km/h"),
+        ));
+    }
+    let v = wheelrail::units::km_per_h(kmh);
+    let rms = m.spectrum().rms_m(v, 250.0, 5000.0).map_err(computation)?;
+    note!(
+        "r_rms over 250–5000 Hz at {kmh} km/h: {:.3} µm (the bands the record resolves)",
+        1e6 * rms
+    );
+    let bands = wheelrail::spectrum::BandSet::new(250.0, 5000.0).map_err(computation)?;
+    let kept = m
+        .spectrum()
+        .to_frequency_bands_conserving(v, bands)
+        .map_err(computation)?
+        .rms();
+    if (20.0 * (kept / rms).log10()).abs() > 1.0 || (rms == 0.0 && kept > 0.0) {
+        note!(
+            "note: with the energy of each wavelength band conserved it is {:.3} µm \
+             (a narrow-band roughness between band centres; see \
+             RoughnessSpectrum::to_frequency_bands_conserving)",
+            1e6 * kept
+        );
+    }
+    Ok(())
+}
+
+/// `wheelrail fit`: a rational model of a Timoshenko track, with its report.
+fn fit(
+    track: &Path,
+    order: usize,
+    low_hz: f64,
+    high_hz: f64,
+    out: Option<&Path>,
+) -> Result<(), Failure> {
+    let text = read(track)?;
+    let t: TimoshenkoTrack =
+        wheelrail::scenario::from_json_str(&text).map_err(|e| file_error(track, "invalid", e))?;
+    let options = FitOptions::builder()
+        .order(order)
+        .low_hz(low_hz)
+        .high_hz(high_hz)
+        .build()
+        .map_err(computation)?;
+    let (fitted, report) =
+        wheelrail::track::RationalTrack::fit(&t, &options).map_err(computation)?;
+    let json = serde_json::to_string_pretty(&serde_json::json!({
+        "track": fitted,
+        "report": report,
+    }))
+    .map_err(|e| Failure(1, format!("error: fit: {e}")))?;
+    match out {
+        Some(p) => write(p, &json)?,
+        None => out_text(&format!("{json}\n"))?,
+    }
+    note!(
+        "order {order} over {low_hz}–{high_hz} Hz: {:.2} dB rms, {:.2} dB max, static \
+         error {:+.2} %",
+        report.rms_error_db(),
+        report.max_error_db(),
+        100.0 * report.static_error()
+    );
+    Ok(())
 }
 
 fn main() -> ExitCode {

@@ -593,3 +593,57 @@ fn hostile_files_and_closed_pipes() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_eq!(out.status.code(), Some(0), "{stderr}");
 }
+
+/// `--time-limit-s` stops a run whose work is far beyond its simulated time (a wheel spring of
+/// 9e15 N/m puts a mode at 8.7 MHz: RK4 takes thousands of substeps per sample, hours for 60
+/// seconds of record) with exit 1 and nothing written; a limit that is not a positive number of
+/// seconds is a bad argument (exit 2); a limit the run stays within changes nothing.
+#[test]
+fn time_limit_stops_a_run() {
+    let mut doc: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scenario.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    let plain = scratch("cli_time_limit_plain");
+    std::fs::write(plain.join("scenario.json"), doc.to_string()).unwrap();
+    doc["wheel"]["mass_spring"]["stiffness_n_per_m"] = serde_json::json!(9e15);
+    doc["settings"]["duration_s"] = serde_json::json!(60.0);
+    let dir = scratch("cli_time_limit");
+    std::fs::write(dir.join("scenario.json"), doc.to_string()).unwrap();
+    let run = |dir: &PathBuf, limit: &str| {
+        bin()
+            .current_dir(dir)
+            .args(["run", "scenario.json", "--out", "out"])
+            .arg(format!("--time-limit-s={limit}"))
+            .output()
+            .unwrap()
+    };
+    let out = run(&dir, "0.2");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("stopped at the time limit of 0.2 s (--time-limit-s), the run at"),
+        "{err}"
+    );
+    assert!(!dir.join("out/summary.json").exists());
+    for bad in ["0", "-1", "nan", "inf", "abc"] {
+        let out = run(&dir, bad);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{bad}: {err}");
+        assert!(err.contains("time-limit-s"), "{bad}: {err}");
+    }
+    let out = run(&plain, "1e6");
+    assert!(out.status.success());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(plain.join("out/summary.json")).unwrap())
+            .unwrap();
+    let lib = Scenario::from_json(&std::fs::read_to_string(plain.join("scenario.json")).unwrap())
+        .unwrap()
+        .run()
+        .unwrap();
+    assert_eq!(
+        summary["peak_force_n"].as_f64().unwrap(),
+        lib.summary().peak_force_n()
+    );
+}
