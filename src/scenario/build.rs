@@ -11,6 +11,39 @@ pub(super) struct LateralParts {
 
 /// The rules of a lateral scenario (checked when it is read), and the parts they build.
 pub(super) fn lateral_parts(s: &ScenarioSpec, l: &LateralConfig) -> Result<LateralParts> {
+    check_lateral_rules(s, l)?;
+    let hertz = match &s.contact {
+        AnyContact::Hertz(h) if h.geometry().is_some() => *h,
+        _ => {
+            return Err(Error::input(
+                "contact",
+                "the lateral creep law needs the contact patch: give a Hertz law from its geometry, {\"hertz\": {\"geometry\": {...}}}",
+            ))
+        }
+    };
+    let wheel = lateral_wheel(s, l)?;
+    let creep = KalkerCreep::new(&hertz, s.settings.preload_n(), l.shear_modulus_pa).map_err(
+        |e| match e.parameter() {
+            Some("shear_modulus_pa") => e.within("lateral"),
+            _ => e.within("contact.hertz"),
+        },
+    )?;
+    let creep = match l.friction_coefficient {
+        Some(mu) => creep
+            .with_friction_coefficient(mu)
+            .map_err(|e| e.within("lateral"))?,
+        None => creep.without_saturation(),
+    };
+    Ok(LateralParts {
+        wheel,
+        hertz,
+        creep,
+    })
+}
+
+/// The rules of a lateral scenario on its contact offset and height, wheels, track, integrator
+/// and outputs.
+fn check_lateral_rules(s: &ScenarioSpec, l: &LateralConfig) -> Result<()> {
     let field = "lateral";
     // the offset and height, by the track's constructor
     let st = LateralTrack::standard();
@@ -45,16 +78,12 @@ pub(super) fn lateral_parts(s: &ScenarioSpec, l: &LateralConfig) -> Result<Later
         s,
         "the exponential integrator does not apply to the lateral model (two non-linear forces): use rk4 or dormand_prince",
         "needs the linear vertical model, which a lateral scenario does not build: leave it out (or leave out `lateral`)",
-    )?;
-    let hertz = match &s.contact {
-        AnyContact::Hertz(h) if h.geometry().is_some() => *h,
-        _ => {
-            return Err(Error::input(
-                "contact",
-                "the lateral creep law needs the contact patch: give a Hertz law from its geometry, {\"hertz\": {\"geometry\": {...}}}",
-            ))
-        }
-    };
+    )
+}
+
+/// The coupled wheel of a lateral scenario: its rigid mass (the lateral mass as given, else the
+/// same) and the modal wheel's modes, shaped 1/√m vertically.
+fn lateral_wheel(s: &ScenarioSpec, l: &LateralConfig) -> Result<CoupledWheel> {
     let (mass, modes) = match &s.wheel {
         AnyWheel::Rigid(r) => (r.mass_kg(), Vec::new()),
         AnyWheel::Modal(m) => {
@@ -88,30 +117,13 @@ pub(super) fn lateral_parts(s: &ScenarioSpec, l: &LateralConfig) -> Result<Later
         )),
     };
     let lateral_mass = l.lateral_mass_kg.unwrap_or(mass);
-    let wheel = CoupledWheel::rigid(mass, lateral_mass)
+    CoupledWheel::rigid(mass, lateral_mass)
         .map_err(|e| match e.parameter() {
-            Some("lateral_mass_kg") => e.within(field),
+            Some("lateral_mass_kg") => e.within("lateral"),
             _ => e.within("wheel"),
         })?
         .with_modes(&modes)
-        .map_err(|e| e.within("wheel"))?;
-    let creep = KalkerCreep::new(&hertz, s.settings.preload_n(), l.shear_modulus_pa).map_err(
-        |e| match e.parameter() {
-            Some("shear_modulus_pa") => e.within(field),
-            _ => e.within("contact.hertz"),
-        },
-    )?;
-    let creep = match l.friction_coefficient {
-        Some(mu) => creep
-            .with_friction_coefficient(mu)
-            .map_err(|e| e.within(field))?,
-        None => creep.without_saturation(),
-    };
-    Ok(LateralParts {
-        wheel,
-        hertz,
-        creep,
-    })
+        .map_err(|e| e.within("wheel"))
 }
 
 /// The excitation of a scenario with what the outputs and the checks need to know of it.
@@ -123,6 +135,18 @@ pub(super) struct Built {
     /// The time of `excitation` at which the run starts for a wheel at offset 0, s (a defect's
     /// passage built over a widened [`Window`] starts earlier).
     pub(super) origin_s: f64,
+}
+
+impl Built {
+    /// An excitation that needs no table and warns of nothing.
+    fn plain(excitation: AnyExcitation) -> Self {
+        Self {
+            excitation,
+            spectrum: None,
+            diagnostics: Vec::new(),
+            origin_s: 0.0,
+        }
+    }
 }
 
 /// Extra time a defect's passage covers before the run starts and after it ends, s: the wheels
@@ -233,54 +257,17 @@ impl Scenario {
     /// The excitation of a wheel at offset 0, a defect's passage widened by `window` (its
     /// time origin then `window.before_s` earlier: [`Built::origin_s`]).
     pub(super) fn build_in(&self, window: Window) -> Result<Built> {
-        let st = &self.s.settings;
         let v = self.s.speed_m_per_s;
-        let n = (st.settling_samples() + st.recorded_samples()).max(2);
-        let synth = |spec: RoughnessSpectrum, seed: u64, mut diagnostics: Vec<Diagnostic>| {
-            let s = Synthesis::builder()
-                .speed_m_per_s(v)
-                .sample_rate_hz(st.sample_rate_hz())
-                .samples(crate::limits::check(
-                    "settings.duration_s",
-                    n as usize,
-                    MAX_SYNTHESIS_SAMPLES,
-                    "synthesised samples",
-                )?)
-                .seed(seed)
-                .build()?;
-            diagnostics.extend(diagnostics::band_coverage(&spec, v, self.s.bands)?);
-            Ok(Built {
-                excitation: AnyExcitation::History(spec.synthesize(&s)?),
-                spectrum: Some(spec),
-                diagnostics,
-                origin_s: 0.0,
-            })
-        };
-        let profile = |p: ProfileAtSpeed, origin_s: f64| -> Result<Built> {
-            let diagnostics = diagnostics::profile_excitation(&p, st, self.patch_length_m()?);
-            Ok(Built {
-                excitation: AnyExcitation::Profile(p),
-                spectrum: None,
-                diagnostics,
-                origin_s,
-            })
-        };
-        let plain = |excitation| Built {
-            excitation,
-            spectrum: None,
-            diagnostics: Vec::new(),
-            origin_s: 0.0,
-        };
         match &self.s.excitation {
-            ExcitationConfig::Smooth => Ok(plain(AnyExcitation::Smooth(Smooth))),
-            ExcitationConfig::Sinusoid(s) => Ok(plain(AnyExcitation::Sinusoid(*s))),
+            ExcitationConfig::Smooth => Ok(Built::plain(AnyExcitation::Smooth(Smooth))),
+            ExcitationConfig::Sinusoid(s) => Ok(Built::plain(AnyExcitation::Sinusoid(*s))),
             ExcitationConfig::PaperRoughness {
                 case,
                 seed,
                 fixed_at_speed_m_per_s,
             } => match fixed_at_speed_m_per_s {
-                Some(v0) => synth(case.fixed_at(*v0)?, *seed, Vec::new()),
-                None => synth(
+                Some(v0) => self.synthesised(case.fixed_at(*v0)?, *seed, Vec::new()),
+                None => self.synthesised(
                     case.spectrum(v)?,
                     *seed,
                     vec![Diagnostic::RoughnessRescaledWithSpeed {
@@ -291,7 +278,7 @@ impl Scenario {
                 ),
             },
             ExcitationConfig::Roughness { spectrum, seed } => {
-                synth(spectrum.clone(), *seed, Vec::new())
+                self.synthesised(spectrum.clone(), *seed, Vec::new())
             }
             ExcitationConfig::RoughnessCsv { path, seed } => {
                 let spectrum = self.read_csv(
@@ -299,41 +286,20 @@ impl Scenario {
                     path,
                     crate::csv::roughness_spectrum_from_csv,
                 )?;
-                synth(spectrum, *seed, Vec::new())
+                self.synthesised(spectrum, *seed, Vec::new())
             }
             ExcitationConfig::MeasuredProfile { path, start_m } => {
-                let field = "excitation.measured_profile.path";
-                let p = self.read_profile(field, path)?;
-                let x = p.positions_m();
-                if x.len() < 2 {
-                    return Err(Error::Scenario {
-                        path: field.into(),
-                        reason: "a profile needs at least two samples".into(),
-                    });
-                }
-                let dx = (x[x.len() - 1] - x[0]) / (x.len() - 1) as f64;
-                let sampled = p.to_sampled(dx).map_err(|e| e.within(field))?;
-                profile(
-                    ProfileAtSpeed::new(sampled, v, start_m.unwrap_or(x[0]))?,
-                    0.0,
-                )
+                self.measured_profile(path, *start_m)
             }
             ExcitationConfig::Flat {
                 flat,
                 arrival_s,
                 spacing_m,
             } => {
-                let pass = self.passage(
-                    "excitation.flat",
-                    *arrival_s,
-                    spacing_m.unwrap_or(2e-5),
-                    window,
-                )?;
-                profile(
-                    flat.excitation(&pass)
-                        .map_err(|e| e.within("excitation.flat"))?,
-                    window.before_s,
-                )
+                let field = "excitation.flat";
+                let pass = self.passage(field, *arrival_s, spacing_m.unwrap_or(2e-5), window)?;
+                let p = flat.excitation(&pass).map_err(|e| e.within(field))?;
+                self.profile_built(p, window.before_s)
             }
             ExcitationConfig::MeasuredFlat {
                 path,
@@ -345,34 +311,103 @@ impl Scenario {
                 let p = self.read_profile("excitation.measured_flat.path", path)?;
                 let flat = MeasuredFlat::new(p, *wheel_radius_m).map_err(|e| e.within(field))?;
                 let pass = self.passage(field, *arrival_s, spacing_m.unwrap_or(2e-5), window)?;
-                profile(
-                    flat.excitation(&pass).map_err(|e| e.within(field))?,
-                    window.before_s,
-                )
+                let p = flat.excitation(&pass).map_err(|e| e.within(field))?;
+                self.profile_built(p, window.before_s)
             }
             ExcitationConfig::Joint {
                 joint,
                 wheel_radius_m,
                 arrival_s,
                 spacing_m,
-            } => {
-                let field = "excitation.joint";
-                let end = st.settle_s() + st.duration_s();
-                if let Some(t) = arrival_s.filter(|t| *t > end) {
-                    return Err(Error::param(
-                        "excitation.joint.arrival_s",
-                        t,
-                        format!("is after the run ends ({end:e} s): the wheel would never reach the joint"),
-                    ));
-                }
-                let pass = self.passage(field, *arrival_s, spacing_m.unwrap_or(5e-5), window)?;
-                let r = wheel_radius_m.unwrap_or(crate::presets::WHEEL_RADIUS_M);
-                profile(
-                    joint.excitation(&pass, r).map_err(|e| e.within(field))?,
-                    window.before_s,
-                )
-            }
+            } => self.joint(joint, *wheel_radius_m, *arrival_s, *spacing_m, window),
         }
+    }
+
+    /// A roughness history synthesised from `spec` over settling and recording, with the
+    /// diagnostics of `spec`'s band coverage added to `diagnostics`.
+    fn synthesised(
+        &self,
+        spec: RoughnessSpectrum,
+        seed: u64,
+        mut diagnostics: Vec<Diagnostic>,
+    ) -> Result<Built> {
+        let st = &self.s.settings;
+        let v = self.s.speed_m_per_s;
+        let n = (st.settling_samples() + st.recorded_samples()).max(2);
+        let s = Synthesis::builder()
+            .speed_m_per_s(v)
+            .sample_rate_hz(st.sample_rate_hz())
+            .samples(crate::limits::check(
+                "settings.duration_s",
+                n as usize,
+                MAX_SYNTHESIS_SAMPLES,
+                "synthesised samples",
+            )?)
+            .seed(seed)
+            .build()?;
+        diagnostics.extend(diagnostics::band_coverage(&spec, v, self.s.bands)?);
+        Ok(Built {
+            excitation: AnyExcitation::History(spec.synthesize(&s)?),
+            spectrum: Some(spec),
+            diagnostics,
+            origin_s: 0.0,
+        })
+    }
+
+    /// A profile rolled over, with the diagnostics of its sampling against the run's.
+    fn profile_built(&self, p: ProfileAtSpeed, origin_s: f64) -> Result<Built> {
+        let diagnostics =
+            diagnostics::profile_excitation(&p, &self.s.settings, self.patch_length_m()?);
+        Ok(Built {
+            excitation: AnyExcitation::Profile(p),
+            spectrum: None,
+            diagnostics,
+            origin_s,
+        })
+    }
+
+    /// A measured profile (file `path`), resampled at its mean spacing, its sample at `start_m`
+    /// (default: the first) under the contact at the start.
+    fn measured_profile(&self, path: &Path, start_m: Option<f64>) -> Result<Built> {
+        let field = "excitation.measured_profile.path";
+        let p = self.read_profile(field, path)?;
+        let x = p.positions_m();
+        if x.len() < 2 {
+            return Err(Error::Scenario {
+                path: field.into(),
+                reason: "a profile needs at least two samples".into(),
+            });
+        }
+        let dx = (x[x.len() - 1] - x[0]) / (x.len() - 1) as f64;
+        let sampled = p.to_sampled(dx).map_err(|e| e.within(field))?;
+        let at_speed = ProfileAtSpeed::new(sampled, self.s.speed_m_per_s, start_m.unwrap_or(x[0]))?;
+        self.profile_built(at_speed, 0.0)
+    }
+
+    /// A rail joint's passage (geometrically filtered by the wheel radius), refused when the
+    /// wheel would reach it after the run ends.
+    fn joint(
+        &self,
+        joint: &RailJoint,
+        wheel_radius_m: Option<f64>,
+        arrival_s: Option<f64>,
+        spacing_m: Option<f64>,
+        window: Window,
+    ) -> Result<Built> {
+        let field = "excitation.joint";
+        let st = &self.s.settings;
+        let end = st.settle_s() + st.duration_s();
+        if let Some(t) = arrival_s.filter(|t| *t > end) {
+            return Err(Error::param(
+                "excitation.joint.arrival_s",
+                t,
+                format!("is after the run ends ({end:e} s): the wheel would never reach the joint"),
+            ));
+        }
+        let pass = self.passage(field, arrival_s, spacing_m.unwrap_or(5e-5), window)?;
+        let r = wheel_radius_m.unwrap_or(crate::presets::WHEEL_RADIUS_M);
+        let p = joint.excitation(&pass, r).map_err(|e| e.within(field))?;
+        self.profile_built(p, window.before_s)
     }
 
     /// The excitation as a time history (roughness is synthesised over settling and recording;
