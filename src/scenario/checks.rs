@@ -17,113 +17,131 @@ impl TryFrom<ScenarioSpec> for Scenario {
             s.speed_m_per_s,
             &crate::limits::SPEED_M_PER_S,
         )?;
-        match &s.excitation {
-            ExcitationConfig::PaperRoughness {
-                fixed_at_speed_m_per_s: Some(v),
-                ..
-            } => {
-                validate::in_limits(
-                    "excitation.paper_roughness.fixed_at_speed_m_per_s",
-                    *v,
-                    &crate::limits::SPEED_M_PER_S,
-                )?;
-            }
-            ExcitationConfig::Flat { arrival_s, .. } => {
-                check_arrival("excitation.flat.arrival_s", *arrival_s)?;
-            }
-            ExcitationConfig::MeasuredFlat {
-                arrival_s,
-                wheel_radius_m,
-                ..
-            } => {
-                check_arrival("excitation.measured_flat.arrival_s", *arrival_s)?;
-                validate::in_range(
-                    "excitation.measured_flat.wheel_radius_m",
-                    *wheel_radius_m,
-                    1e-3,
-                    10.0,
-                )?;
-            }
-            ExcitationConfig::Joint {
-                arrival_s,
-                wheel_radius_m,
-                ..
-            } => {
-                check_arrival("excitation.joint.arrival_s", *arrival_s)?;
-                if let Some(r) = wheel_radius_m {
-                    validate::in_range("excitation.joint.wheel_radius_m", *r, 1e-3, 10.0)?;
-                }
-            }
-            ExcitationConfig::MeasuredProfile {
-                start_m: Some(x), ..
-            } => {
-                validate::in_range(
-                    "excitation.measured_profile.start_m",
-                    *x,
-                    -crate::limits::MAX_POSITION_M,
-                    crate::limits::MAX_POSITION_M,
-                )?;
-            }
-            _ => {}
-        }
-        match &s.track {
-            TrackConfig::Fit {
-                target: FitTarget::Discrete { position_m, .. },
-                ..
-            } => {
-                validate::in_range(
-                    "track.fit.target.discrete.position_m",
-                    *position_m,
-                    -1e6,
-                    1e6,
-                )?;
-            }
-            TrackConfig::Fit {
-                target: FitTarget::PinJointed { distance_m, .. },
-                ..
-            } => {
-                validate::in_range(
-                    "track.fit.target.pin_jointed.distance_m",
-                    *distance_m,
-                    -1e6,
-                    1e6,
-                )?;
-            }
-            TrackConfig::MovingLoadRail(b) => check_moving_load_rail(&s, b)?,
-            _ => {}
-        }
+        check_excitation(&s.excitation)?;
+        check_track(&s)?;
         if s.wheels.is_some() && !matches!(s.track, TrackConfig::MovingLoadRail(_)) {
             return Err(Error::input(
                 "wheels",
                 "needs the moving_load_rail track (the wheels are coupled through its modes)",
             ));
         }
-        let o = &s.outputs;
-        if o.advice && !s.excitation.is_spectrum() {
-            return Err(Error::input(
-                "outputs.advice",
-                "needs a roughness spectrum excitation (paper_roughness, roughness, roughness_csv)",
-            ));
-        }
-        if o.fit_report
-            && matches!(
-                s.track,
-                TrackConfig::Model(_) | TrackConfig::MovingLoadRail(_)
-            )
-        {
-            return Err(Error::input(
-                "outputs.fit_report",
-                "needs a fitted track (standard_fit or fit)",
-            ));
-        }
-        if let Some(sound) = &o.sound {
-            sound.filter.build(s.settings.preload_n())?;
-        }
+        check_outputs(&s)?;
         if let Some(l) = &s.lateral {
             lateral_parts(&s, l)?;
         }
         Ok(Self { s, base: None })
     }
+}
+
+/// The excitation's times, speeds, radii and positions.
+fn check_excitation(excitation: &ExcitationConfig) -> Result<()> {
+    match excitation {
+        ExcitationConfig::PaperRoughness {
+            fixed_at_speed_m_per_s: Some(v),
+            ..
+        } => {
+            validate::in_limits(
+                "excitation.paper_roughness.fixed_at_speed_m_per_s",
+                *v,
+                &crate::limits::SPEED_M_PER_S,
+            )?;
+        }
+        ExcitationConfig::Flat { arrival_s, .. } => {
+            check_arrival("excitation.flat.arrival_s", *arrival_s)?;
+        }
+        ExcitationConfig::MeasuredFlat {
+            arrival_s,
+            wheel_radius_m,
+            ..
+        } => {
+            check_arrival("excitation.measured_flat.arrival_s", *arrival_s)?;
+            validate::in_range(
+                "excitation.measured_flat.wheel_radius_m",
+                *wheel_radius_m,
+                1e-3,
+                10.0,
+            )?;
+        }
+        ExcitationConfig::Joint {
+            arrival_s,
+            wheel_radius_m,
+            ..
+        } => {
+            check_arrival("excitation.joint.arrival_s", *arrival_s)?;
+            if let Some(r) = wheel_radius_m {
+                validate::in_range("excitation.joint.wheel_radius_m", *r, 1e-3, 10.0)?;
+            }
+        }
+        ExcitationConfig::MeasuredProfile {
+            start_m: Some(x), ..
+        } => {
+            validate::in_range(
+                "excitation.measured_profile.start_m",
+                *x,
+                -crate::limits::MAX_POSITION_M,
+                crate::limits::MAX_POSITION_M,
+            )?;
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// The track's positions and distances, and a moving-load rail's parts.
+fn check_track(s: &ScenarioSpec) -> Result<()> {
+    match &s.track {
+        TrackConfig::Fit {
+            target: FitTarget::Discrete { position_m, .. },
+            ..
+        } => {
+            validate::in_range(
+                "track.fit.target.discrete.position_m",
+                *position_m,
+                -1e6,
+                1e6,
+            )?;
+        }
+        TrackConfig::Fit {
+            target: FitTarget::PinJointed { distance_m, .. },
+            ..
+        } => {
+            validate::in_range(
+                "track.fit.target.pin_jointed.distance_m",
+                *distance_m,
+                -1e6,
+                1e6,
+            )?;
+        }
+        TrackConfig::MovingLoadRail(b) => check_moving_load_rail(&s, b)?,
+        _ => {}
+    }
+    Ok(())
+}
+
+/// The outputs the scenario's excitation and track can give.
+fn check_outputs(s: &ScenarioSpec) -> Result<()> {
+    let o = &s.outputs;
+    if o.advice && !s.excitation.is_spectrum() {
+        return Err(Error::input(
+            "outputs.advice",
+            "needs a roughness spectrum excitation (paper_roughness, roughness, roughness_csv)",
+        ));
+    }
+    if o.fit_report
+        && matches!(
+            s.track,
+            TrackConfig::Model(_) | TrackConfig::MovingLoadRail(_)
+        )
+    {
+        return Err(Error::input(
+            "outputs.fit_report",
+            "needs a fitted track (standard_fit or fit)",
+        ));
+    }
+    if let Some(sound) = &o.sound {
+        sound.filter.build(s.settings.preload_n())?;
+    }
+    Ok(())
 }
 
 /// The moving-load rail at the scenario's speed (its own speed 0 or the same).
