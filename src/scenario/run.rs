@@ -2,6 +2,14 @@
 
 use super::*;
 
+/// What a single-wheel run's linear model gives, those outputs asked for.
+struct LinearOutputs {
+    force_spectrum: Option<BandSpectrum>,
+    equivalent_roughness: Option<BandSpectrum>,
+    advice: Option<Advice>,
+    sound: Option<SoundPower>,
+}
+
 impl Scenario {
     /// Builds the models and runs the scenario.
     ///
@@ -62,18 +70,9 @@ impl Scenario {
         observer: &mut O,
     ) -> Result<ScenarioOutput> {
         let s = &self.s;
-        let (w, fs, v, bands) = (
-            s.settings.preload_n(),
-            s.settings.sample_rate_hz(),
-            s.speed_m_per_s,
-            s.bands,
-        );
-        let built = self.build()?;
-        let contact = if s.linearise_contact {
-            AnyContact::Linear(s.contact.linearised(w)?)
-        } else {
-            s.contact.clone()
-        };
+        let (w, fs, bands) = (s.settings.preload_n(), s.settings.sample_rate_hz(), s.bands);
+        let mut built = self.build()?;
+        let contact = self.contact_law()?;
         let solver = InteractionSolver::new(&s.wheel, track, &contact, &s.integrator);
         let simulation = solver.run_with(
             &built.excitation,
@@ -83,17 +82,95 @@ impl Scenario {
         )?;
         // one transform of the force record serves its band spectrum and the sound
         let lines = crate::hybrid::ForceLines::of(simulation.force_n(), fs, w, bands)?;
-        let mut diagnostics = built.diagnostics;
+        let mut diagnostics = std::mem::take(&mut built.diagnostics);
         if s.excitation.is_impact() {
             diagnostics.extend(diagnostics::sampled_peak(simulation.force_n(), fs, w));
         }
+        let linear = self.linear_outputs(track, &contact, &built, &simulation, &lines)?;
+        let sound = linear.sound;
+        let summary = Summary {
+            peak_force_n: simulation.peak_force_n(),
+            min_force_n: simulation.min_force_n(),
+            contact_loss_fraction: simulation.contact_loss_fraction(),
+            force_spectrum: lines.spectrum,
+            // silence (−∞) is no level: the summary and the sweep rows stay finite
+            lwa_db: sound
+                .as_ref()
+                .map(SoundPower::lwa_db)
+                .filter(|l| l.is_finite()),
+            diagnostics,
+        };
+        Ok(ScenarioOutput {
+            simulation,
+            summary,
+            linear_force_spectrum: linear.force_spectrum,
+            equivalent_roughness: linear.equivalent_roughness,
+            advice: linear.advice,
+            fit_report: if s.outputs.fit_report { report } else { None },
+            sound,
+        })
+    }
+
+    /// The contact law of the run: the scenario's, or its tangent at the preload when the
+    /// scenario asks for the linearised contact.
+    fn contact_law(&self) -> Result<AnyContact> {
+        let s = &self.s;
+        Ok(if s.linearise_contact {
+            AnyContact::Linear(s.contact.linearised(s.settings.preload_n())?)
+        } else {
+            s.contact.clone()
+        })
+    }
+
+    /// The summary of each wheel of a wheel-set run (peak and minimum force, contact-loss
+    /// fraction, force bands; a warning for a peak between samples).
+    fn wheel_summaries(&self, run: &WheelSetRun) -> Result<Vec<Summary>> {
+        let s = &self.s;
+        let (w, fs, bands) = (s.settings.preload_n(), s.settings.sample_rate_hz(), s.bands);
+        let mut summaries = Vec::with_capacity(run.wheels());
+        for i in 0..run.wheels() {
+            let force = run.force_n(i);
+            let lines = crate::hybrid::ForceLines::of(force, fs, w, bands)?;
+            let mut diagnostics = Vec::new();
+            if s.excitation.is_impact() {
+                diagnostics.extend(diagnostics::sampled_peak(force, fs, w));
+            }
+            summaries.push(Summary {
+                peak_force_n: run.peak_force_n(i),
+                min_force_n: force.iter().copied().fold(f64::INFINITY, f64::min),
+                contact_loss_fraction: run.samples_without_contact(i) as f64 / run.len() as f64,
+                force_spectrum: lines.spectrum,
+                lwa_db: None,
+                diagnostics,
+            });
+        }
+        Ok(summaries)
+    }
+
+    /// The outputs of a single-wheel run that its linear model gives (eq. 3's force spectrum,
+    /// the equivalent roughness, the advice, the sound), those asked for.
+    fn linear_outputs<T: TrackModel>(
+        &self,
+        track: &T,
+        contact: &AnyContact,
+        built: &Built,
+        simulation: &Simulation,
+        lines: &crate::hybrid::ForceLines,
+    ) -> Result<LinearOutputs> {
+        let s = &self.s;
+        let (w, fs, v, bands) = (
+            s.settings.preload_n(),
+            s.settings.sample_rate_hz(),
+            s.speed_m_per_s,
+            s.bands,
+        );
         let o = &s.outputs;
         let coupling = if o.linear || o.equivalent_roughness || o.sound.is_some() {
-            Some(LinearCoupling::from_contact(&s.wheel, track, &contact, w)?)
+            Some(LinearCoupling::from_contact(&s.wheel, track, contact, w)?)
         } else {
             None
         };
-        let linear_force_spectrum = match (&coupling, o.linear) {
+        let force_spectrum = match (&coupling, o.linear) {
             (Some(c), true) => {
                 let r = match &built.spectrum {
                     Some(sp) => sp.to_frequency_bands(v, bands)?,
@@ -121,28 +198,13 @@ impl Scenario {
             _ => None,
         };
         let sound = match (&coupling, &o.sound) {
-            (Some(c), Some(spec)) => Some(self.sound(spec, &lines, c, &contact)?),
+            (Some(c), Some(spec)) => Some(self.sound(spec, lines, c, contact)?),
             _ => None,
         };
-        let summary = Summary {
-            peak_force_n: simulation.peak_force_n(),
-            min_force_n: simulation.min_force_n(),
-            contact_loss_fraction: simulation.contact_loss_fraction(),
-            force_spectrum: lines.spectrum,
-            // silence (−∞) is no level: the summary and the sweep rows stay finite
-            lwa_db: sound
-                .as_ref()
-                .map(SoundPower::lwa_db)
-                .filter(|l| l.is_finite()),
-            diagnostics,
-        };
-        Ok(ScenarioOutput {
-            simulation,
-            summary,
-            linear_force_spectrum,
+        Ok(LinearOutputs {
+            force_spectrum,
             equivalent_roughness,
             advice,
-            fit_report: if o.fit_report { report } else { None },
             sound,
         })
     }
@@ -199,12 +261,7 @@ impl Scenario {
                 ))
             }
         };
-        let (w, fs, v, bands) = (
-            s.settings.preload_n(),
-            s.settings.sample_rate_hz(),
-            s.speed_m_per_s,
-            s.bands,
-        );
+        let v = s.speed_m_per_s;
         let rail = moving_load_rail(b, v)?;
         let offsets = wheels.offsets_m.clone();
         // the offsets are validated and listed from the leading wheel back
@@ -214,11 +271,7 @@ impl Scenario {
             after_s: lead.max(0.0) / v,
         };
         let built = self.build_in(window)?;
-        let contact = if s.linearise_contact {
-            AnyContact::Linear(s.contact.linearised(w)?)
-        } else {
-            s.contact.clone()
-        };
+        let contact = self.contact_law()?;
         let shifted: Vec<Shifted> = offsets
             .iter()
             .map(|o| Shifted {
@@ -241,23 +294,7 @@ impl Scenario {
         let solver = WheelSetSolver::new(&s.wheel, rail, &contact, s.integrator, offsets.clone())
             .map_err(|e| e.within("wheels"))?;
         let run = solver.run_observed(&excitations, &s.settings, observer)?;
-        let mut summaries = Vec::with_capacity(run.wheels());
-        for i in 0..run.wheels() {
-            let force = run.force_n(i);
-            let lines = crate::hybrid::ForceLines::of(force, fs, w, bands)?;
-            let mut diagnostics = Vec::new();
-            if s.excitation.is_impact() {
-                diagnostics.extend(diagnostics::sampled_peak(force, fs, w));
-            }
-            summaries.push(Summary {
-                peak_force_n: run.peak_force_n(i),
-                min_force_n: force.iter().copied().fold(f64::INFINITY, f64::min),
-                contact_loss_fraction: run.samples_without_contact(i) as f64 / run.len() as f64,
-                force_spectrum: lines.spectrum,
-                lwa_db: None,
-                diagnostics,
-            });
-        }
+        let summaries = self.wheel_summaries(&run)?;
         Ok(WheelSetOutput {
             run,
             summary: WheelSetSummary {
@@ -326,35 +363,7 @@ impl Scenario {
             s.speed_m_per_s,
             s.bands,
         );
-        // the scenario's own track fit is the vertical part
-        let (vertical, vertical_report) = match s.track.build_with_report_observed(observer)? {
-            (AnyTrack::Rational(t), Some(report)) => (t, report),
-            // refused when the scenario was read
-            _ => {
-                return Err(Error::input(
-                    "track",
-                    "with `lateral` the track is standard_fit or a fit of a timoshenko or euler_bernoulli track",
-                ))
-            }
-        };
-        let st = LateralTrack::standard();
-        let (lateral, lateral_report) = RationalTrack::fit_observed(
-            st.lateral(),
-            &FitOptions::builder().order(6).build()?,
-            observer,
-        )
-        .map_err(|e| e.within("lateral.lateral_fit"))?;
-        let (roll, roll_report) =
-            RationalTrack::fit_observed(st.torsion(), &FitOptions::default(), observer)
-                .map_err(|e| e.within("lateral.roll_fit"))?;
-        let track: RationalLateralTrack = LateralTrack::new(
-            vertical,
-            lateral,
-            roll,
-            l.contact_offset_m,
-            l.contact_height_m,
-        )
-        .map_err(|e| e.within("lateral"))?;
+        let (track, reports) = self.lateral_track_observed(l, observer)?;
         let contact = if s.linearise_contact {
             AnyContact::Linear(s.contact.linearised(w)?)
         } else {
@@ -391,12 +400,56 @@ impl Scenario {
         Ok(LateralOutput {
             run,
             summary,
-            fit_reports: s.outputs.fit_report.then_some(LateralFitReports {
+            fit_reports: s.outputs.fit_report.then_some(reports),
+        })
+    }
+
+    /// The lateral scenario's track: its own track fit as the vertical part, the standard
+    /// lateral and roll receptances fitted (order 6 and the default), each fit reporting to
+    /// `observer`.
+    fn lateral_track_observed<O: Observer + ?Sized>(
+        &self,
+        l: &LateralConfig,
+        observer: &mut O,
+    ) -> Result<(RationalLateralTrack, LateralFitReports)> {
+        let s = &self.s;
+        // the scenario's own track fit is the vertical part
+        let (vertical, vertical_report) = match s.track.build_with_report_observed(observer)? {
+            (AnyTrack::Rational(t), Some(report)) => (t, report),
+            // refused when the scenario was read
+            _ => {
+                return Err(Error::input(
+                    "track",
+                    "with `lateral` the track is standard_fit or a fit of a timoshenko or euler_bernoulli track",
+                ))
+            }
+        };
+        let st = LateralTrack::standard();
+        let (lateral, lateral_report) = RationalTrack::fit_observed(
+            st.lateral(),
+            &FitOptions::builder().order(6).build()?,
+            observer,
+        )
+        .map_err(|e| e.within("lateral.lateral_fit"))?;
+        let (roll, roll_report) =
+            RationalTrack::fit_observed(st.torsion(), &FitOptions::default(), observer)
+                .map_err(|e| e.within("lateral.roll_fit"))?;
+        let track: RationalLateralTrack = LateralTrack::new(
+            vertical,
+            lateral,
+            roll,
+            l.contact_offset_m,
+            l.contact_height_m,
+        )
+        .map_err(|e| e.within("lateral"))?;
+        Ok((
+            track,
+            LateralFitReports {
                 vertical: vertical_report,
                 lateral: lateral_report,
                 roll: roll_report,
-            }),
-        })
+            },
+        ))
     }
 
     /// The sound power of a finished run through the hybrid chain.
