@@ -50,6 +50,56 @@ fn columns(
     let Some((_, header)) = lines.next() else {
         return Err(Error::input(table, "is empty (no header row)"));
     };
+    let (names, which, index) = header_columns(header, table, wanted)?;
+    let last = index.iter().copied().max().unwrap_or(0);
+    let mut out = vec![Vec::new(); wanted.len()];
+    for (line, row) in lines {
+        if out[0].len() >= max_rows {
+            // refused when the row past the limit is reached, before it is parsed
+            return Err(Error::input(
+                table,
+                format!("has more than {max_rows} rows"),
+            ));
+        }
+        if row.contains('"') {
+            return Err(Error::input(
+                table,
+                format!(
+                    "line {line} holds a quoted field; write plain numbers with a decimal point \
+                     (a quoted \"1,5\" would be misread)"
+                ),
+            ));
+        }
+        // only the cells up to the last wanted column are kept
+        let cells: Vec<&str> = row.split(',').map(str::trim).take(last + 1).collect();
+        for (k, &c) in index.iter().enumerate() {
+            let name = &names[c];
+            let cell = cells.get(c).ok_or_else(|| {
+                Error::input(
+                    table,
+                    format!(
+                        "line {line} has no value in column `{}`",
+                        crate::error::quoted(name)
+                    ),
+                )
+            })?;
+            let v = cell_value(table, line, name, cell)?;
+            out[k].push(v);
+        }
+    }
+    if out[0].is_empty() {
+        return Err(Error::input(table, "has a header but no rows"));
+    }
+    Ok((which, out))
+}
+
+/// The header's column names (trimmed, unquoted, lower case), and for each entry of `wanted`
+/// the index of the alternative found and its column.
+fn header_columns(
+    header: &str,
+    table: &str,
+    wanted: &[&[&str]],
+) -> Result<(Vec<String>, Vec<usize>, Vec<usize>)> {
     // a byte-order mark (spreadsheets write one) is not part of the first column's name
     let header = header.trim_start_matches('\u{feff}');
     let shown = crate::error::quoted(header);
@@ -86,65 +136,32 @@ fn columns(
         which.push(a);
         index.push(c);
     }
-    let last = index.iter().copied().max().unwrap_or(0);
-    let mut out = vec![Vec::new(); wanted.len()];
-    for (line, row) in lines {
-        if out[0].len() >= max_rows {
-            // refused when the row past the limit is reached, before it is parsed
-            return Err(Error::input(
-                table,
-                format!("has more than {max_rows} rows"),
-            ));
-        }
-        if row.contains('"') {
-            return Err(Error::input(
-                table,
-                format!(
-                    "line {line} holds a quoted field; write plain numbers with a decimal point \
-                     (a quoted \"1,5\" would be misread)"
-                ),
-            ));
-        }
-        // only the cells up to the last wanted column are kept
-        let cells: Vec<&str> = row.split(',').map(str::trim).take(last + 1).collect();
-        for (k, &c) in index.iter().enumerate() {
-            let name = &names[c];
-            let cell = cells.get(c).ok_or_else(|| {
-                Error::input(
-                    table,
-                    format!(
-                        "line {line} has no value in column `{}`",
-                        crate::error::quoted(name)
-                    ),
-                )
-            })?;
-            let v: f64 = cell.parse().map_err(|_| {
-                Error::input(
-                    table,
-                    format!(
-                        "line {line}, column `{}`: `{}` is not a number",
-                        crate::error::quoted(name),
-                        crate::error::quoted(cell)
-                    ),
-                )
-            })?;
-            if !v.is_finite() {
-                return Err(Error::input(
-                    table,
-                    format!(
-                        "line {line}, column `{}`: `{}` is not finite",
-                        crate::error::quoted(name),
-                        crate::error::quoted(cell)
-                    ),
-                ));
-            }
-            out[k].push(v);
-        }
+    Ok((names, which, index))
+}
+
+/// The value of one cell (`name` the column's), a finite number.
+fn cell_value(table: &str, line: usize, name: &str, cell: &str) -> Result<f64> {
+    let v: f64 = cell.parse().map_err(|_| {
+        Error::input(
+            table,
+            format!(
+                "line {line}, column `{}`: `{}` is not a number",
+                crate::error::quoted(name),
+                crate::error::quoted(cell)
+            ),
+        )
+    })?;
+    if !v.is_finite() {
+        return Err(Error::input(
+            table,
+            format!(
+                "line {line}, column `{}`: `{}` is not finite",
+                crate::error::quoted(name),
+                crate::error::quoted(cell)
+            ),
+        ));
     }
-    if out[0].is_empty() {
-        return Err(Error::input(table, "has a header but no rows"));
-    }
-    Ok((which, out))
+    Ok(v)
 }
 
 /// A roughness spectrum from CSV with the columns `wavelength_m` (or `wavelength_mm`) and
