@@ -796,7 +796,8 @@ impl<'a> NoiseModel<'a> {
             Error::input(
                 "track",
                 format!(
-                    "its decay rate at {f_hz:e} Hz is {decay:e} dB/m: a rail wave that does not                      decay radiates without bound (give the rail or its support some damping)"
+                    "its decay rate at {f_hz:e} Hz is {decay:e} dB/m: a rail wave that does not \
+                     decay radiates without bound (give the rail or its support some damping)"
                 ),
             )
         } else {

@@ -186,7 +186,9 @@ impl ProfileAnalysis {
                 "spike_curvature_per_m",
                 self.p.spike_curvature_per_m.unwrap_or(f64::NAN),
                 format!(
-                    "flags {spikes} of {n} samples as spikes: the record's own roughness exceeds                      the limit (more than 1 % would be removed); raise the limit or switch spike                      removal off"
+                    "flags {spikes} of {n} samples as spikes: the record's own roughness exceeds \
+                     the limit (more than 1 % would be removed); raise the limit or switch spike \
+                     removal off"
                 ),
             ));
         }

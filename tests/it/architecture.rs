@@ -126,3 +126,45 @@ fn no_module_reaches_itself() {
         );
     }
 }
+
+/// Every `.rs` file under `src/` (the command line's included), with its path.
+fn sources() -> Vec<(std::path::PathBuf, String)> {
+    let mut out = Vec::new();
+    let mut stack = vec![Path::new(env!("CARGO_MANIFEST_DIR")).join("src")];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                out.push((path, text));
+            }
+        }
+    }
+    out
+}
+
+/// No message of the crate carries a run of spaces from a string continued onto the next line
+/// without its `\` (two errors read "exceeds                      the limit").
+#[test]
+fn no_message_holds_a_broken_line_continuation() {
+    let mut found = Vec::new();
+    for (path, text) in sources() {
+        for (n, line) in text.lines().enumerate() {
+            let code = line.trim_start();
+            if code.starts_with("//") {
+                continue;
+            }
+            // inside a string literal: an odd number of quotes before the run
+            if let Some(i) = code.find("          ") {
+                let quotes = code[..i].matches('"').count() - code[..i].matches("\\\"").count();
+                let rest = code[i..].trim_start();
+                if quotes % 2 == 1 && !rest.starts_with('"') && !rest.is_empty() {
+                    found.push(format!("{}:{}: {code}", path.display(), n + 1));
+                }
+            }
+        }
+    }
+    assert!(found.is_empty(), "{}", found.join("\n"));
+}
