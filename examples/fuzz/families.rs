@@ -1773,7 +1773,13 @@ fn measured(cx: &mut Cx) {
             let speeds: Vec<f64> = (0..cx.len(2).min(4)).map(|_| cx.num(20.0)).collect();
             let loads: Vec<f64> = (0..cx.len(2).min(4)).map(|_| cx.num(5e4)).collect();
             let seeds: Vec<u64> = (0..cx.len(2).min(4)).map(|_| cx.seed()).collect();
-            let Ok(sc) = wheelrail::scenario::Scenario::from_json(crate::json::SCENARIO) else {
+            // one wheel, a bogie, lateral coupling: every configuration sweeps
+            let base = [
+                crate::json::SCENARIO,
+                include_str!("../../docs/scenario_bogie.json"),
+                include_str!("../../docs/scenario_lateral.json"),
+            ][cx.rng_index(3)];
+            let Ok(sc) = wheelrail::scenario::Scenario::from_json(base) else {
                 return;
             };
             let spec = wheelrail::scenario::SweepSpec {
@@ -1791,6 +1797,11 @@ fn measured(cx: &mut Cx) {
                 cx.call("Sweep::shard", || sw.shard(k, n));
                 let i = cx.count(1);
                 cx.call_with("Sweep::scenario_at", || sw.scenario_at(i), |_| vec![]);
+                if cx.coin(0.2) {
+                    cx.cancellable("Sweep::run_point_observed", |d| {
+                        sw.run_point_observed(i, d)
+                    });
+                }
             }
         }
     }

@@ -349,6 +349,17 @@ impl Scenario {
         &self,
         observer: &mut O,
     ) -> Result<LateralOutput> {
+        self.run_lateral_on(observer, None)
+    }
+
+    /// [`Scenario::run_lateral_observed`], on `track` (the lateral track and fit reports this
+    /// scenario builds, [`Scenario::lateral_track_observed`]) if given: a sweep's points share
+    /// one set of fits.
+    pub(super) fn run_lateral_on<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+        track: Option<&(RationalLateralTrack, LateralFitReports)>,
+    ) -> Result<LateralOutput> {
         let s = &self.s;
         let Some(l) = &s.lateral else {
             return Err(Error::input(
@@ -363,7 +374,10 @@ impl Scenario {
             s.speed_m_per_s,
             s.bands,
         );
-        let (track, reports) = self.lateral_track_observed(l, observer)?;
+        let (track, reports) = match track {
+            Some((t, r)) => (t.clone(), r.clone()),
+            None => self.lateral_track_observed(l, observer)?,
+        };
         let contact = if s.linearise_contact {
             AnyContact::Linear(s.contact.linearised(w)?)
         } else {
@@ -407,7 +421,7 @@ impl Scenario {
     /// The lateral scenario's track: its own track fit as the vertical part, the standard
     /// lateral and roll receptances fitted (order 6 and the default), each fit reporting to
     /// `observer`.
-    fn lateral_track_observed<O: Observer + ?Sized>(
+    pub(super) fn lateral_track_observed<O: Observer + ?Sized>(
         &self,
         l: &LateralConfig,
         observer: &mut O,

@@ -24,8 +24,14 @@ pub struct SweepSpec {
     pub seeds: Vec<u64>,
 }
 
-/// The track of a sweep's points (with its fit's report), built (fitted) once before they run.
-pub(super) type SharedTrack = Result<(AnyTrack, Option<FitReport>)>;
+/// What a sweep's points share, built (fitted) once before they run: the track with its fit's
+/// report, or a lateral scenario's track with its three fits' reports (a moving-load rail is
+/// built at each point's speed).
+pub(super) enum Shared {
+    None,
+    Track(Result<(AnyTrack, Option<FitReport>)>),
+    Lateral(Result<(RationalLateralTrack, LateralFitReports)>),
+}
 
 /// A validated sweep: point `i` is speed `i / (loads · seeds)`, load `(i / seeds) % loads`,
 /// seed `i % seeds`, so that any machine computes any point alone and a sweep split into shards
@@ -39,18 +45,6 @@ pub struct Sweep {
 impl TryFrom<SweepSpec> for Sweep {
     type Error = Error;
     fn try_from(mut s: SweepSpec) -> Result<Self> {
-        if s.scenario.s.wheels.is_some() {
-            return Err(Error::input(
-                "scenario.wheels",
-                "a sweep runs one wheel per point (leave out `wheels`)",
-            ));
-        }
-        if s.scenario.s.lateral.is_some() {
-            return Err(Error::input(
-                "scenario.lateral",
-                "a sweep runs the vertical model (leave out `lateral`)",
-            ));
-        }
         // a moving contact must stay clear of its rail's ends at every speed of the sweep
         let room = match &s.scenario.s.track {
             TrackConfig::MovingLoadRail(b) => {
@@ -137,6 +131,10 @@ pub struct SweepRow {
     pub contact_loss_fraction: f64,
     /// A-weighted sound power level, dB(A) re 1 pW (`None`: sound not asked for).
     pub lwa_db: Option<f64>,
+    /// Peak lateral contact force, N (`None`: not a lateral scenario).
+    pub peak_lateral_force_n: Option<f64>,
+    /// The largest `|F_y| / F_z` in contact (`None`: not a lateral scenario).
+    pub max_lateral_to_normal_ratio: Option<f64>,
     /// The number of warnings of the point's run (run the point's scenario alone,
     /// [`Sweep::scenario_at`], to read them).
     pub warnings: usize,
@@ -145,12 +143,13 @@ pub struct SweepRow {
 impl SweepRow {
     /// The CSV header of [`SweepRow::to_csv_line`].
     pub const CSV_HEADER: &'static str =
-        "index,speed_m_per_s,load_n,seed,peak_force_n,min_force_n,contact_loss_fraction,lwa_db,warnings";
+        "index,speed_m_per_s,load_n,seed,peak_force_n,min_force_n,contact_loss_fraction,lwa_db,peak_lateral_force_n,max_lateral_to_normal_ratio,warnings";
 
     /// The row as a CSV line (numbers that read back exactly; an empty field for `None`).
     pub fn to_csv_line(&self) -> String {
+        let optional = |v: Option<f64>| v.map(|l| format!("{l:e}")).unwrap_or_default();
         format!(
-            "{},{:e},{:e},{},{:e},{:e},{:e},{},{}",
+            "{},{:e},{:e},{},{:e},{:e},{:e},{},{},{},{}",
             self.index,
             self.speed_m_per_s,
             self.load_n,
@@ -158,7 +157,9 @@ impl SweepRow {
             self.peak_force_n,
             self.min_force_n,
             self.contact_loss_fraction,
-            self.lwa_db.map(|l| format!("{l:e}")).unwrap_or_default(),
+            optional(self.lwa_db),
+            optional(self.peak_lateral_force_n),
+            optional(self.max_lateral_to_normal_ratio),
             self.warnings
         )
     }
@@ -166,12 +167,12 @@ impl SweepRow {
     /// A row from a line written by [`SweepRow::to_csv_line`].
     ///
     /// # Errors
-    /// A line that does not hold nine fields of the right types.
+    /// A line that does not hold eleven fields of the right types.
     pub fn from_csv_line(line: &str) -> Result<Self> {
         let c: Vec<&str> = line.trim().split(',').collect();
         let shown: String = line.chars().take(80).collect();
         let bad = || Error::input("sweep row", format!("`{shown}` is not a sweep row"));
-        if c.len() != 9 {
+        if c.len() != 11 {
             return Err(bad());
         }
         let f = |s: &str| {
@@ -200,7 +201,9 @@ impl SweepRow {
             min_force_n: f(c[5])?,
             contact_loss_fraction: f(c[6])?,
             lwa_db: optional(c[7])?,
-            warnings: c[8].parse().map_err(|_| bad())?,
+            peak_lateral_force_n: optional(c[8])?,
+            max_lateral_to_normal_ratio: optional(c[9])?,
+            warnings: c[10].parse().map_err(|_| bad())?,
         })
     }
 }
@@ -296,7 +299,7 @@ impl Sweep {
         index: usize,
         observer: &mut O,
     ) -> Result<SweepRow> {
-        self.run_point_on(index, observer, None)
+        self.run_point_on(index, observer, &Shared::None)
     }
 
     /// [`Sweep::run_point_observed`], on the track of `shared` (built once for all points)
@@ -305,29 +308,69 @@ impl Sweep {
         &self,
         index: usize,
         observer: &mut O,
-        shared: Option<&SharedTrack>,
+        shared: &Shared,
     ) -> Result<SweepRow> {
         let (sc, seed) = self.scenario_at(index)?;
-        let o = match (shared, &sc.s.track) {
-            // the points differ in speed, load and seed, never in their track
-            (Some(built), t) if !matches!(t, TrackConfig::MovingLoadRail(_)) => built
-                .as_ref()
-                .map_err(Clone::clone)
-                .and_then(|track| sc.run_on_track(observer, Some(track))),
-            _ => sc.run_observed(observer),
-        }
-        .map_err(|e| e.within(&format!("points[{index}]")))?;
-        Ok(SweepRow {
+        let mut row = SweepRow {
             index,
             speed_m_per_s: sc.s.speed_m_per_s,
             load_n: sc.s.settings.preload_n(),
             seed,
-            peak_force_n: o.summary().peak_force_n(),
-            min_force_n: o.summary().min_force_n(),
-            contact_loss_fraction: o.summary().contact_loss_fraction(),
-            lwa_db: o.summary().lwa_db(),
-            warnings: o.diagnostics().len(),
-        })
+            peak_force_n: 0.0,
+            min_force_n: 0.0,
+            contact_loss_fraction: 0.0,
+            lwa_db: None,
+            peak_lateral_force_n: None,
+            max_lateral_to_normal_ratio: None,
+            warnings: 0,
+        };
+        let point = |e: Error| e.within(&format!("points[{index}]"));
+        if sc.s.wheels.is_some() {
+            // the wheel set's row is its worst wheel's: the largest peak, the smallest
+            // minimum, the largest loss of contact
+            let o = sc.run_wheel_set_observed(observer).map_err(point)?;
+            let w = o.summaries();
+            row.peak_force_n = w.iter().map(Summary::peak_force_n).fold(f64::MIN, f64::max);
+            row.min_force_n = w.iter().map(Summary::min_force_n).fold(f64::MAX, f64::min);
+            row.contact_loss_fraction = w
+                .iter()
+                .map(Summary::contact_loss_fraction)
+                .fold(0.0, f64::max);
+            row.warnings = o.diagnostics().len();
+        } else if sc.s.lateral.is_some() {
+            let o = match shared {
+                Shared::Lateral(built) => built
+                    .as_ref()
+                    .map_err(Clone::clone)
+                    .and_then(|t| sc.run_lateral_on(observer, Some(t))),
+                _ => sc.run_lateral_observed(observer),
+            }
+            .map_err(point)?;
+            let sm = o.summary();
+            row.peak_force_n = sm.peak_vertical_force_n();
+            row.min_force_n = sm.min_vertical_force_n();
+            row.contact_loss_fraction = sm.contact_loss_fraction();
+            row.peak_lateral_force_n = Some(sm.peak_lateral_force_n());
+            row.max_lateral_to_normal_ratio = Some(sm.max_lateral_to_normal_ratio());
+            row.warnings = o.diagnostics().len();
+        } else {
+            let o = match (shared, &sc.s.track) {
+                // the points differ in speed, load and seed, never in their track
+                (Shared::Track(built), t) if !matches!(t, TrackConfig::MovingLoadRail(_)) => built
+                    .as_ref()
+                    .map_err(Clone::clone)
+                    .and_then(|track| sc.run_on_track(observer, Some(track))),
+                _ => sc.run_observed(observer),
+            }
+            .map_err(point)?;
+            let sm = o.summary();
+            row.peak_force_n = sm.peak_force_n();
+            row.min_force_n = sm.min_force_n();
+            row.contact_loss_fraction = sm.contact_loss_fraction();
+            row.lwa_db = sm.lwa_db();
+            row.warnings = o.diagnostics().len();
+        }
+        Ok(row)
     }
 
     /// Runs the points `indices` (e.g. a [`Sweep::shard`]), on a rayon pool with the
@@ -353,16 +396,18 @@ impl Sweep {
         // built before the points run, not lazily by the first of them: a thread running a
         // lazy fit whose observer enters rayon could take up another point, which would wait
         // for that same fit on the same thread
-        let shared = match &self.s.scenario.s.track {
-            TrackConfig::MovingLoadRail(_) => None,
-            _ if indices.is_empty() => None,
-            t => Some(t.build_with_report_observed(&mut PollSweep(observer))),
+        let sc = &self.s.scenario;
+        let shared = match (&sc.s.track, &sc.s.lateral) {
+            _ if indices.is_empty() => Shared::None,
+            (_, Some(l)) => Shared::Lateral(sc.lateral_track_observed(l, &mut PollSweep(observer))),
+            (TrackConfig::MovingLoadRail(_), None) => Shared::None,
+            (t, None) => Shared::Track(t.build_with_report_observed(&mut PollSweep(observer))),
         };
         crate::study::sweep_points(
             indices.len(),
             observer,
             || (),
-            |(), j| self.run_point_on(indices[j], &mut PollSweep(observer), shared.as_ref()),
+            |(), j| self.run_point_on(indices[j], &mut PollSweep(observer), &shared),
         )
     }
 

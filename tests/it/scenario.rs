@@ -374,7 +374,7 @@ fn bad_track_and_wheel_values_are_named() {
 }
 
 /// A sweep of a moving-load rail scenario: every speed must leave the contact clear of the
-/// rail's end, a rail given its own speed follows the sweep's, several wheels are refused.
+/// rail's end, a rail given its own speed follows the sweep's.
 #[test]
 fn sweeps_of_moving_load_rails() {
     use wheelrail::scenario::{Sweep, TrackConfig};
@@ -404,8 +404,51 @@ fn sweeps_of_moving_load_rails() {
     // 9 m of room ahead: 0.25 s at 40 m/s is 10 m
     let e = named(sweep(&moving(20.0), "[20.0, 40.0]").unwrap_err());
     assert!(e.contains("speeds_m_per_s[1]"), "{e}");
-    let e = named(sweep(BOGIE, "[]").unwrap_err());
-    assert!(e.contains("scenario.wheels"), "{e}");
+}
+
+/// A sweep of a wheel set: each point's row is its worst wheel's (the largest peak, the
+/// smallest minimum, the largest loss of contact) of the point's scenario run alone, bit for
+/// bit, whether the points run in parallel or one by one; its CSV lines read back exactly.
+#[test]
+fn sweeps_of_wheel_sets() {
+    use wheelrail::observe::Quiet;
+    use wheelrail::scenario::{Summary, Sweep, SweepRow};
+    let bogie = with_wheels(&moving(20.0), "[0.0, -2.5]").replace(
+        "\"smooth\"",
+        r#"{ "joint": { "joint": { "gap_m": 7e-3, "step_up_m": 0.0, "dip_depth_m": 0.5e-3, "dip_length_m": 0.5 }, "arrival_s": 0.05 } }"#,
+    );
+    let sw = from_json_str::<Sweep>(&format!(
+        "{{\"scenario\": {bogie}, \"speeds_m_per_s\": [15.0, 20.0], \"loads_n\": [5e4, 1e5]}}"
+    ))
+    .unwrap();
+    let all: Vec<usize> = (0..sw.len()).collect();
+    let rows = sw.run_observed(&all, &Quiet).unwrap();
+    assert_eq!(rows.len(), 4);
+    for (i, row) in rows.iter().enumerate() {
+        let (point, seed) = sw.scenario_at(i).unwrap();
+        assert_eq!(seed, None);
+        let o = point.run_wheel_set().unwrap();
+        let w = o.summaries();
+        assert_eq!(w.len(), 2);
+        let peak = w.iter().map(Summary::peak_force_n).fold(f64::MIN, f64::max);
+        let min = w.iter().map(Summary::min_force_n).fold(f64::MAX, f64::min);
+        let lost = w
+            .iter()
+            .map(Summary::contact_loss_fraction)
+            .fold(0.0, f64::max);
+        assert_eq!(
+            (row.peak_force_n, row.min_force_n, row.contact_loss_fraction),
+            (peak, min, lost),
+            "point {i}"
+        );
+        assert_eq!(row.load_n, point.spec().settings.preload_n());
+        assert_eq!((row.lwa_db, row.peak_lateral_force_n), (None, None));
+        // the impact is felt: above the static load, more at the higher load
+        assert!(row.peak_force_n > row.load_n, "point {i}: {row:?}");
+        assert_eq!(SweepRow::from_csv_line(&row.to_csv_line()).unwrap(), *row);
+        // one point alone is the same row
+        assert_eq!(sw.run_point_observed(i, &mut Quiet).unwrap(), *row);
+    }
 }
 
 /// One wheel in a wheel set is the single-wheel scenario: the same force record bit for bit.
@@ -742,10 +785,6 @@ fn lateral_refusals_name_their_field() {
         "outputs.sound",
         "linear vertical model",
     );
-    // a sweep
-    let sweep = format!("{{ \"scenario\": {LATERAL}, \"speeds_m_per_s\": [20.0] }}");
-    let e = named(from_json_str::<wheelrail::scenario::Sweep>(&sweep).unwrap_err());
-    assert!(e.contains("scenario.lateral"), "{e}");
     // and each run refuses the other kind
     let s = Scenario::from_json(LATERAL).unwrap();
     let e = named(s.run().unwrap_err());
@@ -916,4 +955,40 @@ fn a_sweep_shares_its_fitted_track_and_rows_equal_lone_points() {
             "point {i}"
         );
     }
+}
+
+/// A sweep of a lateral scenario: the three fits are made once and shared, and each point's row
+/// is the vertical summary with the lateral peak and `|F_y|/F_z` of the point's scenario run
+/// alone (which fits again), bit for bit.
+#[test]
+fn sweeps_of_lateral_scenarios() {
+    use wheelrail::observe::Quiet;
+    use wheelrail::scenario::{Sweep, SweepRow};
+    let short = LATERAL
+        .replace("\"duration_s\": 0.1", "\"duration_s\": 0.05")
+        .replace("\"low_hz\": 50.0", "\"low_hz\": 100.0")
+        .replace("\"arrival_s\": 0.04", "\"arrival_s\": 0.03");
+    let sw = from_json_str::<Sweep>(&format!(
+        "{{\"scenario\": {short}, \"speeds_m_per_s\": [20.0, 30.0]}}"
+    ))
+    .unwrap();
+    let rows = sw.run_observed(&[1, 0], &Quiet).unwrap();
+    assert_eq!((rows[0].index, rows[1].index), (1, 0));
+    for row in &rows {
+        let (point, _) = sw.scenario_at(row.index).unwrap();
+        let sm = point.run_lateral().unwrap().summary().clone();
+        assert_eq!(row.peak_force_n, sm.peak_vertical_force_n());
+        assert_eq!(row.min_force_n, sm.min_vertical_force_n());
+        assert_eq!(row.contact_loss_fraction, sm.contact_loss_fraction());
+        assert_eq!(row.peak_lateral_force_n, Some(sm.peak_lateral_force_n()));
+        assert_eq!(
+            row.max_lateral_to_normal_ratio,
+            Some(sm.max_lateral_to_normal_ratio())
+        );
+        assert_eq!(row.lwa_db, None);
+        assert!(row.peak_force_n > 100e3 && sm.peak_lateral_force_n() > 0.0);
+        assert_eq!(SweepRow::from_csv_line(&row.to_csv_line()).unwrap(), *row);
+    }
+    // the speeds differ, so do the impacts
+    assert_ne!(rows[0].peak_force_n, rows[1].peak_force_n);
 }
