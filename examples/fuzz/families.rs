@@ -1798,9 +1798,7 @@ fn measured(cx: &mut Cx) {
                 let i = cx.count(1);
                 cx.call_with("Sweep::scenario_at", || sw.scenario_at(i), |_| vec![]);
                 if cx.coin(0.2) {
-                    cx.cancellable("Sweep::run_point_observed", |d| {
-                        sw.run_point_observed(i, d)
-                    });
+                    cx.cancellable("Sweep::run_point_observed", |d| sw.run_point_observed(i, d));
                 }
             }
         }

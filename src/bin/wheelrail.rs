@@ -21,7 +21,7 @@ use std::time::Instant;
 use wheelrail::fit::FitOptions;
 use wheelrail::observe::{Observer, Progress, SweepObserver};
 use wheelrail::roughness::{ProfileAnalysis, ProfileAnalysisSpec, RoughnessSpectrum};
-use wheelrail::scenario::{Scenario, Sweep, SweepRow};
+use wheelrail::scenario::{AnyOutput, Scenario, Sweep, SweepRow};
 use wheelrail::track::TimoshenkoTrack;
 
 #[derive(Parser)]
@@ -253,84 +253,6 @@ impl SweepObserver for SweepBar {
     }
 }
 
-fn to_json<T: serde::Serialize>(what: &str, value: &T) -> Result<String, Failure> {
-    serde_json::to_string_pretty(value).map_err(|e| Failure(1, format!("error: {what}: {e}")))
-}
-
-/// `wheelrail run` for a scenario with several wheels: the forces of every wheel in
-/// `time_history.csv`, a summary per wheel in `summary.json`, `force_bands_wheel_I.csv` per
-/// wheel.
-fn run_wheel_set(s: &Scenario, out: &Path, mut progress: RunBar) -> Result<(), Failure> {
-    let o = s.run_wheel_set_observed(&mut progress);
-    let o = progress.finish(o)?;
-    if s.spec().outputs.time_history {
-        write(&out.join("time_history.csv"), &o.time_history_csv())?;
-    }
-    write(&out.join("summary.json"), &to_json("summary", o.summary())?)?;
-    for (i, w) in o.summaries().iter().enumerate() {
-        write(
-            &out.join(format!("force_bands_wheel_{i}.csv")),
-            &wheelrail::csv::band_spectrum_to_csv(w.force_spectrum()),
-        )?;
-    }
-    for d in o.diagnostics() {
-        note!("warning: {d}");
-    }
-    let preload = s.spec().settings.preload_n();
-    for (w, x) in o.summaries().iter().zip(o.summary().offsets_m()) {
-        say!(
-            "wheel at {x:+} m: peak force {:.1} N ({:.3} W), minimum {:.1} N, contact lost {:.2} % of the time",
-            w.peak_force_n(),
-            w.peak_force_n() / preload,
-            w.min_force_n(),
-            100.0 * w.contact_loss_fraction()
-        );
-    }
-    say!("written to {}", out.display());
-    Ok(())
-}
-
-/// `wheelrail run` for a scenario with lateral coupling: the vertical and lateral forces and the
-/// lateral displacements in `time_history.csv`, the summary of both forces in `summary.json`,
-/// `force_bands.csv` (vertical) and `lateral_force_bands.csv`, the three fits' reports in
-/// `fit_report.json` when asked for.
-fn run_lateral(s: &Scenario, out: &Path, mut progress: RunBar) -> Result<(), Failure> {
-    let o = s.run_lateral_observed(&mut progress);
-    let o = progress.finish(o)?;
-    if s.spec().outputs.time_history {
-        write(&out.join("time_history.csv"), &o.time_history_csv())?;
-    }
-    let sm = o.summary();
-    write(&out.join("summary.json"), &to_json("summary", sm)?)?;
-    write(
-        &out.join("force_bands.csv"),
-        &wheelrail::csv::band_spectrum_to_csv(sm.vertical_force_spectrum()),
-    )?;
-    write(
-        &out.join("lateral_force_bands.csv"),
-        &wheelrail::csv::band_spectrum_to_csv(sm.lateral_force_spectrum()),
-    )?;
-    if let Some(r) = o.fit_reports() {
-        write(&out.join("fit_report.json"), &to_json("fit report", r)?)?;
-    }
-    for d in o.diagnostics() {
-        note!("warning: {d}");
-    }
-    let preload = s.spec().settings.preload_n();
-    say!(
-        "peak vertical force {:.1} N ({:.3} W), minimum {:.1} N, contact lost {:.2} % of the time, \
-         peak lateral force {:.1} N, max |F_y|/F_z {:.4}; written to {}",
-        sm.peak_vertical_force_n(),
-        sm.peak_vertical_force_n() / preload,
-        sm.min_vertical_force_n(),
-        100.0 * sm.contact_loss_fraction(),
-        sm.peak_lateral_force_n(),
-        sm.max_lateral_to_normal_ratio(),
-        out.display()
-    );
-    Ok(())
-}
-
 fn run(command: Command) -> Result<(), Failure> {
     match command {
         Command::Run {
@@ -363,72 +285,31 @@ fn run(command: Command) -> Result<(), Failure> {
     }
 }
 
-/// `wheelrail run`: one scenario, by its configuration (one wheel, several, lateral coupling).
+/// `wheelrail run`: one scenario, whatever its configuration (one wheel, several, lateral
+/// coupling): the files of [`Scenario::files`], the warnings, and [`Scenario::report`].
 fn run_scenario(scenario: &Path, out: &Path, time_limit_s: Option<f64>) -> Result<(), Failure> {
-    let progress = RunBar::new(time_limit_s)?;
+    let mut progress = RunBar::new(time_limit_s)?;
     let s = Scenario::from_file(scenario).map_err(|e| file_error(scenario, "invalid", e))?;
     // an output folder that cannot be made is found before the computation
     std::fs::create_dir_all(out).map_err(|e| file_error(out, "cannot create", e))?;
-    if s.spec().wheels.is_some() {
-        return run_wheel_set(&s, out, progress);
-    }
-    if s.spec().lateral.is_some() {
-        return run_lateral(&s, out, progress);
-    }
-    run_single(&s, out, progress)
-}
-
-/// `wheelrail run` for a scenario with one wheel: `time_history.csv`, `summary.json`,
-/// `force_bands.csv` and the optional results' files.
-fn run_single(s: &Scenario, out: &Path, mut progress: RunBar) -> Result<(), Failure> {
-    let o = s.run_observed(&mut progress);
+    let o = s.run_any_observed(&mut progress);
     let o = progress.finish(o)?;
-    let sim = o.simulation();
-    if s.spec().outputs.time_history {
-        write(
-            &out.join("time_history.csv"),
-            &wheelrail::csv::time_history_to_csv(sim),
-        )?;
-    }
-    write(&out.join("summary.json"), &to_json("summary", o.summary())?)?;
-    let bands = |name: &str, b: &wheelrail::spectrum::BandSpectrum| {
-        write(&out.join(name), &wheelrail::csv::band_spectrum_to_csv(b))
-    };
-    bands("force_bands.csv", o.summary().force_spectrum())?;
-    if let Some(b) = o.linear_force_spectrum() {
-        bands("linear_force_bands.csv", b)?;
-    }
-    if let Some(b) = o.equivalent_roughness() {
-        bands("equivalent_roughness.csv", b)?;
-    }
-    if let Some(a) = o.advice() {
-        write(&out.join("advice.json"), &to_json("advice", a)?)?;
-    }
-    if let Some(r) = o.fit_report() {
-        write(&out.join("fit_report.json"), &to_json("fit report", r)?)?;
-    }
-    if let Some(p) = o.sound() {
-        write(
-            &out.join("sound_power.csv"),
-            &wheelrail::csv::sound_power_to_csv(p),
-        )?;
+    for (name, text) in s.files(&o).map_err(computation)? {
+        write(&out.join(name), &text)?;
     }
     for d in o.diagnostics() {
         note!("warning: {d}");
     }
-    say!(
-        "peak force {:.1} N ({:.3} W), minimum {:.1} N, contact lost {:.2} % of the time{}; \
-         written to {}",
-        o.summary().peak_force_n(),
-        o.summary().peak_force_n() / sim.preload_n(),
-        o.summary().min_force_n(),
-        100.0 * o.summary().contact_loss_fraction(),
-        o.summary()
-            .lwa_db()
-            .map(|l| format!(", L_WA {l:.1} dB(A)"))
-            .unwrap_or_default(),
-        out.display()
-    );
+    let report = s.report(&o);
+    match o {
+        AnyOutput::WheelSet(_) => {
+            for line in report {
+                say!("{line}");
+            }
+            say!("written to {}", out.display());
+        }
+        _ => say!("{}; written to {}", report.join(" "), out.display()),
+    }
     Ok(())
 }
 

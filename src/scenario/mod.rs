@@ -67,6 +67,7 @@ use std::path::{Path, PathBuf};
 
 mod build;
 mod checks;
+mod files;
 mod output;
 mod run;
 mod spec;
@@ -74,6 +75,7 @@ mod sweep;
 
 use build::*;
 use checks::*;
+pub use files::*;
 pub use output::*;
 pub use spec::*;
 pub use sweep::*;

@@ -992,3 +992,94 @@ fn sweeps_of_lateral_scenarios() {
     // the speeds differ, so do the impacts
     assert_ne!(rows[0].peak_force_n, rows[1].peak_force_n);
 }
+
+/// `run_any` runs each configuration by its own run, and `files` writes what that run gives:
+/// the same summary JSON and band CSVs, the time history only when asked for.
+#[test]
+fn one_path_for_every_configuration() {
+    use wheelrail::csv::band_spectrum_to_csv;
+    use wheelrail::scenario::AnyOutput;
+    let no_history = |json: &str| {
+        json.replacen(
+            "\"speed_m_per_s\"",
+            "\"outputs\": { \"time_history\": false }, \"speed_m_per_s\"",
+            1,
+        )
+    };
+    let lateral = LATERAL
+        .replace("\"duration_s\": 0.1", "\"duration_s\": 0.05")
+        .replace("\"low_hz\": 50.0", "\"low_hz\": 100.0");
+    let single = Scenario::from_json(SAMPLE).unwrap();
+    let o = single.run_any().unwrap();
+    let AnyOutput::Single(ref one) = o else {
+        panic!("{o:?}")
+    };
+    assert_eq!(*one, single.run().unwrap());
+    let files = single.files(&o).unwrap();
+    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        ["time_history.csv", "summary.json", "force_bands.csv"]
+    );
+    assert_eq!(
+        files[1].1,
+        serde_json::to_string_pretty(one.summary()).unwrap()
+    );
+    assert_eq!(
+        files[2].1,
+        band_spectrum_to_csv(one.summary().force_spectrum())
+    );
+    assert_eq!(
+        files[0].1,
+        wheelrail::csv::time_history_to_csv(one.simulation())
+    );
+    let report = single.report(&o);
+    assert_eq!(report.len(), 1);
+    assert!(report[0].starts_with(&format!("peak force {:.1} N", one.summary().peak_force_n())));
+
+    let bogie = Scenario::from_json(&no_history(BOGIE)).unwrap();
+    let o = bogie.run_any().unwrap();
+    let AnyOutput::WheelSet(ref set) = o else {
+        panic!("{o:?}")
+    };
+    assert_eq!(*set, bogie.run_wheel_set().unwrap());
+    let files = bogie.files(&o).unwrap();
+    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "summary.json",
+            "force_bands_wheel_0.csv",
+            "force_bands_wheel_1.csv"
+        ]
+    );
+    assert_eq!(
+        files[2].1,
+        band_spectrum_to_csv(set.summaries()[1].force_spectrum())
+    );
+    assert_eq!(bogie.report(&o).len(), 2);
+
+    let lat = Scenario::from_json(&lateral).unwrap();
+    let o = lat.run_any().unwrap();
+    let AnyOutput::Lateral(ref l) = o else {
+        panic!("{o:?}")
+    };
+    assert_eq!(*l, lat.run_lateral().unwrap());
+    let files = lat.files(&o).unwrap();
+    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "time_history.csv",
+            "summary.json",
+            "force_bands.csv",
+            "lateral_force_bands.csv"
+        ]
+    );
+    assert_eq!(files[0].1, l.time_history_csv());
+    assert_eq!(
+        files[3].1,
+        band_spectrum_to_csv(l.summary().lateral_force_spectrum())
+    );
+    assert!(lat.report(&o)[0].contains("peak lateral force"));
+}
