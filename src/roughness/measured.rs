@@ -192,6 +192,24 @@ impl ProfileAnalysis {
                 ),
             ));
         }
+        let (lines, seg, count) = self.mean_square_lines(&r, spacing_m)?;
+        let seg_len_m = seg as f64 * spacing_m;
+        let (wl, lv) = self.band_levels(&lines, seg_len_m, spacing_m)?;
+        let longest = wl.iter().copied().fold(0.0, f64::max);
+        Ok(MeasuredRoughness {
+            spectrum: RoughnessSpectrum::new(wl, lv)?,
+            longest_resolved_m: longest,
+            segments: count,
+            segment_length_m: seg_len_m,
+            spikes_removed: spikes,
+        })
+    }
+
+    /// The mean square per wavenumber line of the record `r` (spacing `spacing_m`), averaged
+    /// over Hann-windowed, detrended segments (Welch), with the segment length (samples) and
+    /// the number of segments.
+    fn mean_square_lines(&self, r: &[f64], spacing_m: f64) -> Result<(Vec<f64>, usize, usize)> {
+        let n = r.len();
         // segments of a length whose prime factors are 2, 3 and 5 (fast FFTs), the record's
         // length at most
         let seg =
@@ -204,7 +222,6 @@ impl ProfileAnalysis {
             16 * crate::limits::MAX_FFT_SAMPLES,
             "samples transformed (segments × segment length)",
         )?;
-        let seg_len_m = seg as f64 * spacing_m;
         let mut planner = RealFftPlanner::<f64>::new();
         let fft = planner.plan_fft_forward(seg);
         let window: Vec<f64> = (0..seg)
@@ -234,6 +251,18 @@ impl ProfileAnalysis {
                 *acc += factor * x.norm_sqr() / (seg as f64 * w2) / count as f64;
             }
         }
+        Ok((lines, seg, count))
+    }
+
+    /// The one-third-octave wavelength bands that segments of `seg_len_m` at `spacing_m`
+    /// resolve (at least `min_lines_per_band` lines, below the Nyquist wavenumber), and their
+    /// levels from the line mean squares `lines`, dB re 1 µm (−300 for an empty band).
+    fn band_levels(
+        &self,
+        lines: &[f64],
+        seg_len_m: f64,
+        spacing_m: f64,
+    ) -> Result<(Vec<f64>, Vec<f64>)> {
         // resolved bands, in cycles per metre
         let dk = 1.0 / seg_len_m;
         let nyquist = 0.5 / spacing_m;
@@ -275,14 +304,7 @@ impl ProfileAnalysis {
                 -300.0
             });
         }
-        let longest = wl.iter().copied().fold(0.0, f64::max);
-        Ok(MeasuredRoughness {
-            spectrum: RoughnessSpectrum::new(wl, lv)?,
-            longest_resolved_m: longest,
-            segments: count,
-            segment_length_m: seg_len_m,
-            spikes_removed: spikes,
-        })
+        Ok((wl, lv))
     }
 
     /// Analyses a record given as `(distance_m, displacement_m)` pairs: the distances must be
