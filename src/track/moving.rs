@@ -162,6 +162,81 @@ fn viscous(layer: &SupportLayer, f_ref_hz: f64) -> (f64, f64) {
     (k, c)
 }
 
+/// The builder's parameters in their ranges: bays, maximum frequency, speed, damping reference,
+/// start.
+fn check_parameters(p: &MovingLoadRailBuilder) -> Result<()> {
+    if p.bays < 4 {
+        return Err(Error::param("bays", p.bays as f64, "must be at least 4"));
+    }
+    crate::limits::check("bays", p.bays, MAX_RAIL_STATES / 2, "bays")?;
+    validate::in_range("max_frequency_hz", p.max_frequency_hz, 10.0, 1e5)?;
+    if p.speed_m_per_s != 0.0 {
+        // 0 is a stationary contact; a moving one takes the crate's speeds (a subnormal
+        // speed would make the model valid for ever and its sleeper passing never come)
+        validate::in_limits(
+            "speed_m_per_s",
+            p.speed_m_per_s,
+            &crate::limits::SPEED_M_PER_S,
+        )
+        .map_err(|e| match e {
+            Error::InvalidParameter { name, value, .. } => Error::InvalidParameter {
+                name,
+                value,
+                reason: "must be 0 (a stationary contact) or lie in [1e-6, 1e3]".into(),
+            },
+            e => e,
+        })?;
+    }
+    validate::in_range("damping_reference_hz", p.damping_reference_hz, 0.1, 1e6)?;
+    let length = p.bays as f64 * p.foundation.spacing_m();
+    validate::in_range("start_m", p.start_m, -0.25 * length, 0.25 * length)?;
+    Ok(())
+}
+
+/// The rail's modes up to the maximum frequency (from the free rail's dispersion relation), its
+/// states (2 per mode, 2 per sleeper of a two-layer support) within the limit.
+fn mode_count(p: &MovingLoadRailBuilder, length: f64) -> Result<usize> {
+    let r = &p.rail;
+    let (ei, rho_a) = (r.youngs_modulus_pa() * r.second_moment_m4(), r.mass_per_m());
+    // the mode count from the free rail's dispersion relation at the maximum frequency
+    let k_max = (rho_a * (2.0 * PI * p.max_frequency_hz).powi(2) / ei).powf(0.25);
+    let modes = (k_max * length / PI).floor();
+    if modes < 1.0 {
+        return Err(Error::param(
+            "max_frequency_hz",
+            p.max_frequency_hz,
+            "is below the rail's first mode",
+        ));
+    }
+    let supports = p.bays - 1;
+    let per_support = match p.foundation.spec() {
+        FoundationSpec::TwoLayer { .. } => 2,
+        _ => 0,
+    };
+    let states = 2.0 * modes + (per_support * supports) as f64;
+    if states > MAX_RAIL_STATES as f64 {
+        // name what can fix it: the sleepers alone may already be too many
+        let sleepers_alone = (per_support * supports) as f64 + 2.0 > MAX_RAIL_STATES as f64;
+        return Err(Error::TooLarge {
+            name: if sleepers_alone {
+                "bays"
+            } else {
+                "max_frequency_hz"
+            }
+            .into(),
+            value: if sleepers_alone {
+                p.bays as f64
+            } else {
+                p.max_frequency_hz
+            },
+            what: "rail states (2 per mode, 2 per sleeper)",
+            requested: states,
+            limit: MAX_RAIL_STATES as f64,
+        });
+    }
+    Ok(modes as usize)
+}
+
 impl MovingLoadRail {
     /// A builder with the defaults.
     pub fn builder() -> MovingLoadRailBuilder {
@@ -169,71 +244,12 @@ impl MovingLoadRail {
     }
 
     fn new(p: MovingLoadRailBuilder) -> Result<Self> {
-        if p.bays < 4 {
-            return Err(Error::param("bays", p.bays as f64, "must be at least 4"));
-        }
-        crate::limits::check("bays", p.bays, MAX_RAIL_STATES / 2, "bays")?;
-        validate::in_range("max_frequency_hz", p.max_frequency_hz, 10.0, 1e5)?;
-        if p.speed_m_per_s != 0.0 {
-            // 0 is a stationary contact; a moving one takes the crate's speeds (a subnormal
-            // speed would make the model valid for ever and its sleeper passing never come)
-            validate::in_limits(
-                "speed_m_per_s",
-                p.speed_m_per_s,
-                &crate::limits::SPEED_M_PER_S,
-            )
-            .map_err(|e| match e {
-                Error::InvalidParameter { name, value, .. } => Error::InvalidParameter {
-                    name,
-                    value,
-                    reason: "must be 0 (a stationary contact) or lie in [1e-6, 1e3]".into(),
-                },
-                e => e,
-            })?;
-        }
-        validate::in_range("damping_reference_hz", p.damping_reference_hz, 0.1, 1e6)?;
-        let d = p.foundation.spacing_m();
-        let length = p.bays as f64 * d;
-        validate::in_range("start_m", p.start_m, -0.25 * length, 0.25 * length)?;
+        check_parameters(&p)?;
+        let length = p.bays as f64 * p.foundation.spacing_m();
         let r = &p.rail;
         let (ei, rho_a) = (r.youngs_modulus_pa() * r.second_moment_m4(), r.mass_per_m());
-        // the mode count from the free rail's dispersion relation at the maximum frequency
-        let k_max = (rho_a * (2.0 * PI * p.max_frequency_hz).powi(2) / ei).powf(0.25);
-        let modes = (k_max * length / PI).floor();
-        if modes < 1.0 {
-            return Err(Error::param(
-                "max_frequency_hz",
-                p.max_frequency_hz,
-                "is below the rail's first mode",
-            ));
-        }
+        let n = mode_count(&p, length)?;
         let supports = p.bays - 1;
-        let per_support = match p.foundation.spec() {
-            FoundationSpec::TwoLayer { .. } => 2,
-            _ => 0,
-        };
-        let states = 2.0 * modes + (per_support * supports) as f64;
-        if states > MAX_RAIL_STATES as f64 {
-            // name what can fix it: the sleepers alone may already be too many
-            let sleepers_alone = (per_support * supports) as f64 + 2.0 > MAX_RAIL_STATES as f64;
-            return Err(Error::TooLarge {
-                name: if sleepers_alone {
-                    "bays"
-                } else {
-                    "max_frequency_hz"
-                }
-                .into(),
-                value: if sleepers_alone {
-                    p.bays as f64
-                } else {
-                    p.max_frequency_hz
-                },
-                what: "rail states (2 per mode, 2 per sleeper)",
-                requested: states,
-                limit: MAX_RAIL_STATES as f64,
-            });
-        }
-        let n = modes as usize;
         let eta = r.loss_factor();
         let omega_sq: Vec<f64> = (1..=n)
             .map(|m| ei * (m as f64 * PI / length).powi(4) / rho_a)
