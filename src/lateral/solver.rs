@@ -288,7 +288,6 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         sys.max_rate = sys.max_rate()?;
         let plan = crate::solver::checked_plan(&self.integrator, &sys, settings)?;
         let mut y = sys.rest_state();
-        let mut ws = self.integrator.workspace(sys.dim());
         // five channels kept per sample: checked before anything is allocated
         crate::limits::check(
             "duration_s",
@@ -306,33 +305,33 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
             wheel_lateral_m: Vec::with_capacity(n),
             rail_lateral_m: Vec::with_capacity(n),
         };
-        let mut cadence = crate::solver::Cadence::new(sys.dim());
-        for i in 0..total {
-            let t = i as f64 * dt;
-            crate::excitation::check_value(t, excitation.displacement_m(t))?;
-            let evaluations = self.integrator.stats(&ws).rhs_evaluations;
-            cadence.report(observer, evaluations, i, (n_settle, n_rec), None)?;
-            let c = sys.contact_state(t, &y);
-            if !(c.fz.is_finite() && c.fy.is_finite()) {
-                return Err(Error::Diverged {
-                    time_s: t,
-                    reason: "non-finite contact force",
-                });
-            }
-            if i >= n_settle {
-                run.vertical_force_n.push(c.fz);
-                run.lateral_force_n.push(c.fy);
-                run.compression_m.push(c.d);
-                run.wheel_lateral_m.push(c.u_wy);
-                run.rail_lateral_m.push(c.u_ry);
-            }
-            if i + 1 < total {
-                let t1 = (i + 1) as f64 * dt;
-                sys.budget.interval(t, t1, || {
-                    self.integrator.advance(&sys, &plan, t, t1, &mut y, &mut ws)
-                })?;
-            }
-        }
+        crate::solver::sample_loop(
+            &sys,
+            &self.integrator,
+            &plan,
+            &sys.budget,
+            &mut y,
+            (dt, n_settle, n_rec),
+            observer,
+            |t| crate::excitation::check_value(t, excitation.displacement_m(t)),
+            |_, t, y, recording| {
+                let c = sys.contact_state(t, y);
+                if !(c.fz.is_finite() && c.fy.is_finite()) {
+                    return Err(Error::Diverged {
+                        time_s: t,
+                        reason: "non-finite contact force",
+                    });
+                }
+                if recording {
+                    run.vertical_force_n.push(c.fz);
+                    run.lateral_force_n.push(c.fy);
+                    run.compression_m.push(c.d);
+                    run.wheel_lateral_m.push(c.u_wy);
+                    run.rail_lateral_m.push(c.u_ry);
+                }
+                Ok(())
+            },
+        )?;
         Ok(run)
     }
 }

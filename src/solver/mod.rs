@@ -162,6 +162,39 @@ impl Cadence {
     }
 }
 
+/// The sample loop of the wheel-set and lateral runs, over any integrator: for each of the
+/// `n_settle + n_rec` samples at `k · dt`, `check(t)` (the excitations), the observer's report
+/// when one is due, `sample(k, t, y, recording)` (the contact state, kept when recording),
+/// then one output interval within the contact-law budget.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn sample_loop<S: OdeSystem, I: Integrator, O: Observer + ?Sized>(
+    sys: &S,
+    integrator: &I,
+    plan: &I::Plan,
+    budget: &IntervalBudget,
+    y: &mut [f64],
+    (dt, n_settle, n_rec): (f64, u64, u64),
+    observer: &mut O,
+    mut check: impl FnMut(f64) -> Result<()>,
+    mut sample: impl FnMut(u64, f64, &[f64], bool) -> Result<()>,
+) -> Result<()> {
+    let total = n_settle + n_rec;
+    let mut ws = integrator.workspace(sys.dim());
+    let mut cadence = Cadence::new(sys.dim());
+    for k in 0..total {
+        let t = k as f64 * dt;
+        check(t)?;
+        let evaluations = integrator.stats(&ws).rhs_evaluations;
+        cadence.report(observer, evaluations, k, (n_settle, n_rec), None)?;
+        sample(k, t, y, k >= n_settle)?;
+        if k + 1 < total {
+            let t1 = (k + 1) as f64 * dt;
+            budget.interval(t, t1, || integrator.advance(sys, plan, t, t1, y, &mut ws))?;
+        }
+    }
+    Ok(())
+}
+
 /// The generic interaction solver: a wheel, a track and a contact law, stepped by an
 /// integrator — the executor, with the models as the problem and the integrator as the
 /// algorithm. Everything is monomorphised; the models are immutable and the mutable state lives

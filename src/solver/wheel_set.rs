@@ -253,36 +253,38 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
             "recorded samples",
         )?;
         let mut y = self.static_state(&sys, excitations)?;
-        let mut ws = self.integrator.workspace(sys.dim());
         let mut forces = vec![Vec::with_capacity(n_rec as usize); n];
         let mut f = [0.0; MAX_WHEELS];
-        let mut cadence = super::Cadence::new(sys.dim());
-        for step in 0..total {
-            let t = step as f64 * dt;
-            for e in excitations {
-                crate::excitation::check_value(t, e.displacement_m(t))?;
-            }
-            let evaluations = self.integrator.stats(&ws).rhs_evaluations;
-            cadence.report(observer, evaluations, step, (n_settle, n_rec), None)?;
-            sys.forces(t, &y, &mut f[..n]);
-            if f[..n].iter().any(|v| !v.is_finite()) {
-                return Err(Error::Diverged {
-                    time_s: t,
-                    reason: "non-finite contact force",
-                });
-            }
-            if step >= n_settle {
-                for (rec, v) in forces.iter_mut().zip(&f[..n]) {
-                    rec.push(*v);
+        super::sample_loop(
+            &sys,
+            &self.integrator,
+            &plan,
+            &sys.budget,
+            &mut y,
+            (dt, n_settle, n_rec),
+            observer,
+            |t| {
+                for e in excitations {
+                    crate::excitation::check_value(t, e.displacement_m(t))?;
                 }
-            }
-            if step + 1 < total {
-                let t1 = (step + 1) as f64 * dt;
-                sys.budget.interval(t, t1, || {
-                    self.integrator.advance(&sys, &plan, t, t1, &mut y, &mut ws)
-                })?;
-            }
-        }
+                Ok(())
+            },
+            |_, t, y, recording| {
+                sys.forces(t, y, &mut f[..n]);
+                if f[..n].iter().any(|v| !v.is_finite()) {
+                    return Err(Error::Diverged {
+                        time_s: t,
+                        reason: "non-finite contact force",
+                    });
+                }
+                if recording {
+                    for (rec, v) in forces.iter_mut().zip(&f[..n]) {
+                        rec.push(*v);
+                    }
+                }
+                Ok(())
+            },
+        )?;
         Ok(WheelSetRun {
             sample_rate_hz: fs,
             start_time_s: n_settle as f64 * dt,
