@@ -231,6 +231,40 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         self.run_observed(excitation, settings, &mut Quiet)
     }
 
+    /// The coupled system under the preload `w`, N (its fastest rate still to be found).
+    fn system<'a, E: Excitation + ?Sized>(
+        &'a self,
+        excitation: &'a E,
+        w: f64,
+    ) -> Result<System<'a, C, I, E>> {
+        let d0 = self.contact.static_compression(w)?;
+        let (e, h) = (self.track.contact_offset_m(), self.track.contact_height_m());
+        Ok(System {
+            s: self,
+            excitation,
+            preload_n: w,
+            d0,
+            layout: Layout::new(&self.wheel, &self.track),
+            g1: direct_velocity(self.track.lateral())
+                + h * h * direct_velocity(self.track.torsion()),
+            g_fz: h * direct_velocity(self.track.torsion()) * e,
+            ca_l: velocity_row(self.track.lateral()),
+            ca_r: velocity_row(self.track.torsion()),
+            modes: self
+                .wheel
+                .modes()
+                .iter()
+                .map(|m| {
+                    let wn = 2.0 * std::f64::consts::PI * m.frequency_hz();
+                    let [pz, py] = m.shape();
+                    [-2.0 * m.damping_ratio() * wn, wn * wn, pz, py]
+                })
+                .collect(),
+            max_rate: 0.0,
+            budget: crate::solver::IntervalBudget::new(self.contact.evaluation_cost()),
+        })
+    }
+
     /// As [`LateralSolver::run`], reporting progress to `observer` (settling, then recording)
     /// as [`InteractionSolver::run_with`](crate::solver::InteractionSolver::run_with) does, at
     /// least every 1024 samples and after every few milliseconds of integration work; it may
@@ -259,32 +293,7 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         let (n_settle, n_rec) = (settings.settling_samples(), settings.recorded_samples());
         let total = n_settle + n_rec;
         crate::excitation::check_finite(excitation, 0.0, total as f64 * dt, 1000)?;
-        let d0 = self.contact.static_compression(w)?;
-        let (e, h) = (self.track.contact_offset_m(), self.track.contact_height_m());
-        let mut sys = System {
-            s: self,
-            excitation,
-            preload_n: w,
-            d0,
-            layout: Layout::new(&self.wheel, &self.track),
-            g1: direct_velocity(self.track.lateral())
-                + h * h * direct_velocity(self.track.torsion()),
-            g_fz: h * direct_velocity(self.track.torsion()) * e,
-            ca_l: velocity_row(self.track.lateral()),
-            ca_r: velocity_row(self.track.torsion()),
-            modes: self
-                .wheel
-                .modes()
-                .iter()
-                .map(|m| {
-                    let wn = 2.0 * std::f64::consts::PI * m.frequency_hz();
-                    let [pz, py] = m.shape();
-                    [-2.0 * m.damping_ratio() * wn, wn * wn, pz, py]
-                })
-                .collect(),
-            max_rate: 0.0,
-            budget: crate::solver::IntervalBudget::new(self.contact.evaluation_cost()),
-        };
+        let mut sys = self.system(excitation, w)?;
         sys.max_rate = sys.max_rate()?;
         let plan = crate::solver::checked_plan(&self.integrator, &sys, settings)?;
         let mut y = sys.rest_state();

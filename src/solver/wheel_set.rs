@@ -211,40 +211,7 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         for e in excitations {
             check_finite(*e, 0.0, total as f64 * dt, 1000)?;
         }
-        let w = settings.preload_n();
-        let rail_ss = self.rail.state_space().map_err(|e| e.within("rail"))?;
-        let wheel_ss = self.wheel.state_space().map_err(|e| e.within("wheel"))?;
-        if wheel_ss.dim() != self.wheel.state_dim() {
-            return Err(Error::input(
-                "wheel",
-                "its realisation has another state count than state_dim()",
-            ));
-        }
-        let (nr, nw) = (rail_ss.dim(), wheel_ss.dim());
-        crate::limits::check(
-            "offsets_m",
-            nr + n * nw,
-            MAX_STATES,
-            "states of the coupled model",
-        )?;
-        let x0: Vec<f64> = self
-            .offsets_m
-            .iter()
-            .map(|o| self.rail.contact_position_m(0.0) + o)
-            .collect();
-        let sys = SetSystem {
-            wheel: &self.wheel,
-            rail: &self.rail,
-            contact: &self.contact,
-            excitations,
-            x0: x0.clone(),
-            speed: self.rail.speed_m_per_s(),
-            preload_n: w,
-            n_rail: nr,
-            n_wheel: nw,
-            max_rate: self.max_rate(w, &rail_ss, &wheel_ss, &x0)?,
-            budget: super::IntervalBudget::new(self.contact.evaluation_cost()),
-        };
+        let sys = self.system(excitations, settings.preload_n())?;
         let plan = super::checked_plan(&self.integrator, &sys, settings)?;
         crate::limits::check(
             "duration_s",
@@ -289,6 +256,48 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
             sample_rate_hz: fs,
             start_time_s: n_settle as f64 * dt,
             forces_n: forces,
+        })
+    }
+
+    /// The coupled system of the rail and the wheels under the preload `w`, N, its states
+    /// within [`MAX_STATES`].
+    fn system<'a>(
+        &'a self,
+        excitations: &'a [&'a dyn Excitation],
+        w: f64,
+    ) -> Result<SetSystem<'a, W, C>> {
+        let rail_ss = self.rail.state_space().map_err(|e| e.within("rail"))?;
+        let wheel_ss = self.wheel.state_space().map_err(|e| e.within("wheel"))?;
+        if wheel_ss.dim() != self.wheel.state_dim() {
+            return Err(Error::input(
+                "wheel",
+                "its realisation has another state count than state_dim()",
+            ));
+        }
+        let (nr, nw) = (rail_ss.dim(), wheel_ss.dim());
+        crate::limits::check(
+            "offsets_m",
+            nr + self.offsets_m.len() * nw,
+            MAX_STATES,
+            "states of the coupled model",
+        )?;
+        let x0: Vec<f64> = self
+            .offsets_m
+            .iter()
+            .map(|o| self.rail.contact_position_m(0.0) + o)
+            .collect();
+        Ok(SetSystem {
+            wheel: &self.wheel,
+            rail: &self.rail,
+            contact: &self.contact,
+            excitations,
+            x0: x0.clone(),
+            speed: self.rail.speed_m_per_s(),
+            preload_n: w,
+            n_rail: nr,
+            n_wheel: nw,
+            max_rate: self.max_rate(w, &rail_ss, &wheel_ss, &x0)?,
+            budget: super::IntervalBudget::new(self.contact.evaluation_cost()),
         })
     }
 
