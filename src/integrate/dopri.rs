@@ -271,6 +271,53 @@ impl DopriPlan {
     }
 }
 
+/// The first step's proposal (the plan's), the error scale (the state's magnitudes) and the
+/// rounding noise of the system at `t0`.
+fn start<S: OdeSystem>(sys: &S, plan: &DopriPlan, t0: f64, y: &[f64], ws: &mut DopriWorkspace) {
+    ws.h = plan.0;
+    for (s, v) in ws.scale.iter_mut().zip(y.iter()) {
+        *s = v.abs();
+    }
+    rounding_noise(sys, t0, y, &mut ws.noise);
+}
+
+/// The shortened step that lands just past a sign change of the switching function between
+/// `g_old` and `g_new` within the step `h` (linear interpolation), if there is one and it is
+/// worth taking (longer than `h_event`, clearly shorter than `h`).
+fn event_step(g_old: Option<f64>, g_new: Option<f64>, h: f64, h_event: f64) -> Option<f64> {
+    let (a, b) = (g_old?, g_new?);
+    let crosses = (a > 0.0) != (b > 0.0);
+    if !(crosses && h > h_event) {
+        return None;
+    }
+    let theta = (a / (a - b)).clamp(0.0, 1.0);
+    let target = (theta * h * (1.0 + 1e-6)).max(h_event);
+    (target < 0.999 * h).then_some(target)
+}
+
+/// Accepts the trial step `h` of error `err`: the state, the error scale, the first stage of
+/// the next step (FSAL), the next step's proposal (grown by the error, at least the previous
+/// proposal when `keep_proposal`).
+fn accept(y: &mut [f64], h: f64, err: f64, keep_proposal: bool, ws: &mut DopriWorkspace) {
+    y.copy_from_slice(&ws.y_new);
+    for (s, v) in ws.scale.iter_mut().zip(y.iter()) {
+        *s = s.max(v.abs());
+    }
+    let (first, last) = ws.k.split_at_mut(6);
+    first[0].copy_from_slice(&last[0]); // FSAL
+    ws.stats.accepted_steps += 1;
+    let grow = if err > 0.0 {
+        (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+    } else {
+        5.0
+    };
+    ws.h = if keep_proposal {
+        ws.h.max(h * grow)
+    } else {
+        h * grow
+    };
+}
+
 impl Integrator for DormandPrince {
     type Workspace = DopriWorkspace;
     type Plan = DopriPlan;
@@ -310,11 +357,7 @@ impl Integrator for DormandPrince {
     ) -> Result<()> {
         super::check_advance(sys, t0, t1, y.len(), ws.tmp.len())?;
         if !(ws.h > 0.0) {
-            ws.h = plan.0;
-            for (s, v) in ws.scale.iter_mut().zip(y.iter()) {
-                *s = v.abs();
-            }
-            rounding_noise(sys, t0, y, &mut ws.noise);
+            start(sys, plan, t0, y, ws);
         }
         let h_event = self.p.event_resolution * (t1 - t0);
         let mut t = t0;
@@ -357,41 +400,19 @@ impl Integrator for DormandPrince {
                 }
                 // locate a sign change of the switching function inside the step
                 let g_new = sys.switching(t + h, &ws.y_new);
-                if let (Some(a), Some(b)) = (g_old, g_new) {
-                    let crosses = (a > 0.0) != (b > 0.0);
-                    if crosses && h > h_event && tries_at_event < 8 {
-                        let theta = (a / (a - b)).clamp(0.0, 1.0);
-                        let target = (theta * h * (1.0 + 1e-6)).max(h_event);
-                        if target < 0.999 * h {
-                            tries_at_event += 1;
-                            ws.stats.events_located += 1;
-                            h = target;
-                            continue;
-                        }
+                if tries_at_event < 8 {
+                    if let Some(target) = event_step(g_old, g_new, h, h_event) {
+                        tries_at_event += 1;
+                        ws.stats.events_located += 1;
+                        h = target;
+                        continue;
                     }
                 }
-                // accept
                 t += h;
-                y.copy_from_slice(&ws.y_new);
-                for (s, v) in ws.scale.iter_mut().zip(y.iter()) {
-                    *s = s.max(v.abs());
-                }
-                let (first, last) = ws.k.split_at_mut(6);
-                first[0].copy_from_slice(&last[0]); // FSAL
                 g_old = g_new;
-                ws.stats.accepted_steps += 1;
-                let grow = if err > 0.0 {
-                    (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
-                } else {
-                    5.0
-                };
                 // a step clipped to land on an output sample (and not shortened otherwise) says
                 // nothing about the step the error allows: keep the previous proposal then
-                ws.h = if clipped && !shortened && tries_at_event == 0 {
-                    ws.h.max(h * grow)
-                } else {
-                    h * grow
-                };
+                accept(y, h, err, clipped && !shortened && tries_at_event == 0, ws);
                 break;
             }
         }
