@@ -183,6 +183,57 @@ pub struct ExponentialWorkspace {
     stats: StepStats,
 }
 
+/// The substeps per output step (`output_step_s`) and their discretisation: from the
+/// fastest rate's `by_rate`, doubled (or raised at once by the coupling's guess) until the step's
+/// coupling `κ k₀` stays within `MAX_COUPLING` and the step passes its self-check
+/// `Φ(h) = Φ(h/2)²`; beyond `MAX_EXP_SUBSTEPS` the error of `too_many`.
+fn substeps_and_step(
+    ls: &LinearStructure,
+    a: &DMatrix<f64>,
+    k0: f64,
+    output_step_s: f64,
+    by_rate: f64,
+    too_many: impl Fn(f64) -> Error,
+) -> Result<(usize, Step)> {
+    let mut substeps = (by_rate as usize).next_power_of_two();
+    // κ grows like h² for short steps: guess the substeps from the step's coupling, then
+    // double only if the guess falls short (each try is one exponential); the step must
+    // also pass the self-check Φ(h) = Φ(h/2)²
+    let mut tries = 0;
+    let regular = loop {
+        let h = output_step_s / substeps as f64;
+        let step = discretise(ls, a, h)?;
+        let coupling = step.kappa.abs() * k0;
+        let coupled_ok = step.kappa <= 0.0 && coupling <= MAX_COUPLING;
+        let accurate = coupled_ok && {
+            let half = discretise(ls, a, 0.5 * h)?;
+            let twice = &half.phi * &half.phi;
+            let scale = step.phi.amax().max(1.0);
+            (&twice - &step.phi).amax() <= MAX_SELF_CHECK * scale
+        };
+        if accurate {
+            break step;
+        }
+        tries += 1;
+        let factor = if tries == 1 && !coupled_ok {
+            ((coupling / MAX_COUPLING).sqrt().ceil() as usize).next_power_of_two()
+        } else {
+            2
+        };
+        substeps = substeps.saturating_mul(factor.max(2));
+        if substeps > MAX_EXP_SUBSTEPS {
+            return Err(too_many(substeps as f64));
+        }
+        if tries > 10 {
+            return Err(Error::input(
+                "system",
+                "the exponential integrator cannot discretise it accurately at any substep tried (a non-passive or ill-conditioned structure?)",
+            ));
+        }
+    };
+    Ok((substeps, regular))
+}
+
 /// `Φ`, the held-input responses and `κ` for step `h` by one matrix exponential of an augmented
 /// matrix (Van Loan): in the time `τ = s/h`, `x' = hA x + h b q + h e q_e` with the chain
 /// `q' = p₁, p₁' = p₂`; starting from `q = 1`, `p₁ = 1` or `p₂ = 1` the input is `1`, `τ` or
@@ -339,42 +390,7 @@ impl Integrator for Exponential {
         if by_rate > MAX_EXP_SUBSTEPS as f64 {
             return Err(too_many(by_rate));
         }
-        let mut substeps = (by_rate as usize).next_power_of_two();
-        // κ grows like h² for short steps: guess the substeps from the step's coupling, then
-        // double only if the guess falls short (each try is one exponential); the step must
-        // also pass the self-check Φ(h) = Φ(h/2)²
-        let mut tries = 0;
-        let regular = loop {
-            let h = output_step_s / substeps as f64;
-            let step = discretise(&ls, &a, h)?;
-            let coupling = step.kappa.abs() * k0;
-            let coupled_ok = step.kappa <= 0.0 && coupling <= MAX_COUPLING;
-            let accurate = coupled_ok && {
-                let half = discretise(&ls, &a, 0.5 * h)?;
-                let twice = &half.phi * &half.phi;
-                let scale = step.phi.amax().max(1.0);
-                (&twice - &step.phi).amax() <= MAX_SELF_CHECK * scale
-            };
-            if accurate {
-                break step;
-            }
-            tries += 1;
-            let factor = if tries == 1 && !coupled_ok {
-                ((coupling / MAX_COUPLING).sqrt().ceil() as usize).next_power_of_two()
-            } else {
-                2
-            };
-            substeps = substeps.saturating_mul(factor.max(2));
-            if substeps > MAX_EXP_SUBSTEPS {
-                return Err(too_many(substeps as f64));
-            }
-            if tries > 10 {
-                return Err(Error::input(
-                    "system",
-                    "the exponential integrator cannot discretise it accurately at any substep tried (a non-passive or ill-conditioned structure?)",
-                ));
-            }
-        };
+        let (substeps, regular) = substeps_and_step(&ls, &a, k0, output_step_s, by_rate, too_many)?;
         let event = discretise(&ls, &a, regular.h / self.event_substeps as f64)?;
         let rhs = -(ls.force_input() * (f0 - k0 * d0) + ls.constant_input());
         let rest = a
