@@ -497,6 +497,106 @@ impl Integrator for Exponential {
     }
 }
 
+/// The root of `g` (returning the value and the derivative; `g` increases through its root,
+/// towards −∞ below and +∞ above for a contact law that stiffens) from `d`, by Newton's method
+/// kept inside the bracket it builds, bisecting when it leaves it, to 4 ε of `scale`; with the
+/// evaluations of `g` made.
+fn safeguarded_newton(g: impl Fn(f64) -> (f64, f64), mut d: f64, scale: f64) -> (f64, u64) {
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    let mut evals = 0u64;
+    for _ in 0..100 {
+        let (gv, dg) = g(d);
+        evals += 1;
+        if gv.abs() <= 4.0 * f64::EPSILON * scale || !gv.is_finite() {
+            break;
+        }
+        if gv < 0.0 {
+            lo = lo.max(d);
+        } else {
+            hi = hi.min(d);
+        }
+        let newton = if dg > 0.0 && dg.is_finite() {
+            d - gv / dg
+        } else {
+            f64::NAN
+        };
+        let next = if newton > lo && newton < hi {
+            newton
+        } else if lo.is_finite() && hi.is_finite() {
+            0.5 * (lo + hi)
+        } else if lo.is_finite() {
+            lo + 2.0 * (lo - d).abs().max(scale)
+        } else {
+            hi - 2.0 * (hi - d).abs().max(scale)
+        };
+        let done = (next - d).abs() <= 4.0 * f64::EPSILON * scale;
+        d = next;
+        if done {
+            break;
+        }
+    }
+    (d, evals)
+}
+
+/// The inputs of one exponential step held over it: `N` at the start, `k₀`, and the quadratic
+/// hold of the excitation (`r0`, its linear and quadratic terms), with `u0`, the held force
+/// input at the start.
+#[derive(Clone, Copy)]
+struct Held {
+    n_start: f64,
+    k0: f64,
+    r0: f64,
+    r_lin: f64,
+    r_quad: f64,
+    u0: f64,
+}
+
+/// The known part of the state after the step into `p`: `Φ y` (or `Φ δ`, the deviation from
+/// `rest`) plus the held inputs' responses, everything but the end value of `N`'s hold.
+#[inline(always)]
+fn known_part(st: &Step, rest: Option<&[f64]>, y: &[f64], p: &mut [f64], held: &Held) {
+    let (g0, g1, g2) = (st.g[0].as_slice(), st.g[1].as_slice(), st.g[2].as_slice());
+    let ge = st.ge.as_slice();
+    let n = y.len();
+    let Held {
+        n_start,
+        k0,
+        r0,
+        r_lin,
+        r_quad,
+        u0,
+    } = *held;
+    // Φ y (or Φ δ) column by column, each row summed in the order of the columns: contiguous,
+    // and the same sums as row by row
+    p.fill(0.0);
+    for (j, column) in st.phi.as_slice().chunks_exact(n).enumerate() {
+        let yj = match rest {
+            Some(rest) => y[j] - rest[j],
+            None => y[j],
+        };
+        for (pv, a) in p.iter_mut().zip(column) {
+            *pv += a * yj;
+        }
+    }
+    match rest {
+        // in the deviation from rest: δ⁺ = Φ δ + the held inputs less their resting value
+        Some(rest) => {
+            for (i, pv) in p.iter_mut().enumerate() {
+                *pv = rest[i] + *pv + g0[i] * (n_start - k0 * r0)
+                    - g1[i] * (n_start + k0 * r_lin)
+                    - g2[i] * k0 * r_quad;
+            }
+        }
+        None => {
+            for (i, pv) in p.iter_mut().enumerate() {
+                // N held linearly from n_start to the unknown n_end: g1 carries n_end − n_start
+                *pv =
+                    *pv + g0[i] * u0 + ge[i] - g1[i] * (n_start + k0 * r_lin) - g2[i] * k0 * r_quad;
+            }
+        }
+    }
+}
+
 /// One step of the discretisation `st` from `t` to `t_end`; returns whether the force was
 /// positive at the start and at the end.
 #[allow(clippy::too_many_arguments)]
@@ -529,40 +629,18 @@ fn step<S: OdeSystem>(
     let r_quad = 2.0 * r0 - 4.0 * rm + 2.0 * r1;
     let u0 = n_start + f0 - k0 * d0 - k0 * r0;
     // the known part of y⁺ (everything but the end value of N's hold)
-    let (g0, g1, g2) = (st.g[0].as_slice(), st.g[1].as_slice(), st.g[2].as_slice());
-    let ge = st.ge.as_slice();
     let n = y.len();
-    let rest = pi.rest.as_ref().map(|r| r.as_slice());
-    // Φ y (or Φ δ) column by column, each row summed in the order of the columns: contiguous,
-    // and the same sums as row by row
     let p = &mut p[..n];
-    p.fill(0.0);
-    for (j, column) in st.phi.as_slice().chunks_exact(n).enumerate() {
-        let yj = match rest {
-            Some(rest) => y[j] - rest[j],
-            None => y[j],
-        };
-        for (pv, a) in p.iter_mut().zip(column) {
-            *pv += a * yj;
-        }
-    }
-    match rest {
-        // in the deviation from rest: δ⁺ = Φ δ + the held inputs less their resting value
-        Some(rest) => {
-            for (i, pv) in p.iter_mut().enumerate() {
-                *pv = rest[i] + *pv + g0[i] * (n_start - k0 * r0)
-                    - g1[i] * (n_start + k0 * r_lin)
-                    - g2[i] * k0 * r_quad;
-            }
-        }
-        None => {
-            for (i, pv) in p.iter_mut().enumerate() {
-                // N held linearly from n_start to the unknown n_end: g1 carries n_end − n_start
-                *pv =
-                    *pv + g0[i] * u0 + ge[i] - g1[i] * (n_start + k0 * r_lin) - g2[i] * k0 * r_quad;
-            }
-        }
-    }
+    let held = Held {
+        n_start,
+        k0,
+        r0,
+        r_lin,
+        r_quad,
+        u0,
+    };
+    known_part(st, pi.rest.as_ref().map(|r| r.as_slice()), y, p, &held);
+    let g1 = st.g[1].as_slice();
     // d⁺ = c·p − r₁ + κ n_end; solve d = d_p + κ N(d) with N(d) = F(d) − W − k₀(d − d₀)
     let d_p = dot(c, p) - r1;
     let kappa = st.kappa;
@@ -574,43 +652,9 @@ fn step<S: OdeSystem>(
         let (nv, dn) = big_n(d);
         (d - d_p - kappa * nv, 1.0 - kappa * dn)
     };
-    // Newton from the predictor, kept inside the bracket it builds (G increases through its
-    // root: G(d) → −∞ below, +∞ above for a law that stiffens), bisecting when it leaves it
-    let mut d = d_p + kappa * n_start;
-    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-    let mut evals = 0u64;
-    let scale = d_p.abs().max(d.abs()).max(1e-12);
-    for _ in 0..100 {
-        let (gv, dg) = g_of(d);
-        evals += 1;
-        if gv.abs() <= 4.0 * f64::EPSILON * scale || !gv.is_finite() {
-            break;
-        }
-        if gv < 0.0 {
-            lo = lo.max(d);
-        } else {
-            hi = hi.min(d);
-        }
-        let newton = if dg > 0.0 && dg.is_finite() {
-            d - gv / dg
-        } else {
-            f64::NAN
-        };
-        let next = if newton > lo && newton < hi {
-            newton
-        } else if lo.is_finite() && hi.is_finite() {
-            0.5 * (lo + hi)
-        } else if lo.is_finite() {
-            lo + 2.0 * (lo - d).abs().max(scale)
-        } else {
-            hi - 2.0 * (hi - d).abs().max(scale)
-        };
-        let done = (next - d).abs() <= 4.0 * f64::EPSILON * scale;
-        d = next;
-        if done {
-            break;
-        }
-    }
+    // Newton from the predictor
+    let start = d_p + kappa * n_start;
+    let (d, mut evals) = safeguarded_newton(g_of, start, d_p.abs().max(start.abs()).max(1e-12));
     let n_end = big_n(d).0;
     evals += 1;
     for (i, yi) in y.iter_mut().enumerate() {
