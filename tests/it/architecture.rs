@@ -168,3 +168,72 @@ fn no_message_holds_a_broken_line_continuation() {
     }
     assert!(found.is_empty(), "{}", found.join("\n"));
 }
+
+/// The name of the function a line declares (`fn`, after `pub`, `pub(crate)`, `const`,
+/// `unsafe`), if it does.
+fn declared_fn(line: &str) -> Option<&str> {
+    let mut rest = line.trim_start();
+    for prefix in ["pub(crate) ", "pub(super) ", "pub ", "const ", "unsafe "] {
+        rest = rest.strip_prefix(prefix).unwrap_or(rest);
+    }
+    let name = rest.strip_prefix("fn ")?;
+    let end = name
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .unwrap_or(name.len());
+    (end > 0).then(|| &name[..end])
+}
+
+/// No function in `src/` is longer than 80 lines, its signature and closing brace included
+/// (issue 24: a function a reader can hold at once). Braces are counted per character, so a
+/// brace inside a string counts too; nothing in `src/` relies on that.
+#[test]
+fn no_function_is_over_80_lines() {
+    let (mut long, mut seen, mut longest) = (Vec::new(), 0, 0);
+    for (path, text) in sources() {
+        let lines: Vec<&str> = text.lines().collect();
+        let mut i = 0;
+        while i < lines.len() {
+            let Some(name) = declared_fn(lines[i]).filter(|_| !lines[i].trim().starts_with("//"))
+            else {
+                i += 1;
+                continue;
+            };
+            let (mut depth, mut started, mut j) = (0i64, false, i);
+            while j < lines.len() {
+                for c in lines[j].chars() {
+                    match c {
+                        '{' => {
+                            depth += 1;
+                            started = true;
+                        }
+                        '}' => depth -= 1,
+                        _ => {}
+                    }
+                }
+                if (started && depth == 0) || (!started && lines[j].trim_end().ends_with(';')) {
+                    break;
+                }
+                j += 1;
+            }
+            if started {
+                seen += 1;
+                longest = longest.max(j + 1 - i);
+            }
+            if started && j + 1 - i > 80 {
+                long.push(format!(
+                    "{}:{} {name}: {} lines",
+                    path.display(),
+                    i + 1,
+                    j + 1 - i
+                ));
+            }
+            i = if started { j + 1 } else { i + 1 };
+        }
+    }
+    // the scanner sees the crate's functions, some of them long
+    assert!(
+        seen > 1000 && longest > 60,
+        "{seen} functions, longest {longest}"
+    );
+    assert!(long.is_empty(), "{}", long.join("\n"));
+}
