@@ -571,6 +571,21 @@ pub fn scenario(cx: &mut Cx) {
             }
         }
     }
+    // sometimes several wheels or lateral coupling (refused on most tracks and wheels: the
+    // refusals are checked too)
+    for kind in ["wheels", "lateral"] {
+        let choices: Vec<&String> = parts
+            .iter()
+            .filter(|(k, _)| *k == kind)
+            .map(|(_, s)| s)
+            .collect();
+        if !choices.is_empty() && cx.coin(0.1) {
+            let s = choices[cx.rng_index(choices.len())];
+            if let Ok(v) = serde_json::from_str::<Value>(s) {
+                doc[kind] = v;
+            }
+        }
+    }
     // short runs by default, so that the deadline is the exception
     doc["settings"]["duration_s"] = json!(0.1);
     doc["settings"]["settle_s"] = json!(0.01);
@@ -604,16 +619,73 @@ pub fn scenario(cx: &mut Cx) {
             sc.spec().track.build_observed(d)
         });
     }
-    cx.cancellable_with(
-        "Scenario::run_observed",
-        |d| sc.run_observed(d),
-        |o| {
-            let mut v = Vec::new();
-            if first_non_finite(o.simulation()).is_some() || first_non_finite(o.summary()).is_some()
-            {
-                v.push(f64::NAN);
+    if cx.coin(0.5) {
+        cx.cancellable_with(
+            "Scenario::run_observed",
+            |d| sc.run_observed(d),
+            |o| {
+                let mut v = Vec::new();
+                if first_non_finite(o.simulation()).is_some()
+                    || first_non_finite(o.summary()).is_some()
+                {
+                    v.push(f64::NAN);
+                }
+                v
+            },
+        );
+    } else {
+        run_any(cx, &sc);
+    }
+}
+
+/// A scenario of any configuration through `run_any_observed`, its files and its report: no
+/// non-finite number in a summary, a CSV file or a printed line.
+fn run_any(cx: &mut Cx, sc: &Scenario) {
+    use wheelrail::scenario::AnyOutput;
+    let audit = |o: &AnyOutput| {
+        let bad = match o {
+            AnyOutput::Single(o) => {
+                first_non_finite(o.simulation()).is_some()
+                    || first_non_finite(o.summary()).is_some()
             }
-            v
+            AnyOutput::WheelSet(o) => first_non_finite(o.summary()).is_some(),
+            AnyOutput::Lateral(o) => first_non_finite(o.summary()).is_some(),
+            _ => false,
+        };
+        if bad {
+            vec![f64::NAN]
+        } else {
+            Vec::new()
+        }
+    };
+    let Some(o) = cx.cancellable_with(
+        "Scenario::run_any_observed",
+        |d| sc.run_any_observed(d),
+        audit,
+    ) else {
+        return;
+    };
+    let non_finite_text = |t: &str| t.contains("NaN") || t.contains("inf");
+    cx.call_with(
+        "Scenario::files",
+        || sc.files(&o),
+        |files| {
+            let bad = files
+                .iter()
+                .any(|(name, text)| name.ends_with(".csv") && non_finite_text(text));
+            if bad {
+                vec![f64::NAN]
+            } else {
+                Vec::new()
+            }
         },
     );
+    let lines = sc.report(&o);
+    if lines.iter().any(|l| non_finite_text(l)) {
+        cx.find(
+            crate::cx::Kind::NonFinite,
+            "Scenario::report",
+            lines.join(" / "),
+        );
+    }
 }
