@@ -85,16 +85,26 @@ pub struct Progress<'a> {
     stage: Stage,
     done: u64,
     total: u64,
-    sample: Option<&'a Sample>,
+    contacts: &'a [Sample],
 }
 
 impl<'a> Progress<'a> {
     pub(crate) fn new(stage: Stage, done: u64, total: u64, sample: Option<&'a Sample>) -> Self {
+        Self::of_contacts(
+            stage,
+            done,
+            total,
+            sample.map(std::slice::from_ref).unwrap_or(&[]),
+        )
+    }
+
+    /// A report of a run with the current sample of every contact.
+    pub(crate) fn of_contacts(stage: Stage, done: u64, total: u64, contacts: &'a [Sample]) -> Self {
         Self {
             stage,
             done,
             total,
-            sample,
+            contacts,
         }
     }
 
@@ -122,9 +132,18 @@ impl<'a> Progress<'a> {
         }
     }
 
-    /// The current sample of a time-domain run (force, displacements, excitation).
+    /// The current sample of a time-domain run (force, displacements, excitation): of its
+    /// first contact ([`Progress::contacts`]).
     pub fn sample(&self) -> Option<&'a Sample> {
-        self.sample
+        self.contacts.first()
+    }
+
+    /// The current sample of every contact of a time-domain run, at the same time: one for a
+    /// single wheel and for a lateral run (its vertical contact; the wheel and rail
+    /// displacements are vertical, at the contact), one per wheel of a wheel set (wheel 0 the
+    /// leading; the rail's displacement under each wheel). Empty outside a run.
+    pub fn contacts(&self) -> &'a [Sample] {
+        self.contacts
     }
 }
 

@@ -323,7 +323,7 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
             (dt, n_settle, n_rec),
             observer,
             |t| crate::excitation::check_value(t, excitation.displacement_m(t)),
-            |_, t, y, recording| {
+            |_, t, y, recording, contacts| {
                 let c = sys.contact_state(t, y);
                 if !(c.fz.is_finite() && c.fy.is_finite()) {
                     return Err(Error::Diverged {
@@ -337,6 +337,11 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
                     run.compression_m.push(c.d);
                     run.wheel_lateral_m.push(c.u_wy);
                     run.rail_lateral_m.push(c.u_ry);
+                }
+                if let Some(contacts) = contacts {
+                    contacts.push(crate::observe::Sample::new(
+                        t, c.fz, c.d, c.u_wz, c.u_rz, c.r,
+                    ));
                 }
                 Ok(())
             },
@@ -421,6 +426,10 @@ struct ContactState {
     d: f64,
     u_wy: f64,
     u_ry: f64,
+    /// The wheel's and the rail's vertical displacements at the contact, the excitation.
+    u_wz: f64,
+    u_rz: f64,
+    r: f64,
 }
 
 /// How the two contact forces are computed: the model's laws, or their linearisation about the
@@ -464,8 +473,8 @@ impl<C: ContactLaw, I: Integrator, E: Excitation + ?Sized> System<'_, C, I, E> {
         );
         let u_rz = xv + e * xr;
         let u_ry = xl + h * xr;
-        let d =
-            crate::solver::coupled::compression_m(u_wz, u_rz, self.excitation.displacement_m(t));
+        let r = self.excitation.displacement_m(t);
+        let d = crate::solver::coupled::compression_m(u_wz, u_rz, r);
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
         // the rail's lateral velocity at the contact is g0 + g1 F_y
         let g0 = || dot(&self.ca_l, zl) + h * dot(&self.ca_r, zr);
@@ -502,6 +511,9 @@ impl<C: ContactLaw, I: Integrator, E: Excitation + ?Sized> System<'_, C, I, E> {
             d,
             u_wy,
             u_ry,
+            u_wz,
+            u_rz,
+            r,
         }
     }
 

@@ -153,19 +153,39 @@ impl Cadence {
         if !self.due(evaluations) {
             return Ok(());
         }
+        Self::progress(
+            observer,
+            k,
+            (n_settle, n_rec),
+            sample.map(std::slice::from_ref).unwrap_or(&[]),
+        )
+    }
+
+    /// Reports sample `k` of a run, the current sample of every contact, to `observer`.
+    pub(crate) fn progress<O: Observer + ?Sized>(
+        observer: &mut O,
+        k: u64,
+        (n_settle, n_rec): (u64, u64),
+        contacts: &[Sample],
+    ) -> Result<()> {
         let (stage, done, of) = if k >= n_settle {
             (Stage::Recording, k - n_settle, n_rec)
         } else {
             (Stage::Settling, k, n_settle)
         };
-        observe::check(observer, "run", Progress::new(stage, done, of, sample))
+        observe::check(
+            observer,
+            "run",
+            Progress::of_contacts(stage, done, of, contacts),
+        )
     }
 }
 
 /// The sample loop of the wheel-set and lateral runs, over any integrator: for each of the
-/// `n_settle + n_rec` samples at `k · dt`, `check(t)` (the excitations), the observer's report
-/// when one is due, `sample(k, t, y, recording)` (the contact state, kept when recording),
-/// then one output interval within the contact-law budget.
+/// `n_settle + n_rec` samples at `k · dt`, `check(t)` (the excitations), `sample(k, t, y,
+/// recording, contacts)` (the contact state, kept when recording; when the observer's report
+/// is due, every contact's [`Sample`] pushed into `contacts`), the report, then one output
+/// interval within the contact-law budget.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn sample_loop<S: OdeSystem, I: Integrator, O: Observer + ?Sized>(
     sys: &S,
@@ -176,17 +196,21 @@ pub(crate) fn sample_loop<S: OdeSystem, I: Integrator, O: Observer + ?Sized>(
     (dt, n_settle, n_rec): (f64, u64, u64),
     observer: &mut O,
     mut check: impl FnMut(f64) -> Result<()>,
-    mut sample: impl FnMut(u64, f64, &[f64], bool) -> Result<()>,
+    mut sample: impl FnMut(u64, f64, &[f64], bool, Option<&mut Vec<Sample>>) -> Result<()>,
 ) -> Result<()> {
     let total = n_settle + n_rec;
     let mut ws = integrator.workspace(sys.dim());
     let mut cadence = Cadence::new(sys.dim());
+    let mut contacts = Vec::with_capacity(crate::linear::MAX_WHEELS);
     for k in 0..total {
         let t = k as f64 * dt;
         check(t)?;
-        let evaluations = integrator.stats(&ws).rhs_evaluations;
-        cadence.report(observer, evaluations, k, (n_settle, n_rec), None)?;
-        sample(k, t, y, k >= n_settle)?;
+        let due = cadence.due(integrator.stats(&ws).rhs_evaluations);
+        contacts.clear();
+        sample(k, t, y, k >= n_settle, due.then_some(&mut contacts))?;
+        if due {
+            Cadence::progress(observer, k, (n_settle, n_rec), &contacts)?;
+        }
         if k + 1 < total {
             let t1 = (k + 1) as f64 * dt;
             budget.interval(t, t1, || integrator.advance(sys, plan, t, t1, y, &mut ws))?;

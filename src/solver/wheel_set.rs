@@ -236,7 +236,7 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
                 }
                 Ok(())
             },
-            |_, t, y, recording| {
+            |_, t, y, recording, contacts| {
                 sys.forces(t, y, &mut f[..n]);
                 if f[..n].iter().any(|v| !v.is_finite()) {
                     return Err(Error::Diverged {
@@ -248,6 +248,9 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
                     for (rec, v) in forces.iter_mut().zip(&f[..n]) {
                         rec.push(*v);
                     }
+                }
+                if let Some(contacts) = contacts {
+                    contacts.extend((0..n).map(|i| sys.sample(i, t, y, f[i])));
                 }
                 Ok(())
             },
@@ -382,6 +385,20 @@ struct SetSystem<'a, W, C> {
 }
 
 impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
+    /// The contact state of wheel `i` at time `t` for the state `y`, its force `force_n` (as
+    /// [`SetSystem::forces`] gave it): the rail's displacement under the wheel, the wheel's at
+    /// its contact, its excitation and compression.
+    fn sample(&self, i: usize, t: f64, y: &[f64], force_n: f64) -> crate::observe::Sample {
+        let (z, ws) = y.split_at(self.n_rail);
+        let x_r = self.rail.displacement_at(self.x0[i] + self.speed * t, z);
+        let x_w = self
+            .wheel
+            .output(&ws[i * self.n_wheel..(i + 1) * self.n_wheel]);
+        let r = self.excitations[i].displacement_m(t);
+        let d = crate::solver::coupled::compression_m(x_w, x_r, r);
+        crate::observe::Sample::new(t, force_n, d, x_w, x_r, r)
+    }
+
     /// The contact forces at time `t` for the state `y`.
     #[inline]
     fn forces(&self, t: f64, y: &[f64], f: &mut [f64]) {

@@ -204,6 +204,48 @@ fn uncoupled_time_domain_is_the_vertical_solver() -> Result<()> {
     Ok(())
 }
 
+/// The observer of a lateral run sees its vertical contact at each report: the forces and the
+/// compression the run records at that sample, bit for bit.
+#[test]
+fn the_observer_sees_the_contact() -> Result<()> {
+    use std::ops::ControlFlow;
+    use wheelrail::observe::{Progress, Sample, Stage};
+    let settings = RunSettings::builder()
+        .preload_n(W)
+        .sample_rate_hz(20_480.0)
+        .duration_s(0.12)
+        .build()?;
+    let solver = LateralSolver::new(
+        CoupledWheel::rigid(600.0, 600.0)?,
+        fitted(0.01),
+        presets::hertz(),
+        creep(),
+        30.0,
+    )?;
+    let exc = Sinusoid::new(5e-6, 400.0)?;
+    let mut seen: Vec<(u64, Vec<Sample>)> = Vec::new();
+    let mut observer = |p: &Progress<'_>| {
+        if p.stage() == Stage::Recording {
+            seen.push((p.done(), p.contacts().to_vec()));
+        }
+        ControlFlow::Continue(())
+    };
+    let run = solver.run_observed(&exc, &settings, &mut observer)?;
+    assert!(seen.len() >= 2, "{} reports", seen.len());
+    for (k, contacts) in &seen {
+        let k = *k as usize;
+        assert_eq!(contacts.len(), 1);
+        let c = contacts[0];
+        assert_eq!(c.force_n, run.vertical_force_n()[k]);
+        assert_eq!(c.compression_m, run.compression_m()[k]);
+        assert_eq!(c.excitation_m, exc.displacement_m(c.time_s));
+        let d = c.wheel_displacement_m - c.rail_displacement_m - c.excitation_m;
+        assert!((c.compression_m - d).abs() <= 1e-12 * c.wheel_displacement_m.abs());
+        assert!(c.force_n > 50e3 && c.rail_displacement_m > 1e-4);
+    }
+    Ok(())
+}
+
 /// Over a wheel flat the contact is lost; the creep force is exactly zero while it is, and
 /// the coupled and vertical-only peaks differ by little.
 #[test]

@@ -287,6 +287,54 @@ mod time_domain {
         }
     }
 
+    /// The observer of a wheel-set run sees every wheel's contact at each report: the force the
+    /// run records at that sample, bit for bit, and the compression `x_w − x_r − r`.
+    #[test]
+    fn the_observer_sees_every_wheel() -> Result<()> {
+        use std::ops::ControlFlow;
+        use wheelrail::observe::{Progress, Sample, Stage};
+        let solver = WheelSetSolver::new(
+            RigidWheel::default(),
+            rail(25.0),
+            presets::hertz(),
+            Rk4::default(),
+            vec![0.0, -2.5],
+        )?;
+        let (s1, s2) = (Sinusoid::new(2e-6, 300.0)?, Sinusoid::new(3e-6, 410.0)?);
+        let st = settings(10_240.0, 0.2, 0.02);
+        let mut seen: Vec<(Stage, u64, Vec<Sample>)> = Vec::new();
+        let mut observer = |p: &Progress<'_>| {
+            seen.push((p.stage(), p.done(), p.contacts().to_vec()));
+            assert_eq!(p.sample(), p.contacts().first());
+            ControlFlow::Continue(())
+        };
+        let run = solver.run_observed(&[&s1 as &dyn Excitation, &s2], &st, &mut observer)?;
+        let recorded: Vec<_> = seen
+            .iter()
+            .filter(|(stage, _, _)| *stage == Stage::Recording)
+            .collect();
+        assert!(recorded.len() >= 2, "{} reports", recorded.len());
+        for (_, k, contacts) in recorded {
+            assert_eq!(contacts.len(), 2);
+            for (i, c) in contacts.iter().enumerate() {
+                assert_eq!(
+                    c.force_n,
+                    run.force_n(i)[*k as usize],
+                    "wheel {i}, sample {k}"
+                );
+                let t = run.start_time_s() + *k as f64 / 10_240.0;
+                assert!((c.time_s - t).abs() <= 1e-12, "{} vs {t}", c.time_s);
+                let exc = if i == 0 { &s1 } else { &s2 };
+                assert_eq!(c.excitation_m, exc.displacement_m(c.time_s));
+                let d = c.wheel_displacement_m - c.rail_displacement_m - c.excitation_m;
+                assert!((c.compression_m - d).abs() <= 1e-12 * c.wheel_displacement_m.abs());
+                // under 100 kN the wheel sits on a deflected rail
+                assert!(c.rail_displacement_m > 1e-4 && c.force_n > 50e3);
+            }
+        }
+        Ok(())
+    }
+
     /// A bogie rolling over the sleepers of a smooth rail: both wheels feel the sleeper-passing
     /// line V/d.
     #[test]

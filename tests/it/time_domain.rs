@@ -399,6 +399,9 @@ fn observer_reports_progress_with_the_sample_and_cancels() {
     let mut seen = Vec::new();
     let mut obs = |p: &Progress<'_>| {
         seen.push((p.stage(), p.fraction_done(), p.sample().map(|s| s.force_n)));
+        // one wheel: one contact, the sample's
+        assert_eq!(p.contacts().len(), 1);
+        assert_eq!(p.contacts().first(), p.sample());
         if p.stage() == Stage::Recording && p.fraction_done() > 0.5 {
             ControlFlow::Break(())
         } else {
