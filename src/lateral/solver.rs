@@ -314,7 +314,7 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
             wheel_lateral_m: Vec::with_capacity(n),
             rail_lateral_m: Vec::with_capacity(n),
         };
-        crate::solver::sample_loop(
+        let _stats = crate::solver::sample_loop(
             &sys,
             &self.integrator,
             &plan,

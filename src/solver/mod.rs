@@ -185,7 +185,7 @@ impl Cadence {
 /// `n_settle + n_rec` samples at `k · dt`, `check(t)` (the excitations), `sample(k, t, y,
 /// recording, contacts)` (the contact state, kept when recording; when the observer's report
 /// is due, every contact's [`Sample`] pushed into `contacts`), the report, then one output
-/// interval within the contact-law budget.
+/// interval within the contact-law budget. Returns the integrator's work.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn sample_loop<S: OdeSystem, I: Integrator, O: Observer + ?Sized>(
     sys: &S,
@@ -197,7 +197,7 @@ pub(crate) fn sample_loop<S: OdeSystem, I: Integrator, O: Observer + ?Sized>(
     observer: &mut O,
     mut check: impl FnMut(f64) -> Result<()>,
     mut sample: impl FnMut(u64, f64, &[f64], bool, Option<&mut Vec<Sample>>) -> Result<()>,
-) -> Result<()> {
+) -> Result<StepStats> {
     let total = n_settle + n_rec;
     let mut ws = integrator.workspace(sys.dim());
     let mut cadence = Cadence::new(sys.dim());
@@ -216,7 +216,7 @@ pub(crate) fn sample_loop<S: OdeSystem, I: Integrator, O: Observer + ?Sized>(
             budget.interval(t, t1, || integrator.advance(sys, plan, t, t1, y, &mut ws))?;
         }
     }
-    Ok(())
+    Ok(integrator.stats(&ws))
 }
 
 /// The generic interaction solver: a wheel, a track and a contact law, stepped by an

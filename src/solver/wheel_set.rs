@@ -3,7 +3,7 @@
 use crate::contact::ContactLaw;
 use crate::error::{validate, Error, Result};
 use crate::excitation::{check_finite, Excitation};
-use crate::integrate::{Integrator, OdeSystem};
+use crate::integrate::{Integrator, OdeSystem, StepStats};
 use crate::limits::MAX_STATES;
 use crate::linear::MAX_WHEELS;
 use crate::observe::{Observer, Quiet};
@@ -12,7 +12,7 @@ use crate::track::MovingLoadRail;
 use crate::wheel::WheelModel;
 use nalgebra::DMatrix;
 
-use super::RunSettings;
+use super::{Recorder, RunInfo, RunSettings};
 
 /// Several identical wheels (a bogie, adjacent bogies) rolling together on one
 /// [`MovingLoadRail`], each on its own non-linear contact: the time-domain counterpart of
@@ -191,6 +191,79 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         settings: &RunSettings,
         observer: &mut O,
     ) -> Result<WheelSetRun> {
+        let mut forces = ForceColumns(Vec::new());
+        self.drive(excitations, settings, observer, &mut forces)?;
+        Ok(WheelSetRun {
+            sample_rate_hz: settings.sample_rate_hz(),
+            start_time_s: settings.settling_samples() as f64 * (1.0 / settings.sample_rate_hz()),
+            forces_n: forces.0,
+        })
+    }
+
+    /// Runs the wheels as [`WheelSetSolver::run_observed`] does, each wheel's contact kept by
+    /// its own copy of `recorder` (a [`FullRecorder`](super::FullRecorder) keeps each wheel's
+    /// whole [`Simulation`](super::Simulation), a [`PeakRecorder`](super::PeakRecorder) its
+    /// peaks in constant memory, a [`BandRecorder`](super::BandRecorder) its band spectrum as it
+    /// runs): the outputs in the order of the wheels. Each wheel's [`Sample`] holds the rail's
+    /// displacement under it, the wheel's at its contact, its excitation, compression and force
+    /// (the force [`WheelSetSolver::run`] records, bit for bit).
+    ///
+    /// ```
+    /// use wheelrail::excitation::{Excitation, Sinusoid};
+    /// use wheelrail::integrate::Rk4;
+    /// use wheelrail::observe::Quiet;
+    /// use wheelrail::solver::{PeakRecorder, RunSettings, WheelSetSolver};
+    /// use wheelrail::track::MovingLoadRail;
+    /// use wheelrail::{presets, wheel::RigidWheel};
+    ///
+    /// let rail = MovingLoadRail::builder().bays(40).max_frequency_hz(1500.0).speed_m_per_s(20.0).build()?;
+    /// let set = WheelSetSolver::new(RigidWheel::default(), rail, presets::hertz(), Rk4::default(), vec![0.0, -2.5])?;
+    /// let st = RunSettings::builder().preload_n(100e3).sample_rate_hz(5120.0).duration_s(0.1).build()?;
+    /// let sine = Sinusoid::new(5e-6, 200.0)?;
+    /// let excitations = [&sine as &dyn Excitation, &sine];
+    /// let peaks = set.run_with(&excitations, &st, PeakRecorder::default(), &mut Quiet)?;
+    /// let forces = set.run(&excitations, &st)?;
+    /// for (i, p) in peaks.iter().enumerate() {
+    ///     assert_eq!(p.peak_force_n(), forces.peak_force_n(i));
+    /// }
+    /// # Ok::<(), wheelrail::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`WheelSetSolver::run_observed`]; a recorder that cannot hold the run or form its
+    /// result.
+    pub fn run_with<R: Recorder + Clone, O: Observer + ?Sized>(
+        &self,
+        excitations: &[&dyn Excitation],
+        settings: &RunSettings,
+        recorder: R,
+        observer: &mut O,
+    ) -> Result<Vec<R::Output>> {
+        let mut per_wheel = PerWheel {
+            recorders: vec![recorder; self.offsets_m.len()],
+            info: None,
+        };
+        let stats = self.drive(excitations, settings, observer, &mut per_wheel)?;
+        let info = per_wheel.info;
+        per_wheel
+            .recorders
+            .into_iter()
+            .map(|r| match &info {
+                Some(info) => r.finish(info, stats),
+                None => Err(Error::input("recorder", "was never begun")),
+            })
+            .collect()
+    }
+
+    /// The run: the checks, the coupled system, the plan, `keep`'s beginning, the static state
+    /// and the sample loop, each recorded sample's forces handed to `keep`.
+    fn drive<O: Observer + ?Sized, K: Keep>(
+        &self,
+        excitations: &[&dyn Excitation],
+        settings: &RunSettings,
+        observer: &mut O,
+        keep: &mut K,
+    ) -> Result<StepStats> {
         let n = self.offsets_m.len();
         validate::same_len("excitations", excitations.len(), n)?;
         let fs = settings.sample_rate_hz();
@@ -213,14 +286,11 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         }
         let sys = self.system(excitations, settings.preload_n())?;
         let plan = super::checked_plan(&self.integrator, &sys, settings)?;
-        crate::limits::check(
-            "duration_s",
-            n_rec as usize * n,
-            crate::limits::MAX_RECORDED_SAMPLES,
-            "recorded samples",
+        keep.begin(
+            &RunInfo::new(fs, settings.preload_n(), n_rec, n_settle as f64 * dt),
+            n,
         )?;
         let mut y = self.static_state(&sys, excitations)?;
-        let mut forces = vec![Vec::with_capacity(n_rec as usize); n];
         let mut f = [0.0; MAX_WHEELS];
         super::sample_loop(
             &sys,
@@ -245,21 +315,14 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
                     });
                 }
                 if recording {
-                    for (rec, v) in forces.iter_mut().zip(&f[..n]) {
-                        rec.push(*v);
-                    }
+                    keep.record(&sys, t, y, &f[..n]);
                 }
                 if let Some(contacts) = contacts {
                     contacts.extend((0..n).map(|i| sys.sample(i, t, y, f[i])));
                 }
                 Ok(())
             },
-        )?;
-        Ok(WheelSetRun {
-            sample_rate_hz: fs,
-            start_time_s: n_settle as f64 * dt,
-            forces_n: forces,
-        })
+        )
     }
 
     /// The coupled system of the rail and the wheels under the preload `w`, N, its states
@@ -365,6 +428,77 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
                 .copy_from(&(wheel.a() - wheel.b() * wheel.c().transpose() * k));
         }
         crate::system::coupled_max_rate(&a)
+    }
+}
+
+/// What a wheel-set run keeps of its recorded samples.
+trait Keep {
+    /// Prepares for a run of `wheels` wheels.
+    fn begin(&mut self, info: &RunInfo, wheels: usize) -> Result<()>;
+    /// Keeps the sample at `t` of state `y`, the wheels' forces `f`.
+    fn record<W: WheelModel, C: ContactLaw>(
+        &mut self,
+        sys: &SetSystem<'_, W, C>,
+        t: f64,
+        y: &[f64],
+        f: &[f64],
+    );
+}
+
+/// Each wheel's force ([`WheelSetRun`]).
+struct ForceColumns(Vec<Vec<f64>>);
+
+impl Keep for ForceColumns {
+    fn begin(&mut self, info: &RunInfo, wheels: usize) -> Result<()> {
+        let n_rec = info.recorded_samples;
+        crate::limits::check(
+            "duration_s",
+            n_rec as usize * wheels,
+            crate::limits::MAX_RECORDED_SAMPLES,
+            "recorded samples",
+        )?;
+        self.0 = vec![Vec::with_capacity(n_rec as usize); wheels];
+        Ok(())
+    }
+    #[inline]
+    fn record<W: WheelModel, C: ContactLaw>(
+        &mut self,
+        _: &SetSystem<'_, W, C>,
+        _: f64,
+        _: &[f64],
+        f: &[f64],
+    ) {
+        for (rec, v) in self.0.iter_mut().zip(f) {
+            rec.push(*v);
+        }
+    }
+}
+
+/// One recorder per wheel ([`WheelSetSolver::run_with`]).
+struct PerWheel<R> {
+    recorders: Vec<R>,
+    info: Option<RunInfo>,
+}
+
+impl<R: Recorder> Keep for PerWheel<R> {
+    fn begin(&mut self, info: &RunInfo, _: usize) -> Result<()> {
+        for r in &mut self.recorders {
+            r.begin(info)?;
+        }
+        self.info = Some(*info);
+        Ok(())
+    }
+    #[inline]
+    fn record<W: WheelModel, C: ContactLaw>(
+        &mut self,
+        sys: &SetSystem<'_, W, C>,
+        t: f64,
+        y: &[f64],
+        f: &[f64],
+    ) {
+        for (i, (r, fi)) in self.recorders.iter_mut().zip(f).enumerate() {
+            r.record(&sys.sample(i, t, y, *fi));
+        }
     }
 }
 

@@ -335,6 +335,61 @@ mod time_domain {
         Ok(())
     }
 
+    /// A wheel set's recorders, one per wheel: each wheel's full record holds the force the
+    /// plain run records, bit for bit, with its compression `x_w − x_r − r`; the peak recorder
+    /// gives the same peaks in constant memory; a recorder that cannot hold the run is refused.
+    #[test]
+    fn recorders_per_wheel() -> Result<()> {
+        use wheelrail::observe::Quiet;
+        use wheelrail::solver::{FullRecorder, PeakRecorder};
+        let solver = WheelSetSolver::new(
+            RigidWheel::default(),
+            rail(25.0),
+            presets::hertz(),
+            Rk4::default(),
+            vec![0.0, -2.5, -5.0],
+        )?;
+        let (s1, s2) = (Sinusoid::new(2e-6, 300.0)?, Sinusoid::new(3e-6, 410.0)?);
+        let ex = [&s1 as &dyn Excitation, &s2, &s1];
+        let st = settings(10_240.0, 0.1, 0.02);
+        let run = solver.run(&ex, &st)?;
+        let full = solver.run_with(&ex, &st, FullRecorder::default(), &mut Quiet)?;
+        let peaks = solver.run_with(&ex, &st, PeakRecorder::default(), &mut Quiet)?;
+        assert_eq!((full.len(), peaks.len()), (3, 3));
+        for (i, sim) in full.iter().enumerate() {
+            assert_eq!(sim.force_n(), run.force_n(i), "wheel {i}");
+            assert_eq!(sim.len(), run.len());
+            assert_eq!(peaks[i].peak_force_n(), run.peak_force_n(i));
+            for k in 0..sim.len() {
+                let d = sim.wheel_displacement_m()[k]
+                    - sim.rail_displacement_m()[k]
+                    - sim.excitation_m()[k];
+                let scale = sim.wheel_displacement_m()[k].abs();
+                assert!((sim.compression_m()[k] - d).abs() <= 1e-12 * scale);
+            }
+        }
+        // the wheels see their own excitations: wheels 0 and 2 share one, 1 has another
+        assert_ne!(full[0].excitation_m(), full[1].excitation_m());
+        assert_eq!(full[0].excitation_m(), full[2].excitation_m());
+        // a full record beyond the recorded-sample limit is refused before the run, a peak
+        // recorder is not (its run is then cancelled at once)
+        let long = RunSettings::builder()
+            .preload_n(100e3)
+            .sample_rate_hz(1e9)
+            .duration_s(0.05)
+            .build()?;
+        let e = solver
+            .run_with(&ex, &long, FullRecorder::default(), &mut Quiet)
+            .unwrap_err();
+        assert!(e.to_string().contains("streaming recorder"), "{e}");
+        let mut stop = |_: &wheelrail::observe::Progress<'_>| std::ops::ControlFlow::Break(());
+        let e = solver
+            .run_with(&ex, &long, PeakRecorder::default(), &mut stop)
+            .unwrap_err();
+        assert!(matches!(e, wheelrail::Error::Cancelled { .. }), "{e}");
+        Ok(())
+    }
+
     /// A bogie rolling over the sleepers of a smooth rail: both wheels feel the sleeper-passing
     /// line V/d.
     #[test]
