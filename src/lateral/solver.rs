@@ -6,7 +6,7 @@ use crate::error::{validate, Error, Result};
 use crate::excitation::Excitation;
 use crate::integrate::{Integrator, OdeSystem, Rk4};
 use crate::observe::{Observer, Quiet};
-use crate::solver::RunSettings;
+use crate::solver::{Recorder, RunInfo, RunSettings};
 use crate::system::StateSpaceModel;
 use crate::track::{RationalTrack, TrackModel};
 use nalgebra::DMatrix;
@@ -279,6 +279,56 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         settings: &RunSettings,
         observer: &mut O,
     ) -> Result<LateralRun> {
+        let mut run = LateralRun {
+            sample_rate_hz: settings.sample_rate_hz(),
+            start_time_s: settings.settling_samples() as f64 * (1.0 / settings.sample_rate_hz()),
+            vertical_force_n: Vec::new(),
+            lateral_force_n: Vec::new(),
+            compression_m: Vec::new(),
+            wheel_lateral_m: Vec::new(),
+            rail_lateral_m: Vec::new(),
+        };
+        self.drive(excitation, settings, observer, &mut run)?;
+        Ok(run)
+    }
+
+    /// Runs the model as [`LateralSolver::run_observed`] does, the vertical contact kept by
+    /// `recorder` (its [`Sample`](crate::observe::Sample): the normal force `F_z` and the
+    /// compression the plain run records, bit for bit, the wheel's and the rail's vertical
+    /// displacements at the contact, the excitation): a
+    /// [`BandRecorder`](crate::solver::BandRecorder) gives the normal force's band spectrum of a
+    /// long run in constant memory, a [`PeakRecorder`](crate::solver::PeakRecorder) its peaks.
+    ///
+    /// # Errors
+    /// As [`LateralSolver::run_observed`]; a recorder that cannot hold the run or form its
+    /// result.
+    pub fn run_with<E: Excitation + ?Sized, R: Recorder, O: Observer + ?Sized>(
+        &self,
+        excitation: &E,
+        settings: &RunSettings,
+        recorder: R,
+        observer: &mut O,
+    ) -> Result<R::Output> {
+        let mut keep = Recorded {
+            recorder,
+            info: None,
+        };
+        let stats = self.drive(excitation, settings, observer, &mut keep)?;
+        match keep.info {
+            Some(info) => keep.recorder.finish(&info, stats),
+            None => Err(Error::input("recorder", "was never begun")),
+        }
+    }
+
+    /// The run: the checks, the coupled system, the plan, `keep`'s beginning and the sample
+    /// loop, each recorded contact state handed to `keep`.
+    fn drive<E: Excitation + ?Sized, O: Observer + ?Sized, K: Keep>(
+        &self,
+        excitation: &E,
+        settings: &RunSettings,
+        observer: &mut O,
+        keep: &mut K,
+    ) -> Result<crate::integrate::StepStats> {
         let w = settings.preload_n();
         let wc = self.creep.preload_n();
         if !((w - wc).abs() <= 1e-9 * wc) {
@@ -297,24 +347,8 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         sys.max_rate = sys.max_rate()?;
         let plan = crate::solver::checked_plan(&self.integrator, &sys, settings)?;
         let mut y = sys.rest_state();
-        // five channels kept per sample: checked before anything is allocated
-        crate::limits::check(
-            "duration_s",
-            usize::try_from(n_rec).unwrap_or(usize::MAX),
-            crate::limits::MAX_RECORDED_SAMPLES,
-            "recorded samples",
-        )?;
-        let n = usize::try_from(n_rec).unwrap_or(usize::MAX);
-        let mut run = LateralRun {
-            sample_rate_hz: fs,
-            start_time_s: n_settle as f64 * dt,
-            vertical_force_n: Vec::with_capacity(n),
-            lateral_force_n: Vec::with_capacity(n),
-            compression_m: Vec::with_capacity(n),
-            wheel_lateral_m: Vec::with_capacity(n),
-            rail_lateral_m: Vec::with_capacity(n),
-        };
-        let _stats = crate::solver::sample_loop(
+        keep.begin(&RunInfo::new(fs, w, n_rec, n_settle as f64 * dt))?;
+        crate::solver::sample_loop(
             &sys,
             &self.integrator,
             &plan,
@@ -332,21 +366,14 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
                     });
                 }
                 if recording {
-                    run.vertical_force_n.push(c.fz);
-                    run.lateral_force_n.push(c.fy);
-                    run.compression_m.push(c.d);
-                    run.wheel_lateral_m.push(c.u_wy);
-                    run.rail_lateral_m.push(c.u_ry);
+                    keep.record(t, &c);
                 }
                 if let Some(contacts) = contacts {
-                    contacts.push(crate::observe::Sample::new(
-                        t, c.fz, c.d, c.u_wz, c.u_rz, c.r,
-                    ));
+                    contacts.push(c.sample(t));
                 }
                 Ok(())
             },
-        )?;
-        Ok(run)
+        )
     }
 }
 
@@ -430,6 +457,69 @@ struct ContactState {
     u_wz: f64,
     u_rz: f64,
     r: f64,
+}
+
+impl ContactState {
+    /// The vertical contact at time `t` as a [`Sample`](crate::observe::Sample).
+    fn sample(&self, t: f64) -> crate::observe::Sample {
+        crate::observe::Sample::new(t, self.fz, self.d, self.u_wz, self.u_rz, self.r)
+    }
+}
+
+/// What a lateral run keeps of its recorded samples.
+trait Keep {
+    /// Prepares for a run.
+    fn begin(&mut self, info: &RunInfo) -> Result<()>;
+    /// Keeps the contact state `c` at `t`.
+    fn record(&mut self, t: f64, c: &ContactState);
+}
+
+impl Keep for LateralRun {
+    fn begin(&mut self, info: &RunInfo) -> Result<()> {
+        // five channels kept per sample: checked before anything is allocated
+        let n = crate::limits::check(
+            "duration_s",
+            usize::try_from(info.recorded_samples).unwrap_or(usize::MAX),
+            crate::limits::MAX_RECORDED_SAMPLES,
+            "recorded samples",
+        )?;
+        for v in [
+            &mut self.vertical_force_n,
+            &mut self.lateral_force_n,
+            &mut self.compression_m,
+            &mut self.wheel_lateral_m,
+            &mut self.rail_lateral_m,
+        ] {
+            *v = Vec::with_capacity(n);
+        }
+        Ok(())
+    }
+    #[inline]
+    fn record(&mut self, _: f64, c: &ContactState) {
+        self.vertical_force_n.push(c.fz);
+        self.lateral_force_n.push(c.fy);
+        self.compression_m.push(c.d);
+        self.wheel_lateral_m.push(c.u_wy);
+        self.rail_lateral_m.push(c.u_ry);
+    }
+}
+
+/// A caller's recorder of the vertical contact ([`LateralSolver::run_with`]).
+struct Recorded<R> {
+    recorder: R,
+    info: Option<RunInfo>,
+}
+
+impl<R: Recorder> Keep for Recorded<R> {
+    fn begin(&mut self, info: &RunInfo) -> Result<()> {
+        self.recorder.begin(info)?;
+        self.info = Some(*info);
+        Ok(())
+    }
+    #[inline]
+    fn record(&mut self, t: f64, c: &ContactState) {
+        self.recorder.record(&c.sample(t));
+    }
 }
 
 /// How the two contact forces are computed: the model's laws, or their linearisation about the

@@ -204,8 +204,8 @@ fn uncoupled_time_domain_is_the_vertical_solver() -> Result<()> {
     Ok(())
 }
 
-/// The observer of a lateral run sees its vertical contact at each report: the forces and the
-/// compression the run records at that sample, bit for bit.
+/// The observer of a lateral run sees its vertical contact at each report, and a recorder at
+/// every sample: the force and the compression the plain run records, bit for bit.
 #[test]
 fn the_observer_sees_the_contact() -> Result<()> {
     use std::ops::ControlFlow;
@@ -243,6 +243,22 @@ fn the_observer_sees_the_contact() -> Result<()> {
         assert!((c.compression_m - d).abs() <= 1e-12 * c.wheel_displacement_m.abs());
         assert!(c.force_n > 50e3 && c.rail_displacement_m > 1e-4);
     }
+    // a recorder keeps the same vertical contact
+    let full = solver.run_with(
+        &exc,
+        &settings,
+        wheelrail::solver::FullRecorder::default(),
+        &mut wheelrail::observe::Quiet,
+    )?;
+    assert_eq!(full.force_n(), run.vertical_force_n());
+    assert_eq!(full.compression_m(), run.compression_m());
+    let peaks = solver.run_with(
+        &exc,
+        &settings,
+        wheelrail::solver::PeakRecorder::default(),
+        &mut wheelrail::observe::Quiet,
+    )?;
+    assert_eq!(peaks.peak_force_n(), run.peak_vertical_force_n());
     Ok(())
 }
 
