@@ -40,6 +40,16 @@ pub(crate) fn quoted(text: &str) -> std::borrow::Cow<'_, str> {
     cut(text, MAX_QUOTED_CHARS)
 }
 
+/// A number as a short, readable text: as written (`2.5`, `-0.25`) between 10⁻³ and 10⁷ in
+/// magnitude and for 0, else in exponent form (`5e-324`, not its 324 digits).
+pub(crate) fn readable(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e7).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// Convenient alias used throughout the crate.
 pub type Result<T> = std::result::Result<T, Error>;
 

@@ -661,14 +661,14 @@ fn run_any(cx: &mut Cx, sc: &Scenario) {
     let Some(o) = cx.cancellable_with(
         "Scenario::run_any_observed",
         |d| sc.run_any_observed(d),
-        audit,
+        |r| audit(r.output()),
     ) else {
         return;
     };
     let non_finite_text = |t: &str| t.contains("NaN") || t.contains("inf");
     cx.call_with(
-        "Scenario::files",
-        || sc.files(&o),
+        "ScenarioRun::files",
+        || o.files(),
         |files| {
             let bad = files
                 .iter()
@@ -680,11 +680,11 @@ fn run_any(cx: &mut Cx, sc: &Scenario) {
             }
         },
     );
-    let lines = sc.report(&o);
+    let lines = o.report();
     if lines.iter().any(|l| non_finite_text(l)) {
         cx.find(
             crate::cx::Kind::NonFinite,
-            "Scenario::report",
+            "ScenarioRun::report",
             lines.join(" / "),
         );
     }

@@ -179,6 +179,16 @@ fn bar(total: u64, what: &str) -> ProgressBar {
     b
 }
 
+/// A number as a short text: as written between 10⁻³ and 10⁷ in magnitude and for 0, else in
+/// exponent form (a limit of 1e-300 s is not printed with its 300 digits).
+fn readable(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e7).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// The progress of one run (a fit, then the time steps) on a bar, stopped at the time limit
 /// (`--time-limit-s`) if one is given.
 struct RunBar {
@@ -197,7 +207,10 @@ impl RunBar {
             if !(t.is_finite() && t > 0.0) {
                 return Err(Failure(
                     2,
-                    format!("--time-limit-s {t}: must be a positive number of seconds"),
+                    format!(
+                        "--time-limit-s {}: must be a positive number of seconds",
+                        readable(t)
+                    ),
                 ));
             }
         }
@@ -218,8 +231,9 @@ impl RunBar {
                 Err(Failure(
                     1,
                     format!(
-                        "error: stopped at the time limit of {t} s (--time-limit-s), the {task} \
-                         at {done} of {total}; nothing written"
+                        "error: stopped at the time limit of {} s (--time-limit-s), the {task} \
+                         at {done} of {total}; nothing written",
+                        readable(t)
                     ),
                 ))
             }
@@ -286,7 +300,7 @@ fn run(command: Command) -> Result<(), Failure> {
 }
 
 /// `wheelrail run`: one scenario, whatever its configuration (one wheel, several, lateral
-/// coupling): the files of [`Scenario::files`], the warnings, and [`Scenario::report`].
+/// coupling): the files of `ScenarioRun::files`, the warnings, and `ScenarioRun::report`.
 fn run_scenario(scenario: &Path, out: &Path, time_limit_s: Option<f64>) -> Result<(), Failure> {
     let mut progress = RunBar::new(time_limit_s)?;
     let s = Scenario::from_file(scenario).map_err(|e| file_error(scenario, "invalid", e))?;
@@ -294,14 +308,14 @@ fn run_scenario(scenario: &Path, out: &Path, time_limit_s: Option<f64>) -> Resul
     std::fs::create_dir_all(out).map_err(|e| file_error(out, "cannot create", e))?;
     let o = s.run_any_observed(&mut progress);
     let o = progress.finish(o)?;
-    for (name, text) in s.files(&o).map_err(computation)? {
+    for (name, text) in o.files().map_err(computation)? {
         write(&out.join(name), &text)?;
     }
     for d in o.diagnostics() {
         note!("warning: {d}");
     }
-    let report = s.report(&o);
-    match o {
+    let report = o.report();
+    match o.output() {
         AnyOutput::WheelSet(_) => {
             for line in report {
                 say!("{line}");

@@ -344,10 +344,14 @@ impl Scenario {
                 "synthesised samples",
             )?)
             .seed(seed)
-            .build()?;
+            .build()
+            .map_err(|e| e.renamed("samples", "settings.duration_s"))?;
         diagnostics.extend(diagnostics::band_coverage(&spec, v, self.s.bands)?);
+        let history = spec
+            .synthesize(&s)
+            .map_err(|e| e.renamed("samples", "settings.duration_s"))?;
         Ok(Built {
-            excitation: AnyExcitation::History(spec.synthesize(&s)?),
+            excitation: AnyExcitation::History(history),
             spectrum: Some(spec),
             diagnostics,
             origin_s: 0.0,

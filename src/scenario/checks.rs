@@ -118,8 +118,17 @@ fn check_track(s: &ScenarioSpec) -> Result<()> {
     Ok(())
 }
 
-/// The outputs the scenario's excitation and track can give.
+/// The outputs the scenario's excitation and track can give; the summary's bands resolved by
+/// the recorded record (every band holds a line of its spectrum, the highest lies below the
+/// Nyquist frequency).
 fn check_outputs(s: &ScenarioSpec) -> Result<()> {
+    crate::spectrum::check_bands_resolved_as(
+        "settings.duration_s",
+        usize::try_from(s.settings.recorded_samples()).unwrap_or(usize::MAX),
+        s.settings.sample_rate_hz(),
+        s.bands,
+    )
+    .map_err(|e| e.renamed("sample_rate_hz", "settings.sample_rate_hz"))?;
     let o = &s.outputs;
     if o.advice && !s.excitation.is_spectrum() {
         return Err(Error::input(

@@ -1,6 +1,6 @@
 //! One path from a scenario to its outputs whatever its configuration: [`Scenario::run_any`]
-//! runs one wheel, a wheel set or a lateral coupling, and [`Scenario::files`] and
-//! [`Scenario::report`] give what `wheelrail run` writes and prints.
+//! runs one wheel, a wheel set or a lateral coupling, and [`ScenarioRun::files`] and
+//! [`ScenarioRun::report`] give what `wheelrail run` writes and prints.
 
 use super::*;
 
@@ -14,6 +14,33 @@ pub enum AnyOutput {
     WheelSet(WheelSetOutput),
     /// One wheel with lateral coupling ([`Scenario::run_lateral`]).
     Lateral(LateralOutput),
+}
+
+/// A finished run of a scenario ([`Scenario::run_any`]): its output, with what the scenario
+/// said of its files (the time history or not) and its preload, so that the files and the report
+/// are those of the scenario that ran.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioRun {
+    output: AnyOutput,
+    preload_n: f64,
+    time_history: bool,
+}
+
+impl ScenarioRun {
+    /// The run's output.
+    pub fn output(&self) -> &AnyOutput {
+        &self.output
+    }
+
+    /// The run's output, by value.
+    pub fn into_output(self) -> AnyOutput {
+        self.output
+    }
+
+    /// Every warning of the run.
+    pub fn diagnostics(&self) -> Vec<Diagnostic> {
+        self.output.diagnostics()
+    }
 }
 
 impl AnyOutput {
@@ -39,16 +66,16 @@ impl Scenario {
     /// ```
     /// use wheelrail::scenario::{AnyOutput, Scenario};
     /// let s = Scenario::from_json(include_str!("../../docs/scenario_bogie.json"))?;
-    /// let o = s.run_any()?;
-    /// assert!(matches!(o, AnyOutput::WheelSet(_)));
-    /// let names: Vec<String> = s.files(&o)?.into_iter().map(|(name, _)| name).collect();
+    /// let run = s.run_any()?;
+    /// assert!(matches!(run.output(), AnyOutput::WheelSet(_)));
+    /// let names: Vec<String> = run.files()?.into_iter().map(|(name, _)| name).collect();
     /// assert_eq!(names, ["time_history.csv", "summary.json", "force_bands_wheel_0.csv", "force_bands_wheel_1.csv"]);
     /// # Ok::<(), wheelrail::Error>(())
     /// ```
     ///
     /// # Errors
     /// As the run of the configuration.
-    pub fn run_any(&self) -> Result<AnyOutput> {
+    pub fn run_any(&self) -> Result<ScenarioRun> {
         self.run_any_observed(&mut Quiet)
     }
 
@@ -57,17 +84,23 @@ impl Scenario {
     ///
     /// # Errors
     /// As [`Scenario::run_any`]; [`Error::Cancelled`].
-    pub fn run_any_observed<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<AnyOutput> {
-        if self.s.wheels.is_some() {
-            self.run_wheel_set_observed(observer)
-                .map(AnyOutput::WheelSet)
+    pub fn run_any_observed<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<ScenarioRun> {
+        let output = if self.s.wheels.is_some() {
+            AnyOutput::WheelSet(self.run_wheel_set_observed(observer)?)
         } else if self.s.lateral.is_some() {
-            self.run_lateral_observed(observer).map(AnyOutput::Lateral)
+            AnyOutput::Lateral(self.run_lateral_observed(observer)?)
         } else {
-            self.run_observed(observer).map(AnyOutput::Single)
-        }
+            AnyOutput::Single(self.run_observed(observer)?)
+        };
+        Ok(ScenarioRun {
+            output,
+            preload_n: self.s.settings.preload_n(),
+            time_history: self.s.outputs.time_history,
+        })
     }
+}
 
+impl ScenarioRun {
     /// The files of a run of this scenario, `(name, contents)` in the order `wheelrail run`
     /// writes them: `time_history.csv` (unless `outputs.time_history` is false), `summary.json`,
     /// and the band spectra and results the configuration and the outputs give (one wheel:
@@ -78,12 +111,12 @@ impl Scenario {
     ///
     /// # Errors
     /// A result that cannot be written as JSON.
-    pub fn files(&self, output: &AnyOutput) -> Result<Vec<(String, String)>> {
+    pub fn files(&self) -> Result<Vec<(String, String)>> {
         use crate::csv::band_spectrum_to_csv as bands;
         let mut files = Vec::new();
         let mut add = |name: &str, text: String| files.push((name.to_string(), text));
-        let history = self.s.outputs.time_history;
-        match output {
+        let history = self.time_history;
+        match &self.output {
             AnyOutput::Single(o) => {
                 if history {
                     add(
@@ -144,8 +177,8 @@ impl Scenario {
     /// coupling one line (peak force, also as a multiple of the preload `W`, minimum force,
     /// contact lost, and the sound power level or the lateral force), for a wheel set one line
     /// per wheel.
-    pub fn report(&self, output: &AnyOutput) -> Vec<String> {
-        let w = self.s.settings.preload_n();
+    pub fn report(&self) -> Vec<String> {
+        let w = self.preload_n;
         let line = |peak: f64, min: f64, lost: f64| {
             format!(
                 "peak force {peak:.1} N ({:.3} W), minimum {min:.1} N, contact lost {:.2} % of the time",
@@ -153,7 +186,7 @@ impl Scenario {
                 100.0 * lost
             )
         };
-        match output {
+        match &self.output {
             AnyOutput::Single(o) => {
                 let sm = o.summary();
                 let lwa = sm
@@ -174,8 +207,10 @@ impl Scenario {
                 .iter()
                 .zip(o.summary().offsets_m())
                 .map(|(s, x)| {
+                    let sign = if x.is_sign_negative() { "" } else { "+" };
                     format!(
-                        "wheel at {x:+} m: {}",
+                        "wheel at {sign}{} m: {}",
+                        crate::error::readable(*x),
                         line(s.peak_force_n(), s.min_force_n(), s.contact_loss_fraction())
                     )
                 })

@@ -407,7 +407,10 @@ impl Sweep {
             indices.len(),
             observer,
             || (),
-            |(), j| self.run_point_on(indices[j], &mut PollSweep(observer), &shared),
+            |(), j| {
+                self.run_point_on(indices[j], &mut PollSweep(observer), &shared)
+                    .map_err(|e| e.renamed("index", &format!("indices[{j}]")))
+            },
         )
     }
 

@@ -565,6 +565,7 @@ impl Recorder for PeakRecorder {
 /// assert!((full.levels_db()[2] - levels[2]).abs() < 0.01);
 /// # Ok::<(), wheelrail::Error>(())
 /// ```
+#[derive(Clone)]
 pub struct BandRecorder {
     bands: BandSet,
     segment: usize,

@@ -627,6 +627,11 @@ fn time_limit_stops_a_run() {
         "{err}"
     );
     assert!(!dir.join("out/summary.json").exists());
+    // an extreme limit is quoted in exponent form, not with its 300 digits
+    let out = run(&dir, "1e-300");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("time limit of 1e-300 s"), "{err}");
     for bad in ["0", "-1", "nan", "inf", "abc"] {
         let out = run(&dir, bad);
         let err = String::from_utf8_lossy(&out.stderr);

@@ -355,6 +355,24 @@ mod time_domain {
         let run = solver.run(&ex, &st)?;
         let full = solver.run_with(&ex, &st, FullRecorder::default(), &mut Quiet)?;
         let peaks = solver.run_with(&ex, &st, PeakRecorder::default(), &mut Quiet)?;
+        // a streaming band recorder per wheel: each wheel's bands hold its force record's
+        // fluctuation (the total mean square equals the record's, by Parseval)
+        let bands = wheelrail::spectrum::BandSet::new(100.0, 1000.0)?;
+        let streamed = solver.run_with(
+            &ex,
+            &st,
+            wheelrail::solver::BandRecorder::new(bands, 1024)?,
+            &mut Quiet,
+        )?;
+        assert_eq!(streamed.len(), 3);
+        for (i, b) in streamed.iter().enumerate() {
+            let levels = b.spectrum().levels_db();
+            assert!(
+                levels.iter().all(|l| l.is_finite()),
+                "wheel {i}: {levels:?}"
+            );
+            assert_eq!(b.summary().peak_force_n(), run.peak_force_n(i));
+        }
         assert_eq!((full.len(), peaks.len()), (3, 3));
         for (i, sim) in full.iter().enumerate() {
             assert_eq!(sim.force_n(), run.force_n(i), "wheel {i}");

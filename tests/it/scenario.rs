@@ -1011,11 +1011,11 @@ fn one_path_for_every_configuration() {
         .replace("\"low_hz\": 50.0", "\"low_hz\": 100.0");
     let single = Scenario::from_json(SAMPLE).unwrap();
     let o = single.run_any().unwrap();
-    let AnyOutput::Single(ref one) = o else {
+    let AnyOutput::Single(one) = o.output() else {
         panic!("{o:?}")
     };
     assert_eq!(*one, single.run().unwrap());
-    let files = single.files(&o).unwrap();
+    let files = o.files().unwrap();
     let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(
         names,
@@ -1033,17 +1033,17 @@ fn one_path_for_every_configuration() {
         files[0].1,
         wheelrail::csv::time_history_to_csv(one.simulation())
     );
-    let report = single.report(&o);
+    let report = o.report();
     assert_eq!(report.len(), 1);
     assert!(report[0].starts_with(&format!("peak force {:.1} N", one.summary().peak_force_n())));
 
     let bogie = Scenario::from_json(&no_history(BOGIE)).unwrap();
     let o = bogie.run_any().unwrap();
-    let AnyOutput::WheelSet(ref set) = o else {
+    let AnyOutput::WheelSet(set) = o.output() else {
         panic!("{o:?}")
     };
     assert_eq!(*set, bogie.run_wheel_set().unwrap());
-    let files = bogie.files(&o).unwrap();
+    let files = o.files().unwrap();
     let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(
         names,
@@ -1057,15 +1057,15 @@ fn one_path_for_every_configuration() {
         files[2].1,
         band_spectrum_to_csv(set.summaries()[1].force_spectrum())
     );
-    assert_eq!(bogie.report(&o).len(), 2);
+    assert_eq!(o.report().len(), 2);
 
     let lat = Scenario::from_json(&lateral).unwrap();
     let o = lat.run_any().unwrap();
-    let AnyOutput::Lateral(ref l) = o else {
+    let AnyOutput::Lateral(l) = o.output() else {
         panic!("{o:?}")
     };
     assert_eq!(*l, lat.run_lateral().unwrap());
-    let files = lat.files(&o).unwrap();
+    let files = o.files().unwrap();
     let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(
         names,
@@ -1081,5 +1081,37 @@ fn one_path_for_every_configuration() {
         files[3].1,
         band_spectrum_to_csv(l.summary().lateral_force_spectrum())
     );
-    assert!(lat.report(&o)[0].contains("peak lateral force"));
+    assert!(o.report()[0].contains("peak lateral force"));
+}
+
+/// Errors of a run name the scenario's field, not an internal one: a record too short for the
+/// lowest band (`settings.duration_s`, refused when read), a synthesised roughness too long for
+/// one FFT (`settings.duration_s`), a sweep index beyond the sweep (`indices[j]`); a report
+/// quotes an extreme offset in exponent form.
+#[test]
+fn run_errors_name_the_scenario_field() {
+    use wheelrail::observe::Quiet;
+    let short = LATERAL.replace("\"duration_s\": 0.1", "\"duration_s\": 0.05");
+    let e = named(Scenario::from_json(&short).unwrap_err());
+    assert!(
+        e.contains("settings.duration_s") && e.contains("50 Hz band"),
+        "{e}"
+    );
+    let long = SAMPLE.replace("\"duration_s\": 0.5", "\"duration_s\": 120.0");
+    let e = named(Scenario::from_json(&long).unwrap().run().unwrap_err());
+    assert!(e.contains("settings.duration_s"), "{e}");
+    let sw = from_json_str::<wheelrail::scenario::Sweep>(&format!(
+        "{{\"scenario\": {SAMPLE}, \"loads_n\": [5e4, 6e4]}}"
+    ))
+    .unwrap();
+    let e = named(sw.run_observed(&[1, 999], &Quiet).unwrap_err());
+    assert!(e.contains("indices[1]"), "{e}");
+    let tiny = BOGIE.replace("[0.0, -2.5]", "[5e-324, -2.5]");
+    let run = Scenario::from_json(&tiny).unwrap().run_any().unwrap();
+    let report = run.report();
+    assert!(
+        report[0].starts_with("wheel at +5e-324 m: peak force"),
+        "{report:?}"
+    );
+    assert!(report.iter().all(|l| l.len() < 200), "{report:?}");
 }
