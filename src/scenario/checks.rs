@@ -112,7 +112,7 @@ fn check_track(s: &ScenarioSpec) -> Result<()> {
                 1e6,
             )?;
         }
-        TrackConfig::MovingLoadRail(b) => check_moving_load_rail(&s, b)?,
+        TrackConfig::MovingLoadRail(b) => check_moving_load_rail(s, b)?,
         _ => {}
     }
     Ok(())

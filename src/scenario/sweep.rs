@@ -27,6 +27,8 @@ pub struct SweepSpec {
 /// What a sweep's points share, built (fitted) once before they run: the track with its fit's
 /// report, or a lateral scenario's track with its three fits' reports (a moving-load rail is
 /// built at each point's speed).
+// one per sweep, built once and borrowed by every point: its size does not matter
+#[allow(clippy::large_enum_variant)]
 pub(super) enum Shared {
     None,
     Track(Result<(AnyTrack, Option<FitReport>)>),
