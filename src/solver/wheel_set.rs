@@ -204,7 +204,7 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
     /// its own copy of `recorder` (a [`FullRecorder`](super::FullRecorder) keeps each wheel's
     /// whole [`Simulation`](super::Simulation), a [`PeakRecorder`](super::PeakRecorder) its
     /// peaks in constant memory, a [`BandRecorder`](super::BandRecorder) its band spectrum as it
-    /// runs): the outputs in the order of the wheels. Each wheel's [`Sample`] holds the rail's
+    /// runs): the outputs in the order of the wheels. Each wheel's [`Sample`](crate::observe::Sample) holds the rail's
     /// displacement under it, the wheel's at its contact, its excitation, compression and force
     /// (the force [`WheelSetSolver::run`] records, bit for bit).
     ///
