@@ -279,9 +279,10 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         settings: &RunSettings,
         observer: &mut O,
     ) -> Result<LateralRun> {
+        // its rate and start are set, its channels allocated, when the run begins
         let mut run = LateralRun {
-            sample_rate_hz: settings.sample_rate_hz(),
-            start_time_s: settings.settling_samples() as f64 * (1.0 / settings.sample_rate_hz()),
+            sample_rate_hz: 0.0,
+            start_time_s: 0.0,
             vertical_force_n: Vec::new(),
             lateral_force_n: Vec::new(),
             compression_m: Vec::new(),
@@ -309,26 +310,21 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         recorder: R,
         observer: &mut O,
     ) -> Result<R::Output> {
-        let mut keep = Recorded {
-            recorder,
-            info: None,
-        };
-        let stats = self.drive(excitation, settings, observer, &mut keep)?;
-        match keep.info {
-            Some(info) => keep.recorder.finish(&info, stats),
-            None => Err(Error::input("recorder", "was never begun")),
-        }
+        let mut keep = Recorded(recorder);
+        let (stats, info) = self.drive(excitation, settings, observer, &mut keep)?;
+        keep.0.finish(&info, stats)
     }
 
     /// The run: the checks, the coupled system, the plan, `keep`'s beginning and the sample
-    /// loop, each recorded contact state handed to `keep`.
+    /// loop, each recorded contact state handed to `keep`; the integrator's work and the run's
+    /// information (as `keep` was begun with).
     fn drive<E: Excitation + ?Sized, O: Observer + ?Sized, K: Keep>(
         &self,
         excitation: &E,
         settings: &RunSettings,
         observer: &mut O,
         keep: &mut K,
-    ) -> Result<crate::integrate::StepStats> {
+    ) -> Result<(crate::integrate::StepStats, RunInfo)> {
         let w = settings.preload_n();
         let wc = self.creep.preload_n();
         if !((w - wc).abs() <= 1e-9 * wc) {
@@ -347,7 +343,8 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         sys.max_rate = sys.max_rate()?;
         let plan = crate::solver::checked_plan(&self.integrator, &sys, settings)?;
         let mut y = sys.rest_state();
-        keep.begin(&RunInfo::new(fs, w, n_rec, n_settle as f64 * dt))?;
+        let info = RunInfo::new(fs, w, n_rec, n_settle as f64 * dt);
+        keep.begin(&info)?;
         crate::solver::sample_loop(
             &sys,
             &self.integrator,
@@ -374,6 +371,7 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
                 Ok(())
             },
         )
+        .map(|stats| (stats, info))
     }
 }
 
@@ -492,6 +490,8 @@ impl Keep for LateralRun {
         ] {
             *v = Vec::with_capacity(n);
         }
+        self.sample_rate_hz = info.sample_rate_hz;
+        self.start_time_s = info.start_time_s;
         Ok(())
     }
     #[inline]
@@ -505,20 +505,15 @@ impl Keep for LateralRun {
 }
 
 /// A caller's recorder of the vertical contact ([`LateralSolver::run_with`]).
-struct Recorded<R> {
-    recorder: R,
-    info: Option<RunInfo>,
-}
+struct Recorded<R>(R);
 
 impl<R: Recorder> Keep for Recorded<R> {
     fn begin(&mut self, info: &RunInfo) -> Result<()> {
-        self.recorder.begin(info)?;
-        self.info = Some(*info);
-        Ok(())
+        self.0.begin(info)
     }
     #[inline]
     fn record(&mut self, t: f64, c: &ContactState) {
-        self.recorder.record(&c.sample(t));
+        self.0.record(&c.sample(t));
     }
 }
 

@@ -191,13 +191,14 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         settings: &RunSettings,
         observer: &mut O,
     ) -> Result<WheelSetRun> {
-        let mut forces = ForceColumns(Vec::new());
-        self.drive(excitations, settings, observer, &mut forces)?;
-        Ok(WheelSetRun {
-            sample_rate_hz: settings.sample_rate_hz(),
-            start_time_s: settings.settling_samples() as f64 * (1.0 / settings.sample_rate_hz()),
-            forces_n: forces.0,
-        })
+        // its rate and start are set, its force columns allocated, when the run begins
+        let mut run = WheelSetRun {
+            sample_rate_hz: 0.0,
+            start_time_s: 0.0,
+            forces_n: Vec::new(),
+        };
+        self.drive(excitations, settings, observer, &mut run)?;
+        Ok(run)
     }
 
     /// Runs the wheels as [`WheelSetSolver::run_observed`] does, each wheel's contact kept by
@@ -239,31 +240,25 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         recorder: R,
         observer: &mut O,
     ) -> Result<Vec<R::Output>> {
-        let mut per_wheel = PerWheel {
-            recorders: vec![recorder; self.offsets_m.len()],
-            info: None,
-        };
-        let stats = self.drive(excitations, settings, observer, &mut per_wheel)?;
-        let info = per_wheel.info;
+        let mut per_wheel = PerWheel(vec![recorder; self.offsets_m.len()]);
+        let (stats, info) = self.drive(excitations, settings, observer, &mut per_wheel)?;
         per_wheel
-            .recorders
+            .0
             .into_iter()
-            .map(|r| match &info {
-                Some(info) => r.finish(info, stats),
-                None => Err(Error::input("recorder", "was never begun")),
-            })
+            .map(|r| r.finish(&info, stats))
             .collect()
     }
 
     /// The run: the checks, the coupled system, the plan, `keep`'s beginning, the static state
-    /// and the sample loop, each recorded sample's forces handed to `keep`.
+    /// and the sample loop, each recorded sample's forces handed to `keep`; the integrator's
+    /// work and the run's information (as `keep` was begun with).
     fn drive<O: Observer + ?Sized, K: Keep>(
         &self,
         excitations: &[&dyn Excitation],
         settings: &RunSettings,
         observer: &mut O,
         keep: &mut K,
-    ) -> Result<StepStats> {
+    ) -> Result<(StepStats, RunInfo)> {
         let n = self.offsets_m.len();
         validate::same_len("excitations", excitations.len(), n)?;
         let fs = settings.sample_rate_hz();
@@ -286,10 +281,8 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         }
         let sys = self.system(excitations, settings.preload_n())?;
         let plan = super::checked_plan(&self.integrator, &sys, settings)?;
-        keep.begin(
-            &RunInfo::new(fs, settings.preload_n(), n_rec, n_settle as f64 * dt),
-            n,
-        )?;
+        let info = RunInfo::new(fs, settings.preload_n(), n_rec, n_settle as f64 * dt);
+        keep.begin(&info, n)?;
         let mut y = self.static_state(&sys, excitations)?;
         let mut f = [0.0; MAX_WHEELS];
         super::sample_loop(
@@ -323,6 +316,7 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
                 Ok(())
             },
         )
+        .map(|stats| (stats, info))
     }
 
     /// The coupled system of the rail and the wheels under the preload `w`, N, its states
@@ -445,10 +439,8 @@ trait Keep {
     );
 }
 
-/// Each wheel's force ([`WheelSetRun`]).
-struct ForceColumns(Vec<Vec<f64>>);
-
-impl Keep for ForceColumns {
+/// Each wheel's force.
+impl Keep for WheelSetRun {
     fn begin(&mut self, info: &RunInfo, wheels: usize) -> Result<()> {
         let n_rec = info.recorded_samples;
         crate::limits::check(
@@ -457,7 +449,9 @@ impl Keep for ForceColumns {
             crate::limits::MAX_RECORDED_SAMPLES,
             "recorded samples",
         )?;
-        self.0 = vec![Vec::with_capacity(n_rec as usize); wheels];
+        self.forces_n = vec![Vec::with_capacity(n_rec as usize); wheels];
+        self.sample_rate_hz = info.sample_rate_hz;
+        self.start_time_s = info.start_time_s;
         Ok(())
     }
     #[inline]
@@ -468,24 +462,20 @@ impl Keep for ForceColumns {
         _: &[f64],
         f: &[f64],
     ) {
-        for (rec, v) in self.0.iter_mut().zip(f) {
+        for (rec, v) in self.forces_n.iter_mut().zip(f) {
             rec.push(*v);
         }
     }
 }
 
 /// One recorder per wheel ([`WheelSetSolver::run_with`]).
-struct PerWheel<R> {
-    recorders: Vec<R>,
-    info: Option<RunInfo>,
-}
+struct PerWheel<R>(Vec<R>);
 
 impl<R: Recorder> Keep for PerWheel<R> {
     fn begin(&mut self, info: &RunInfo, _: usize) -> Result<()> {
-        for r in &mut self.recorders {
+        for r in &mut self.0 {
             r.begin(info)?;
         }
-        self.info = Some(*info);
         Ok(())
     }
     #[inline]
@@ -496,7 +486,7 @@ impl<R: Recorder> Keep for PerWheel<R> {
         y: &[f64],
         f: &[f64],
     ) {
-        for (i, (r, fi)) in self.recorders.iter_mut().zip(f).enumerate() {
+        for (i, (r, fi)) in self.0.iter_mut().zip(f).enumerate() {
             r.record(&sys.sample(i, t, y, *fi));
         }
     }
@@ -524,13 +514,28 @@ impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
     /// its contact, its excitation and compression.
     fn sample(&self, i: usize, t: f64, y: &[f64], force_n: f64) -> crate::observe::Sample {
         let (z, ws) = y.split_at(self.n_rail);
-        let x_r = self.rail.displacement_at(self.x0[i] + self.speed * t, z);
+        let (_, x_r, x_w, r, d) = self.geometry(i, t, z, ws);
+        crate::observe::Sample::new(t, force_n, d, x_w, x_r, r)
+    }
+
+    /// Where wheel `i` is at time `t` for the rail's states `z` and the wheels' `ws`: its
+    /// position along the rail, the rail's displacement there, the wheel's at its contact, its
+    /// excitation and compression.
+    #[inline(always)]
+    fn geometry(&self, i: usize, t: f64, z: &[f64], ws: &[f64]) -> (f64, f64, f64, f64, f64) {
+        let x = self.x0[i] + self.speed * t;
+        let x_r = self.rail.displacement_at(x, z);
         let x_w = self
             .wheel
             .output(&ws[i * self.n_wheel..(i + 1) * self.n_wheel]);
         let r = self.excitations[i].displacement_m(t);
-        let d = crate::solver::coupled::compression_m(x_w, x_r, r);
-        crate::observe::Sample::new(t, force_n, d, x_w, x_r, r)
+        (
+            x,
+            x_r,
+            x_w,
+            r,
+            crate::solver::coupled::compression_m(x_w, x_r, r),
+        )
     }
 
     /// The contact forces at time `t` for the state `y`.
@@ -542,16 +547,7 @@ impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
         }
         let (z, ws) = y.split_at(self.n_rail);
         for (i, fi) in f.iter_mut().enumerate() {
-            let x = self.x0[i] + self.speed * t;
-            let x_r = self.rail.displacement_at(x, z);
-            let x_w = self
-                .wheel
-                .output(&ws[i * self.n_wheel..(i + 1) * self.n_wheel]);
-            let d = crate::solver::coupled::compression_m(
-                x_w,
-                x_r,
-                self.excitations[i].displacement_m(t),
-            );
+            let (x, _, _, _, d) = self.geometry(i, t, z, ws);
             let c = self.rail.residual_compliance_m_per_n(x);
             *fi = if d.is_nan() {
                 f64::NAN
