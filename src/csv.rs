@@ -203,7 +203,7 @@ pub fn roughness_spectrum_to_csv(spectrum: &RoughnessSpectrum) -> String {
 /// # Errors
 /// A missing column, a cell that is not a finite number, no rows, more rows than
 /// [`MAX_FFT_SAMPLES`](crate::limits::MAX_FFT_SAMPLES) (refused as that row is reached; the
-/// work is linear in the text, about 0.2 µs per row: 1.5 s for the 2²³ rows of a 313 MB file).
+/// work is linear in the text, about 0.2 µs per row).
 pub fn profile_from_csv(text: &str) -> Result<(Vec<f64>, Vec<f64>)> {
     let (which, cols) = columns(
         text,

@@ -16,9 +16,9 @@
 //! | [`MAX_TOTAL_STEPS`] | 2³⁶ ≈ 6.9e10 | integrator steps of one run |
 //! | [`MAX_SUBSTEPS`] | 10⁴ | RK4 substeps per output sample |
 //! | [`MAX_INTERVAL_CONTACT_WORK`] | 2²⁵ ≈ 3.4e7 | contact-law work (forces × the law's evaluation cost) within one output interval of a time-domain run, the stretch it cannot be cancelled in (about 0.6 s of mattress cells) |
-//! | [`MAX_SYNTHESIS_SAMPLES`] | 2²³ ≈ 8.4e6 | samples of a synthesised roughness history (82 s at 102.4 kHz) |
-//! | [`MAX_FFT_SAMPLES`] | 2²³ ≈ 8.4e6 | length of one FFT (synthesis, band analysis of a record) whose prime factors are ≤ 7 |
-//! | [`MAX_FFT_SAMPLES_OTHER`] | 2²¹ ≈ 2.1e6 | length of one FFT with a larger prime factor (radix-11 and -13 passes, or Bluestein's algorithm for larger primes: several times slower per sample) |
+//! | [`MAX_SYNTHESIS_SAMPLES`] | 2²² ≈ 4.2e6 | samples of a synthesised roughness history (41 s at 102.4 kHz, 128 s at 32.768 kHz) |
+//! | [`MAX_FFT_SAMPLES`] | 2²² ≈ 4.2e6 | length of one FFT (synthesis, band analysis of a record) whose prime factors are ≤ 7 (an FFT cannot be cancelled part-way, and a cancellable call may run one: a synthesis of 2²³ samples took most of a second) |
+//! | [`MAX_FFT_SAMPLES_OTHER`] | 2¹⁹ ≈ 5.2e5 | length of one FFT with a larger prime factor (radix-11 and -13 passes, or Bluestein's algorithm for larger primes: many times slower per sample, and an FFT cannot be cancelled part-way; the error names the nearest length without such a factor) |
 //! | [`MAX_PROFILE_SAMPLES`] | 2²² ≈ 4.2e6 | samples of a defect or measured profile (420 m at 0.1 mm) |
 //! | [`MIN_BAND_INDEX`], [`MAX_BAND_INDEX`] | −60, 60 | one-third-octave bands from 1 mHz to 1 GHz |
 //! | [`MAX_SPECTRUM_ENTRIES`] | 10⁴ | entries of a roughness spectrum or a receptance table |
@@ -138,12 +138,17 @@ pub const MAX_INTERVAL_CONTACT_WORK: u64 = 1 << 25;
 /// Samples of a synthesised roughness time history or profile.
 pub const MAX_SYNTHESIS_SAMPLES: usize = MAX_FFT_SAMPLES;
 /// Length of one Fourier transform (a synthesis, a band analysis of a record) whose prime factors
-/// are all at most 7 — the lengths the FFT handles fastest.
-pub const MAX_FFT_SAMPLES: usize = 1 << 23;
+/// are all at most 7 — the lengths the FFT handles fastest. An FFT cannot be cancelled part-way
+/// and runs inside cancellable calls (a scenario synthesises its roughness and transforms its
+/// record), so one must take well under the second such a call may take to stop: a synthesis of
+/// 2²³ samples (plans, phases, transform) took most of a second, 2²² half of it.
+pub const MAX_FFT_SAMPLES: usize = 1 << 22;
 /// Length of one Fourier transform with a prime factor above 7: the FFT's radix-11 and -13
-/// passes, and Bluestein's algorithm for larger primes, cost several times more per sample (a
-/// length of 13⁶ ≈ 4.8e6 takes longer than one of 2²³).
-pub const MAX_FFT_SAMPLES_OTHER: usize = 1 << 21;
+/// passes, and Bluestein's algorithm for larger primes, cost many times more per sample (planning
+/// and running a prime length near 2²¹ takes longer than a length of 2²³, and an FFT cannot be
+/// cancelled part-way, so such lengths stop at 2¹⁹). The error refusing a length for its factors
+/// names the next length without them, [`fft_friendly_len`].
+pub const MAX_FFT_SAMPLES_OTHER: usize = 1 << 19;
 /// Samples of a defect or measured profile, and of the excitations built from them.
 pub const MAX_PROFILE_SAMPLES: usize = 1 << 22;
 /// Lowest one-third-octave band index (mid-band 1 mHz).
@@ -232,12 +237,50 @@ pub(crate) fn check_fft_len(name: &str, n: usize) -> Result<usize> {
     } else {
         MAX_FFT_SAMPLES_OTHER
     };
-    check(
-        name,
-        n,
-        limit,
-        "samples of one FFT (lengths with a prime factor above 7 are limited to 2^21)",
-    )
+    let what = if limit == MAX_FFT_SAMPLES {
+        "samples of one FFT"
+    } else {
+        "samples of one FFT with a prime factor above 7 (`limits::fft_friendly_len` gives the \
+         next length without one, admitted up to 2^22)"
+    };
+    check(name, n, limit, what)
+}
+
+/// The smallest length at least `n` whose prime factors are all at most 7 (2, 3, 5 and 7: the
+/// lengths the FFT handles fastest, admitted up to [`MAX_FFT_SAMPLES`]); `n` itself when it has
+/// no larger factor, 1 for 0, `None` when the answer does not fit a `usize`. The answer is below
+/// `2 n` (a power of two lies there).
+///
+/// ```
+/// use wheelrail::limits::fft_friendly_len;
+/// assert_eq!(fft_friendly_len(1_048_573), Some(1_048_576));
+/// assert_eq!(fft_friendly_len(1_000_001), Some(1_000_188));
+/// assert_eq!(fft_friendly_len(44_100), Some(44_100));
+/// assert_eq!(fft_friendly_len(usize::MAX), None);
+/// ```
+pub fn fft_friendly_len(n: usize) -> Option<usize> {
+    let n = n.max(1) as u128;
+    let mut best = n.next_power_of_two();
+    // every 7-smooth m in [n, 2n) is 2^a times an odd 7-smooth q < 2n: for each q, the least
+    // power of two that lifts it to n or above
+    let mut p7 = 1u128;
+    while p7 < 2 * n {
+        let mut p5 = p7;
+        while p5 < 2 * n {
+            let mut q = p5;
+            while q < 2 * n {
+                let mut m = q;
+                while m < n {
+                    m *= 2;
+                }
+                best = best.min(m);
+                q *= 3;
+            }
+            p5 *= 5;
+        }
+        p7 *= 7;
+    }
+    usize::try_from(best).ok()
 }
 
 /// Whether every prime factor of `n` is at most `p` (true for 0 and 1).
@@ -273,17 +316,25 @@ mod tests {
 
     #[test]
     fn fft_lengths_are_checked_by_their_cost() {
-        assert!(check_fft_len("n", 1 << 23).is_ok());
-        assert!(check_fft_len("n", (1 << 22) * 3 / 2).is_ok());
-        assert!(check_fft_len("n", 7usize.pow(8)).is_ok());
-        assert!(check_fft_len("n", (1 << 23) + 1).is_err());
-        // radix-11 and -13 passes are slow: 13^6 ≈ 4.8e6 is refused, 13^5·5 ≈ 1.9e6 is not
+        assert!(check_fft_len("n", 1 << 22).is_ok());
+        assert!(check_fft_len("n", 3 << 20).is_ok());
+        assert!(check_fft_len("n", 7usize.pow(7) * 5).is_ok());
+        assert!(check_fft_len("n", 7usize.pow(8)).is_err());
+        assert!(check_fft_len("n", (1 << 22) + 1).is_err());
+        assert!(check_fft_len("n", 1 << 23).is_err());
+        // radix-11 and -13 passes are slow: 13^5·5 ≈ 1.9e6 is refused, 13^5 ≈ 3.7e5 is not
         assert!(check_fft_len("n", 13usize.pow(6)).is_err());
-        assert!(check_fft_len("n", 13usize.pow(5) * 5).is_ok());
-        assert!(check_fft_len("n", 11 * (1 << 18)).is_err());
-        // 4194301 is prime: Bluestein's algorithm, limited to 2^21
-        assert!(check_fft_len("n", 4_194_301).is_err());
-        assert!(check_fft_len("n", 2_097_143).is_ok());
+        assert!(check_fft_len("n", 13usize.pow(5) * 5).is_err());
+        assert!(check_fft_len("n", 13usize.pow(5)).is_ok());
+        assert!(check_fft_len("n", 11 * (1 << 16)).is_err());
+        // 2097143 and 524287 are prime: Bluestein's algorithm, limited to 2^19
+        let e = check_fft_len("n", 2_097_143).unwrap_err();
+        assert!(
+            matches!(e, Error::TooLarge { ref name, .. } if name == "n"),
+            "{e}"
+        );
+        assert!(e.to_string().contains("fft_friendly_len"), "{e}");
+        assert!(check_fft_len("n", 524_287).is_ok());
         assert!(largest_prime_factor_at_most(2 * 3 * 5 * 7 * 11 * 13, 13));
         assert!(!largest_prime_factor_at_most(2 * 3 * 5 * 7 * 11, 7));
         assert!(!largest_prime_factor_at_most(17, 13));

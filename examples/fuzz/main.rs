@@ -33,7 +33,8 @@
 //!
 //! Before the cases, the limit probes run once: every call that cannot be cancelled at the largest
 //! sizes the [limits](wheelrail::limits) admit, and FFTs at the slowest admitted lengths (a prime
-//! near 2²¹); each must also stay within the CPU budget (findings from them show case
+//! near 2¹⁹); each must also stay within the CPU budget, and an FFT within the 1 s a cancellable
+//! call may take past its deadline, since it cannot be cancelled (findings from them show case
 //! 18446744073709551615).
 //!
 //! The `cli` family and a probe beside the cases run the `wheelrail` binary on every JSON block

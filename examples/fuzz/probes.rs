@@ -1,8 +1,9 @@
 //! The worst cases the limits admit, each run once: the largest accepted sizes of every call
 //! that cannot be cancelled, and the FFT lengths that are slowest per sample (large primes). Each
-//! must stay within the CPU budget of one call.
+//! must stay within the CPU budget of one call; an FFT, which runs uncancellable inside cancellable
+//! calls, within their grace past a deadline.
 
-use crate::cx::Cx;
+use crate::cx::{Cx, Kind, CANCEL_GRACE_S};
 use std::f64::consts::PI;
 use std::time::Instant;
 use wheelrail::contact::{ContactGeometry, Hertz};
@@ -33,6 +34,26 @@ fn largest_prime_at_most(mut n: usize) -> usize {
         n -= 1;
     }
     n
+}
+
+/// Runs `f`, an FFT at an admitted length, and reports it `slow` when it outlasts the grace a
+/// cancellable call has past its deadline: an FFT cannot be cancelled part-way, and scenario runs,
+/// studies and band recorders run one inside a cancellable call.
+fn within_grace<T>(cx: &mut Cx, name: &str, f: impl FnOnce(&mut Cx) -> T) -> T {
+    let t = Instant::now();
+    let r = f(cx);
+    let wall = t.elapsed().as_secs_f64();
+    if wall > CANCEL_GRACE_S {
+        cx.find(
+            Kind::Slow,
+            name,
+            format!(
+                "{wall:.2} s wall for one FFT, which runs uncancellable inside cancellable calls \
+                 (their grace past a deadline is {CANCEL_GRACE_S} s)"
+            ),
+        );
+    }
+    r
 }
 
 fn signal(n: usize) -> Vec<f64> {
@@ -70,7 +91,7 @@ pub fn run(cx: &mut Cx) -> Vec<(String, f64)> {
                     .samples(n)
                     .build();
                 if let Some(s) = cx.call("Synthesis::build", || s) {
-                    cx.call(name, || corrugated.synthesize(&s));
+                    within_grace(cx, name, |cx| cx.call(name, || corrugated.synthesize(&s)));
                 }
             },
         );
@@ -79,7 +100,9 @@ pub fn run(cx: &mut Cx) -> Vec<(String, f64)> {
             cx,
             format!("narrowband_mean_squares, {n} samples"),
             &mut |cx, name| {
-                cx.call_with(name, || narrowband_mean_squares(&x, 102_400.0), |_| vec![]);
+                within_grace(cx, name, |cx| {
+                    cx.call_with(name, || narrowband_mean_squares(&x, 102_400.0), |_| vec![])
+                });
             },
         );
         probe(
@@ -87,8 +110,10 @@ pub fn run(cx: &mut Cx) -> Vec<(String, f64)> {
             format!("BandSpectrum::from_signal, {n} samples"),
             &mut |cx, name| {
                 let b = BandSet::new(20.0, 20_000.0).expect("bands");
-                cx.call(name, || {
-                    BandSpectrum::from_signal(&x, 102_400.0, b, Reference::Force)
+                within_grace(cx, name, |cx| {
+                    cx.call(name, || {
+                        BandSpectrum::from_signal(&x, 102_400.0, b, Reference::Force)
+                    })
                 });
             },
         );

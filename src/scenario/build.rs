@@ -334,6 +334,13 @@ impl Scenario {
         let st = &self.s.settings;
         let v = self.s.speed_m_per_s;
         let n = (st.settling_samples() + st.recorded_samples()).max(2);
+        // a long synthesis whose length has a prime factor above 7 would be one slow FFT that
+        // cannot be cancelled: it is lengthened to the next length without one (the run uses
+        // its first `n` samples; shorter ones keep their length, and their histories)
+        let n = match n as usize {
+            m if m <= crate::limits::MAX_FFT_SAMPLES_OTHER || m > MAX_SYNTHESIS_SAMPLES => n,
+            m => crate::limits::fft_friendly_len(m).map_or(n, |f| f as u64),
+        };
         let s = Synthesis::builder()
             .speed_m_per_s(v)
             .sample_rate_hz(st.sample_rate_hz())

@@ -148,16 +148,23 @@ fn periodic_and_weighting_evaluations_are_finite_for_huge_arguments() {
     }
 }
 
-/// FFT lengths are limited by cost: a length with a prime factor above 7 (a prime length, or
-/// 13⁶, whose radix-13 passes took longer than the 2²³ samples of the limit) is limited more
-/// tightly.
+/// FFT lengths are limited by cost, since an FFT cannot be cancelled part-way: to 2²², and a
+/// length with a prime factor above 7 (a prime length, or 13⁶ and 13⁵·5, whose radix-13 passes
+/// are slow) more tightly, to 2¹⁹ (a prime near 2²¹ held an observed scenario run a second past
+/// its deadline: fuzz seed 403, case 90083).
 #[test]
 fn slow_fft_lengths_are_refused() {
-    for n in [4_194_301, 13usize.pow(6)] {
+    for n in [
+        1 << 23,
+        4_194_301,
+        2_097_143,
+        13usize.pow(6),
+        13usize.pow(5) * 5,
+    ] {
         let s = Synthesis::builder()
             .speed_m_per_s(30.0)
             .sample_rate_hz(102_400.0)
-            .samples(n); // a prime; 13⁶
+            .samples(n);
         too_large(s.build());
         match wheelrail::spectrum::narrowband_mean_squares(&vec![0.0; n], 1000.0) {
             Err(Error::TooLarge { name, .. }) => assert_eq!(name, "signal"),
@@ -167,13 +174,57 @@ fn slow_fft_lengths_are_refused() {
     let s = Synthesis::builder()
         .speed_m_per_s(30.0)
         .sample_rate_hz(102_400.0)
-        .samples(7usize.pow(8));
+        .samples(7usize.pow(7) * 5);
     assert!(s.build().is_ok());
     let s = Synthesis::builder()
         .speed_m_per_s(30.0)
         .sample_rate_hz(102_400.0)
         .samples(1 << 22);
     assert!(s.build().is_ok());
+}
+
+/// The replayed fuzz case: the guide's scenario recording 51.3 s at 32 768 Hz synthesised 1 684 275
+/// samples over settling and recording (3 × 5² × 17 × 1 321: Bluestein's algorithm, a second that
+/// cannot be cancelled). Its record of 1 680 998 samples (2 × 11 × 109 × 701) is now refused when read,
+/// naming the duration and one that is admitted. A record without a prime factor above 7 (60 s,
+/// 1 966 080 samples) whose settling makes the synthesis's length one with such a factor
+/// (1 969 357 = 13² × 43 × 271) has its synthesis lengthened to the next length without one.
+#[test]
+fn a_scenario_whose_fft_lengths_are_slow_is_lengthened_or_refused() {
+    use wheelrail::config::AnyExcitation;
+    use wheelrail::limits::fft_friendly_len;
+    use wheelrail::scenario::Scenario;
+    let sample = include_str!("../../docs/scenario.json");
+    let with = |d: f64| sample.replace("\"duration_s\": 0.5", &format!("\"duration_s\": {d}"));
+    let text = Scenario::from_json(&with(51.3)).unwrap_err().to_string();
+    assert!(text.contains("`settings.duration_s` = 5.13e1"), "{text}");
+    let duration: f64 = text
+        .split("a duration of ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("no admitted duration in: {text}"));
+    let samples = (duration * 32768.0).round() as usize;
+    assert!(samples > 1_680_998, "{text}");
+    assert_eq!(fft_friendly_len(samples), Some(samples), "{text}");
+    assert!(Scenario::from_json(&with(duration)).is_ok(), "{text}");
+    match Scenario::from_json(&with(60.0))
+        .unwrap()
+        .excitation()
+        .unwrap()
+    {
+        AnyExcitation::History(h) => {
+            let n = h.samples().len();
+            assert_eq!(Some(n), fft_friendly_len(1_969_357));
+            assert!(n > 1_969_357);
+        }
+        other => panic!("not a synthesised history: {other:?}"),
+    }
+    // shorter syntheses keep their exact length, and their histories
+    match Scenario::from_json(sample).unwrap().excitation().unwrap() {
+        AnyExcitation::History(h) => assert_eq!(h.samples().len(), 16384 + 3277),
+        other => panic!("not a synthesised history: {other:?}"),
+    }
 }
 
 /// A recorder driven by hand refuses what a run would never give it.

@@ -1085,8 +1085,8 @@ fn one_path_for_every_configuration() {
 }
 
 /// Errors of a run name the scenario's field, not an internal one: a record too short for the
-/// lowest band (`settings.duration_s`, refused when read), a synthesised roughness too long for
-/// one FFT (`settings.duration_s`), a sweep index beyond the sweep (`indices[j]`); a report
+/// lowest band or too long for one FFT (`settings.duration_s`, refused when read), a synthesised
+/// roughness too long for one FFT (`settings.duration_s`), a sweep index beyond the sweep (`indices[j]`); a report
 /// quotes an extreme offset in exponent form.
 #[test]
 fn run_errors_name_the_scenario_field() {
@@ -1097,8 +1097,12 @@ fn run_errors_name_the_scenario_field() {
         e.contains("settings.duration_s") && e.contains("50 Hz band"),
         "{e}"
     );
-    let long = SAMPLE.replace("\"duration_s\": 0.5", "\"duration_s\": 120.0");
+    // a record of 2^22 samples, the most one FFT may have, and 3 277 settling samples before it
+    let long = SAMPLE.replace("\"duration_s\": 0.5", "\"duration_s\": 128.0");
     let e = named(Scenario::from_json(&long).unwrap().run().unwrap_err());
+    assert!(e.contains("settings.duration_s"), "{e}");
+    let longer = SAMPLE.replace("\"duration_s\": 0.5", "\"duration_s\": 128.1");
+    let e = named(Scenario::from_json(&longer).unwrap_err());
     assert!(e.contains("settings.duration_s"), "{e}");
     let sw = from_json_str::<wheelrail::scenario::Sweep>(&format!(
         "{{\"scenario\": {SAMPLE}, \"loads_n\": [5e4, 6e4]}}"
