@@ -246,6 +246,42 @@ pub(crate) fn check_fft_len(name: &str, n: usize) -> Result<usize> {
     check(name, n, limit, what)
 }
 
+/// A record of `n` samples — `duration_s` (parameter `name`, s) at `sample_rate_hz` — that is
+/// transformed whole, checked as one FFT ([`check_fft_len`]) in the caller's terms: beyond
+/// [`MAX_FFT_SAMPLES`] an [`Error::TooLarge`] counting `what`; a length with a prime factor above
+/// 7 beyond [`MAX_FFT_SAMPLES_OTHER`] an error naming the duration that gives the next length
+/// without one.
+pub(crate) fn check_fft_record(
+    name: &str,
+    duration_s: f64,
+    sample_rate_hz: f64,
+    n: usize,
+    what: &'static str,
+) -> Result<usize> {
+    if n > MAX_FFT_SAMPLES {
+        return Err(Error::TooLarge {
+            name: name.to_string(),
+            value: duration_s,
+            what,
+            requested: n as f64,
+            limit: MAX_FFT_SAMPLES as f64,
+        });
+    }
+    check_fft_len(name, n).map_err(|_| {
+        let next = fft_friendly_len(n).unwrap_or(n);
+        Error::param(
+            name,
+            duration_s,
+            format!(
+                "gives {n} {what}, a length with a prime factor above 7 that the FFT handles \
+                 slowly (such lengths are limited to 2^19); a duration of {} s ({next} samples) \
+                 would be admitted",
+                crate::error::readable(next as f64 / sample_rate_hz)
+            ),
+        )
+    })
+}
+
 /// The smallest length at least `n` whose prime factors are all at most 7 (2, 3, 5 and 7: the
 /// lengths the FFT handles fastest, admitted up to [`MAX_FFT_SAMPLES`]); `n` itself when it has
 /// no larger factor, 1 for 0, `None` when the answer does not fit a `usize`. The answer is below

@@ -95,19 +95,13 @@ impl StudyConfigBuilder {
             MAX_SYNTHESIS_SAMPLES,
             "samples",
         )?;
-        crate::limits::check_fft_len("duration_s", n).map_err(|_| {
-            let next = crate::limits::fft_friendly_len(n).unwrap_or(n);
-            Error::param(
-                "duration_s",
-                self.duration_s,
-                format!(
-                    "gives {n} samples, a length with a prime factor above 7 that the FFT handles \
-                     slowly (such lengths are limited to 2^19); a duration of {} s ({next} \
-                     samples) would be admitted",
-                    crate::error::readable(next as f64 / self.sample_rate_hz)
-                ),
-            )
-        })?;
+        crate::limits::check_fft_record(
+            "duration_s",
+            self.duration_s,
+            self.sample_rate_hz,
+            n,
+            "samples",
+        )?;
         check_bands_resolved_as("duration_s", n.max(1), self.sample_rate_hz, self.bands)?;
         if self.synthesis_bands.upper_hz() > self.sample_rate_hz / 2.0 {
             return Err(Error::input(

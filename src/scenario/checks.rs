@@ -118,37 +118,6 @@ fn check_track(s: &ScenarioSpec) -> Result<()> {
     Ok(())
 }
 
-/// The recorded record's length, which its spectra transform whole, checked as one FFT before
-/// the run: beyond [`MAX_FFT_SAMPLES`](crate::limits::MAX_FFT_SAMPLES), or a length with a prime
-/// factor above 7 beyond [`MAX_FFT_SAMPLES_OTHER`](crate::limits::MAX_FFT_SAMPLES_OTHER) (then
-/// naming the next duration without one).
-fn check_record_transform(st: &RunSettings) -> Result<()> {
-    let n = usize::try_from(st.recorded_samples()).unwrap_or(usize::MAX);
-    match crate::limits::check_fft_len("samples", n) {
-        Err(_) if n <= crate::limits::MAX_FFT_SAMPLES => {
-            let next = crate::limits::fft_friendly_len(n).unwrap_or(n);
-            Err(Error::param(
-                "settings.duration_s",
-                st.duration_s(),
-                format!(
-                    "records {n} samples, a length with a prime factor above 7 that the FFT of \
-                     its spectra handles slowly (such lengths are limited to 2^19); a duration \
-                     of {} s ({next} samples) would be admitted",
-                    crate::error::readable(next as f64 / st.sample_rate_hz())
-                ),
-            ))
-        }
-        Err(_) => Err(Error::TooLarge {
-            name: "settings.duration_s".into(),
-            value: st.duration_s(),
-            what: "recorded samples, which the scenario's spectra transform whole",
-            requested: n as f64,
-            limit: crate::limits::MAX_FFT_SAMPLES as f64,
-        }),
-        Ok(_) => Ok(()),
-    }
-}
-
 /// The outputs the scenario's excitation and track can give; the summary's bands resolved by
 /// the recorded record (every band holds a line of its spectrum, the highest lies below the
 /// Nyquist frequency).
@@ -160,7 +129,15 @@ fn check_outputs(s: &ScenarioSpec) -> Result<()> {
         s.bands,
     )
     .map_err(|e| e.renamed("sample_rate_hz", "settings.sample_rate_hz"))?;
-    check_record_transform(&s.settings)?;
+    // the record is transformed whole (its force's lines, band spectra): refused before the run
+    let st = &s.settings;
+    crate::limits::check_fft_record(
+        "settings.duration_s",
+        st.duration_s(),
+        st.sample_rate_hz(),
+        usize::try_from(st.recorded_samples()).unwrap_or(usize::MAX),
+        "recorded samples, which the scenario's spectra transform whole",
+    )?;
     let o = &s.outputs;
     if o.advice && !s.excitation.is_spectrum() {
         return Err(Error::input(
