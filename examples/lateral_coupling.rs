@@ -260,10 +260,10 @@ fn main() -> Result<()> {
     ] {
         let run = s.run(&exc, &settings)?;
         let (peak, off, fy, fy_off) = (
-            run.peak_vertical_force_n(),
+            run.peak_force_n(),
             run.samples_without_contact(),
-            run.peak_lateral_force_n(),
-            run.max_lateral_force_without_contact_n(),
+            run.peak_lateral_force_n().unwrap(),
+            run.max_lateral_force_without_contact_n().unwrap(),
         );
         println!(
             "{:<26} {:>14.1} {:>18.2} {:>16.2} {:>18.3} {:>28.1}",
@@ -271,7 +271,7 @@ fn main() -> Result<()> {
             peak / 1e3,
             off as f64 / fs * 1e3,
             fy / 1e3,
-            run.max_lateral_to_normal_ratio(),
+            run.max_lateral_to_normal_ratio().unwrap(),
             fy_off
         );
         hist.push(run);
@@ -281,9 +281,9 @@ fn main() -> Result<()> {
         .map(|i| {
             vec![
                 i as f64 / fs,
-                hist[0].vertical_force_n()[i],
-                hist[0].lateral_force_n()[i],
-                hist[1].vertical_force_n()[i],
+                hist[0].force_n()[i],
+                hist[0].lateral_force_n().unwrap()[i],
+                hist[1].force_n()[i],
             ]
         })
         .collect();

@@ -218,7 +218,7 @@ fn main() -> Result<()> {
         ));
         let run = solver.run(&ex, &settings)?;
         let trailing = if n > 1 {
-            let f = run.force_n(1);
+            let f = run[1].force_n();
             let (lo, hi) = f
                 .iter()
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
@@ -230,19 +230,19 @@ fn main() -> Result<()> {
         };
         println!(
             "{name:<22} {:>14.1} {:>20.2} {:>18}",
-            run.peak_force_n(0) / 1e3,
-            1e3 * run.samples_without_contact(0) as f64 / fs,
+            run[0].peak_force_n() / 1e3,
+            1e3 * run[0].samples_without_contact() as f64 / fs,
             trailing
         );
         histories.push((name, run));
     }
     let mut rows = Vec::new();
-    for i in 0..histories[0].1.len() {
+    for i in 0..histories[0].1.recorded_samples() as usize {
         rows.push(vec![
             i as f64 / fs,
-            histories[0].1.force_n(0)[i],
-            histories[1].1.force_n(0)[i],
-            histories[1].1.force_n(1)[i],
+            histories[0].1[0].force_n()[i],
+            histories[1].1[0].force_n()[i],
+            histories[1].1[1].force_n()[i],
         ]);
     }
     write_csv(

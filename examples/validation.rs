@@ -1461,7 +1461,7 @@ fn several_wheels(md: &mut Md) -> Result<()> {
         ];
         let expect = set.forces(2.0 * PI * f, &r)?;
         for (i, e) in expect.iter().enumerate() {
-            let got = common::hann_line(run.force_n(i), fs, f);
+            let got = common::hann_line(run[i].force_n(), fs, f);
             td = td.max((got / e.norm() - 1.0).abs());
         }
     }
@@ -1609,8 +1609,8 @@ fn lateral(md: &mut Md) -> Result<()> {
             };
             let r = num_complex::Complex64::new(0.0, -1e-7);
             for (got, want) in [
-                (amp(run.vertical_force_n()), t.vertical_n_per_m * r),
-                (amp(run.lateral_force_n()), t.lateral_n_per_m * r),
+                (amp(run.force_n()), t.vertical_n_per_m * r),
+                (amp(run.lateral_force_n().unwrap()), t.lateral_n_per_m * r),
             ] {
                 e_td = e_td.max((got - want).norm() / want.norm());
             }
@@ -1695,10 +1695,10 @@ fn lateral(md: &mut Md) -> Result<()> {
     ] {
         let run = s.run(&exc, &settings(W, fs, 0.06, 0.0)?)?;
         let (peak, off, fy, fy_off) = (
-            run.peak_vertical_force_n(),
+            run.peak_force_n(),
             run.samples_without_contact(),
-            run.peak_lateral_force_n(),
-            run.max_lateral_force_without_contact_n(),
+            run.peak_lateral_force_n().unwrap(),
+            run.max_lateral_force_without_contact_n().unwrap(),
         );
         let _ = writeln!(
             flat_rows,
@@ -1706,7 +1706,7 @@ fn lateral(md: &mut Md) -> Result<()> {
             peak / 1e3,
             off as f64 / fs * 1e3,
             fy / 1e3,
-            run.max_lateral_to_normal_ratio()
+            run.max_lateral_to_normal_ratio().unwrap()
         );
     }
     let _ = write!(

@@ -42,6 +42,12 @@ pub struct Sample {
     pub rail_displacement_m: f64,
     /// The excitation `r`, m.
     pub excitation_m: f64,
+    /// Lateral (creep) force on the rail `F_y`, N (0 at a vertical-only contact).
+    pub lateral_force_n: f64,
+    /// Lateral displacement of the wheel at the contact, m (0 at a vertical-only contact).
+    pub wheel_lateral_m: f64,
+    /// Lateral displacement of the rail at the contact, m (0 at a vertical-only contact).
+    pub rail_lateral_m: f64,
 }
 
 impl Sample {
@@ -61,7 +67,26 @@ impl Sample {
             wheel_displacement_m,
             rail_displacement_m,
             excitation_m,
+            lateral_force_n: 0.0,
+            wheel_lateral_m: 0.0,
+            rail_lateral_m: 0.0,
         }
+    }
+
+    /// The same sample with the lateral channels of a vertical–lateral contact: the creep
+    /// force on the rail `F_y`, N, and the wheel's and the rail's lateral displacements at the
+    /// contact, m.
+    #[must_use]
+    pub fn with_lateral(
+        mut self,
+        lateral_force_n: f64,
+        wheel_lateral_m: f64,
+        rail_lateral_m: f64,
+    ) -> Self {
+        self.lateral_force_n = lateral_force_n;
+        self.wheel_lateral_m = wheel_lateral_m;
+        self.rail_lateral_m = rail_lateral_m;
+        self
     }
 }
 

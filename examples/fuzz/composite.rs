@@ -514,9 +514,17 @@ pub fn wheel_set_runs(cx: &mut Cx) {
         })
         .collect();
     let refs: Vec<&dyn Excitation> = exc.iter().map(|e| e as &dyn Excitation).collect();
-    let forces = |run: &wheelrail::solver::WheelSetRun| {
-        (0..run.wheels())
-            .flat_map(|i| run.force_n(i).to_vec())
+    let forces = |run: &wheelrail::solver::Run<wheelrail::solver::Simulation>| {
+        run.iter()
+            .flat_map(|w| {
+                [
+                    w.force_n(),
+                    w.compression_m(),
+                    w.wheel_displacement_m(),
+                    w.rail_displacement_m(),
+                ]
+                .concat()
+            })
             .collect()
     };
     let samples = fs * (dur + st.settle_s());

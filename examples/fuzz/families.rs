@@ -1965,9 +1965,17 @@ fn discrete_supports(cx: &mut Cx) {
                 |_| vec![],
             ) {
                 let ex: Vec<&dyn Excitation> = vec![&Smooth; n];
-                let forces = |run: &wheelrail::solver::WheelSetRun| {
-                    (0..run.wheels())
-                        .flat_map(|i| run.force_n(i).to_vec())
+                let forces = |run: &wheelrail::solver::Run<wheelrail::solver::Simulation>| {
+                    run.iter()
+                        .flat_map(|w| {
+                            [
+                                w.force_n(),
+                                w.compression_m(),
+                                w.wheel_displacement_m(),
+                                w.rail_displacement_m(),
+                            ]
+                            .concat()
+                        })
                         .collect()
                 };
                 cx.run_call(
@@ -2165,9 +2173,12 @@ fn lateral(cx: &mut Cx) {
             || solver.run(&exc, &st),
             |d| solver.run_observed(&exc, &st, d),
             |run| {
-                let mut v = run.vertical_force_n().to_vec();
-                v.extend_from_slice(run.lateral_force_n());
-                v.push(run.max_lateral_to_normal_ratio());
+                let mut v = run.force_n().to_vec();
+                // a lateral run without its lateral channels is reported as non-finite
+                v.extend_from_slice(run.lateral_force_n().unwrap_or(&[f64::NAN]));
+                v.extend_from_slice(run.wheel_lateral_m().unwrap_or(&[f64::NAN]));
+                v.extend_from_slice(run.rail_lateral_m().unwrap_or(&[f64::NAN]));
+                v.push(run.max_lateral_to_normal_ratio().unwrap_or(f64::NAN));
                 v
             },
         );

@@ -29,7 +29,7 @@ mod wheel;
 
 pub use coupling::{LateralCoupling, LateralSpectra, LateralTransfer};
 pub use creep::{KalkerCoefficients, KalkerCreep};
-pub use solver::{LateralRun, LateralSolver, RationalLateralTrack};
+pub use solver::{LateralSolver, RationalLateralTrack};
 pub use torsion::{TorsionTrack, TorsionTrackBuilder};
 pub use track::LateralTrack;
 pub use wheel::{CoupledMode, CoupledWheel};

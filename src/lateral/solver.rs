@@ -6,7 +6,9 @@ use crate::error::{validate, Error, Result};
 use crate::excitation::Excitation;
 use crate::integrate::{Integrator, OdeSystem, Rk4};
 use crate::observe::{Observer, Quiet};
-use crate::solver::{Recorder, RunInfo, RunSettings};
+use crate::solver::{
+    FullRecorder, Recorder, Run, RunInfo, RunSettings, Simulation, TimeDomainSolver,
+};
 use crate::system::StateSpaceModel;
 use crate::track::{RationalTrack, TrackModel};
 use nalgebra::DMatrix;
@@ -50,94 +52,6 @@ pub struct LateralSolver<C, I = Rk4> {
     speed_m_per_s: f64,
     coupled: bool,
     integrator: I,
-}
-
-/// The result of a [`LateralSolver`] run: one value per recorded sample.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LateralRun {
-    sample_rate_hz: f64,
-    start_time_s: f64,
-    vertical_force_n: Vec<f64>,
-    lateral_force_n: Vec<f64>,
-    compression_m: Vec<f64>,
-    wheel_lateral_m: Vec<f64>,
-    rail_lateral_m: Vec<f64>,
-}
-
-impl LateralRun {
-    /// Sample rate, Hz.
-    pub fn sample_rate_hz(&self) -> f64 {
-        self.sample_rate_hz
-    }
-    /// Time of the first recorded sample (the settling time), s.
-    pub fn start_time_s(&self) -> f64 {
-        self.start_time_s
-    }
-    /// Normal (vertical) contact force `F_z`, N.
-    pub fn vertical_force_n(&self) -> &[f64] {
-        &self.vertical_force_n
-    }
-    /// Lateral creep force on the rail `F_y`, N.
-    pub fn lateral_force_n(&self) -> &[f64] {
-        &self.lateral_force_n
-    }
-    /// Contact compression `d`, m (negative: no contact).
-    pub fn compression_m(&self) -> &[f64] {
-        &self.compression_m
-    }
-    /// Lateral displacement of the wheel at the contact, m.
-    pub fn wheel_lateral_m(&self) -> &[f64] {
-        &self.wheel_lateral_m
-    }
-    /// Lateral displacement of the rail at the contact, m.
-    pub fn rail_lateral_m(&self) -> &[f64] {
-        &self.rail_lateral_m
-    }
-    /// The largest vertical contact force, N.
-    pub fn peak_vertical_force_n(&self) -> f64 {
-        self.vertical_force_n.iter().fold(0.0, |a, &f| a.max(f))
-    }
-
-    /// The largest lateral creep force in magnitude, N.
-    pub fn peak_lateral_force_n(&self) -> f64 {
-        self.lateral_force_n
-            .iter()
-            .fold(0.0, |a, &f| a.max(f.abs()))
-    }
-
-    /// Samples with no contact (`F_z ≤ 0`).
-    pub fn samples_without_contact(&self) -> usize {
-        self.vertical_force_n.iter().filter(|&&f| f <= 0.0).count()
-    }
-
-    /// The largest lateral force in magnitude at a sample without contact, N (0 by the creep
-    /// law: the force vanishes with the normal load).
-    pub fn max_lateral_force_without_contact_n(&self) -> f64 {
-        self.vertical_force_n
-            .iter()
-            .zip(&self.lateral_force_n)
-            .filter(|(z, _)| **z <= 0.0)
-            .fold(0.0, |a, (_, y)| a.max(y.abs()))
-    }
-
-    /// The largest ratio `|F_y| / F_z` over the samples in contact: the linear creep law holds
-    /// while it stays well below the friction coefficient (0 when the contact never closes).
-    pub fn max_lateral_to_normal_ratio(&self) -> f64 {
-        self.vertical_force_n
-            .iter()
-            .zip(&self.lateral_force_n)
-            .filter(|(z, _)| **z > 0.0)
-            .fold(0.0, |a, (z, y)| a.max(y.abs() / z))
-    }
-
-    /// Number of recorded samples.
-    pub fn len(&self) -> usize {
-        self.vertical_force_n.len()
-    }
-    /// Whether nothing was recorded.
-    pub fn is_empty(&self) -> bool {
-        self.vertical_force_n.is_empty()
-    }
 }
 
 impl<C: ContactLaw> LateralSolver<C> {
@@ -227,7 +141,7 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         &self,
         excitation: &E,
         settings: &RunSettings,
-    ) -> Result<LateralRun> {
+    ) -> Result<Simulation> {
         self.run_observed(excitation, settings, &mut Quiet)
     }
 
@@ -278,27 +192,18 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         excitation: &E,
         settings: &RunSettings,
         observer: &mut O,
-    ) -> Result<LateralRun> {
-        // its rate and start are set, its channels allocated, when the run begins
-        let mut run = LateralRun {
-            sample_rate_hz: 0.0,
-            start_time_s: 0.0,
-            vertical_force_n: Vec::new(),
-            lateral_force_n: Vec::new(),
-            compression_m: Vec::new(),
-            wheel_lateral_m: Vec::new(),
-            rail_lateral_m: Vec::new(),
-        };
-        self.drive(excitation, settings, observer, &mut run)?;
-        Ok(run)
+    ) -> Result<Simulation> {
+        self.run_with(excitation, settings, FullRecorder::default(), observer)
     }
 
-    /// Runs the model as [`LateralSolver::run_observed`] does, the vertical contact kept by
-    /// `recorder` (its [`Sample`](crate::observe::Sample): the normal force `F_z` and the
-    /// compression the plain run records, bit for bit, the wheel's and the rail's vertical
-    /// displacements at the contact, the excitation): a
-    /// [`BandRecorder`](crate::solver::BandRecorder) gives the normal force's band spectrum of a
-    /// long run in constant memory, a [`PeakRecorder`](crate::solver::PeakRecorder) its peaks.
+    /// Runs the model as [`LateralSolver::run_observed`] does, the contact kept by `recorder`,
+    /// told that the samples carry lateral channels ([`RunInfo::lateral`]): each
+    /// [`Sample`](crate::observe::Sample) holds the normal force `F_z`, the compression, the
+    /// wheel's and the rail's vertical displacements at the contact, the excitation, and the
+    /// creep force `F_y` with the wheel's and the rail's lateral displacements. A
+    /// [`FullRecorder`] keeps them all (a [`Simulation`] whose lateral channels are set), a
+    /// [`BandRecorder`](crate::solver::BandRecorder) the normal force's band spectrum of a long
+    /// run in constant memory, a [`PeakRecorder`](crate::solver::PeakRecorder) its peaks.
     ///
     /// # Errors
     /// As [`LateralSolver::run_observed`]; a recorder that cannot hold the run or form its
@@ -307,23 +212,22 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         &self,
         excitation: &E,
         settings: &RunSettings,
-        recorder: R,
+        mut recorder: R,
         observer: &mut O,
     ) -> Result<R::Output> {
-        let mut keep = Recorded(recorder);
-        let (stats, info) = self.drive(excitation, settings, observer, &mut keep)?;
-        keep.0.finish(&info, stats)
+        let (stats, info) = self.drive(excitation, settings, observer, &mut recorder)?;
+        recorder.finish(&info, stats)
     }
 
-    /// The run: the checks, the coupled system, the plan, `keep`'s beginning and the sample
-    /// loop, each recorded contact state handed to `keep`; the integrator's work and the run's
-    /// information (as `keep` was begun with).
-    fn drive<E: Excitation + ?Sized, O: Observer + ?Sized, K: Keep>(
+    /// The run: the checks, the coupled system, the plan, the recorder's beginning and the
+    /// sample loop, each recorded contact state handed to the recorder; the integrator's work
+    /// and the run's information (as the recorder was begun with).
+    fn drive<E: Excitation + ?Sized, O: Observer + ?Sized, R: Recorder>(
         &self,
         excitation: &E,
         settings: &RunSettings,
         observer: &mut O,
-        keep: &mut K,
+        recorder: &mut R,
     ) -> Result<(crate::integrate::StepStats, RunInfo)> {
         let w = settings.preload_n();
         let wc = self.creep.preload_n();
@@ -343,8 +247,8 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         sys.max_rate = sys.max_rate()?;
         let plan = crate::solver::checked_plan(&self.integrator, &sys, settings)?;
         let mut y = sys.rest_state();
-        let info = RunInfo::new(fs, w, n_rec, n_settle as f64 * dt);
-        keep.begin(&info)?;
+        let info = RunInfo::new(fs, w, n_rec, n_settle as f64 * dt).with_lateral(true);
+        recorder.begin(&info)?;
         crate::solver::sample_loop(
             &sys,
             &self.integrator,
@@ -362,16 +266,37 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
                         reason: "non-finite contact force",
                     });
                 }
+                let sample = c.sample(t);
                 if recording {
-                    keep.record(t, &c);
+                    recorder.record(&sample);
                 }
                 if let Some(contacts) = contacts {
-                    contacts.push(c.sample(t));
+                    contacts.push(sample);
                 }
                 Ok(())
             },
         )
         .map(|stats| (stats, info))
+    }
+}
+
+/// The one vertical–lateral contact, on `excitations[0]`.
+impl<C: ContactLaw, I: Integrator> TimeDomainSolver for LateralSolver<C, I> {
+    fn contacts(&self) -> usize {
+        1
+    }
+
+    fn run_contacts<R: Recorder + Clone, O: Observer + ?Sized>(
+        &self,
+        excitations: &[&dyn Excitation],
+        settings: &RunSettings,
+        mut recorder: R,
+        observer: &mut O,
+    ) -> Result<Run<R::Output>> {
+        validate::same_len("excitations", excitations.len(), 1)?;
+        let (stats, info) = self.drive(excitations[0], settings, observer, &mut recorder)?;
+        let output = recorder.finish(&info, stats)?;
+        Ok(Run::new(info, stats, vec![output]))
     }
 }
 
@@ -458,62 +383,11 @@ struct ContactState {
 }
 
 impl ContactState {
-    /// The vertical contact at time `t` as a [`Sample`](crate::observe::Sample).
+    /// The contact at time `t` as a [`Sample`](crate::observe::Sample) with its lateral
+    /// channels.
     fn sample(&self, t: f64) -> crate::observe::Sample {
         crate::observe::Sample::new(t, self.fz, self.d, self.u_wz, self.u_rz, self.r)
-    }
-}
-
-/// What a lateral run keeps of its recorded samples.
-trait Keep {
-    /// Prepares for a run.
-    fn begin(&mut self, info: &RunInfo) -> Result<()>;
-    /// Keeps the contact state `c` at `t`.
-    fn record(&mut self, t: f64, c: &ContactState);
-}
-
-impl Keep for LateralRun {
-    fn begin(&mut self, info: &RunInfo) -> Result<()> {
-        // five channels kept per sample: checked before anything is allocated
-        let n = crate::limits::check(
-            "duration_s",
-            usize::try_from(info.recorded_samples).unwrap_or(usize::MAX),
-            crate::limits::MAX_RECORDED_SAMPLES,
-            "recorded samples",
-        )?;
-        for v in [
-            &mut self.vertical_force_n,
-            &mut self.lateral_force_n,
-            &mut self.compression_m,
-            &mut self.wheel_lateral_m,
-            &mut self.rail_lateral_m,
-        ] {
-            *v = Vec::with_capacity(n);
-        }
-        self.sample_rate_hz = info.sample_rate_hz;
-        self.start_time_s = info.start_time_s;
-        Ok(())
-    }
-    #[inline]
-    fn record(&mut self, _: f64, c: &ContactState) {
-        self.vertical_force_n.push(c.fz);
-        self.lateral_force_n.push(c.fy);
-        self.compression_m.push(c.d);
-        self.wheel_lateral_m.push(c.u_wy);
-        self.rail_lateral_m.push(c.u_ry);
-    }
-}
-
-/// A caller's recorder of the vertical contact ([`LateralSolver::run_with`]).
-struct Recorded<R>(R);
-
-impl<R: Recorder> Keep for Recorded<R> {
-    fn begin(&mut self, info: &RunInfo) -> Result<()> {
-        self.0.begin(info)
-    }
-    #[inline]
-    fn record(&mut self, t: f64, c: &ContactState) {
-        self.0.record(&c.sample(t));
+            .with_lateral(self.fy, self.u_wy, self.u_ry)
     }
 }
 

@@ -45,8 +45,7 @@ use crate::error::{validate, Error, Result};
 use crate::excitation::{Excitation, ProfileAtSpeed, Sinusoid, Smooth};
 use crate::fit::{FitOptions, FitReport};
 use crate::lateral::{
-    CoupledMode, CoupledWheel, KalkerCreep, LateralRun, LateralSolver, LateralTrack,
-    RationalLateralTrack,
+    CoupledMode, CoupledWheel, KalkerCreep, LateralSolver, LateralTrack, RationalLateralTrack,
 };
 use crate::limits::MAX_SYNTHESIS_SAMPLES;
 use crate::linear::{Advice, Advisor, LinearCoupling};
@@ -54,7 +53,7 @@ use crate::observe::{Observer, PollSweep, Quiet, SweepObserver};
 use crate::radiation::{NoiseModel, Radiation, SleeperRadiation, SoundPower};
 use crate::roughness::{PaperRoughness, RoughnessSpectrum, Synthesis};
 use crate::solver::{
-    FullRecorder, InteractionSolver, RunSettings, Simulation, WheelSetRun, WheelSetSolver,
+    FullRecorder, InteractionSolver, Run, RunSettings, Simulation, WheelSetSolver,
 };
 use crate::spectrum::{BandSet, BandSpectrum, Reference};
 use crate::track::{

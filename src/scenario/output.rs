@@ -117,13 +117,13 @@ impl WheelSetSummary {
 /// The outcome of [`Scenario::run_wheel_set`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct WheelSetOutput {
-    pub(super) run: WheelSetRun,
+    pub(super) run: Run<Simulation>,
     pub(super) summary: WheelSetSummary,
 }
 
 impl WheelSetOutput {
-    /// The force records.
-    pub fn run(&self) -> &WheelSetRun {
+    /// The records of the wheels, the leading wheel first (`run()[i]` is wheel `i`'s).
+    pub fn run(&self) -> &Run<Simulation> {
         &self.run
     }
     /// The summary.
@@ -132,7 +132,7 @@ impl WheelSetOutput {
     }
     /// Number of wheels.
     pub fn wheels(&self) -> usize {
-        self.run.wheels()
+        self.run.contact_count()
     }
     /// The summary of each wheel, the leading wheel first.
     pub fn summaries(&self) -> &[Summary] {
@@ -152,14 +152,14 @@ impl WheelSetOutput {
         use std::fmt::Write;
         let r = &self.run;
         let mut s = String::from("time_s");
-        for i in 0..r.wheels() {
+        for i in 0..r.contact_count() {
             let _ = write!(s, ",wheel_{i}_force_n");
         }
         s.push('\n');
-        for k in 0..r.len() {
+        for k in 0..r.recorded_samples() as usize {
             let _ = write!(s, "{:e}", r.start_time_s() + k as f64 / r.sample_rate_hz());
-            for i in 0..r.wheels() {
-                let _ = write!(s, ",{:e}", r.force_n(i)[k]);
+            for wheel in r {
+                let _ = write!(s, ",{:e}", wheel.force_n()[k]);
             }
             s.push('\n');
         }
@@ -205,7 +205,7 @@ impl LateralSummary {
         self.peak_lateral_force_n
     }
     /// The largest `|F_y| / F_z` over the samples in contact
-    /// ([`LateralRun::max_lateral_to_normal_ratio`]).
+    /// ([`Simulation::max_lateral_to_normal_ratio`]).
     pub fn max_lateral_to_normal_ratio(&self) -> f64 {
         self.max_lateral_to_normal_ratio
     }
@@ -235,14 +235,14 @@ pub struct LateralFitReports {
 /// The outcome of [`Scenario::run_lateral`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct LateralOutput {
-    pub(super) run: LateralRun,
+    pub(super) run: Simulation,
     pub(super) summary: LateralSummary,
     pub(super) fit_reports: Option<LateralFitReports>,
 }
 
 impl LateralOutput {
-    /// The time histories.
-    pub fn run(&self) -> &LateralRun {
+    /// The time histories, the lateral channels with them.
+    pub fn run(&self) -> &Simulation {
         &self.run
     }
     /// The summary.
@@ -266,16 +266,21 @@ impl LateralOutput {
         let mut s = String::from(
             "time_s,vertical_force_n,lateral_force_n,compression_m,wheel_lateral_m,rail_lateral_m\n",
         );
-        for k in 0..r.len() {
+        let (fy, wy, ry) = (
+            r.lateral_force_n().unwrap_or_default(),
+            r.wheel_lateral_m().unwrap_or_default(),
+            r.rail_lateral_m().unwrap_or_default(),
+        );
+        for k in 0..r.len().min(fy.len()) {
             let _ = writeln!(
                 s,
                 "{:e},{:e},{:e},{:e},{:e},{:e}",
                 r.start_time_s() + k as f64 / r.sample_rate_hz(),
-                r.vertical_force_n()[k],
-                r.lateral_force_n()[k],
+                r.force_n()[k],
+                fy[k],
                 r.compression_m()[k],
-                r.wheel_lateral_m()[k],
-                r.rail_lateral_m()[k]
+                wy[k],
+                ry[k]
             );
         }
         s

@@ -124,21 +124,21 @@ impl Scenario {
 
     /// The summary of each wheel of a wheel-set run (peak and minimum force, contact-loss
     /// fraction, force bands; a warning for a peak between samples).
-    fn wheel_summaries(&self, run: &WheelSetRun) -> Result<Vec<Summary>> {
+    fn wheel_summaries(&self, run: &Run<Simulation>) -> Result<Vec<Summary>> {
         let s = &self.s;
         let (w, fs, bands) = (s.settings.preload_n(), s.settings.sample_rate_hz(), s.bands);
-        let mut summaries = Vec::with_capacity(run.wheels());
-        for i in 0..run.wheels() {
-            let force = run.force_n(i);
+        let mut summaries = Vec::with_capacity(run.contact_count());
+        for wheel in run {
+            let force = wheel.force_n();
             let lines = crate::hybrid::ForceLines::of(force, fs, w, bands)?;
             let mut diagnostics = Vec::new();
             if s.excitation.is_impact() {
                 diagnostics.extend(diagnostics::sampled_peak(force, fs, w));
             }
             summaries.push(Summary {
-                peak_force_n: run.peak_force_n(i),
-                min_force_n: force.iter().copied().fold(f64::INFINITY, f64::min),
-                contact_loss_fraction: run.samples_without_contact(i) as f64 / run.len() as f64,
+                peak_force_n: wheel.peak_force_n(),
+                min_force_n: wheel.min_force_n(),
+                contact_loss_fraction: wheel.contact_loss_fraction(),
                 force_spectrum: lines.spectrum,
                 lwa_db: None,
                 diagnostics,
@@ -393,21 +393,23 @@ impl Scenario {
             &s.settings,
             observer,
         )?;
-        let (fz, fy) = (run.vertical_force_n(), run.lateral_force_n());
+        let fz = run.force_n();
+        let fy = run
+            .lateral_force_n()
+            .ok_or_else(|| Error::input("lateral", "the run kept no lateral channels"))?;
         let vertical_lines = crate::hybrid::ForceLines::of(fz, fs, w, bands)?;
         let lateral_lines = crate::hybrid::ForceLines::of(fy, fs, 0.0, bands)?;
         let mut diagnostics = built.diagnostics;
         if s.excitation.is_impact() {
             diagnostics.extend(diagnostics::sampled_peak(fz, fs, w));
         }
-        let lost = run.samples_without_contact();
         let summary = LateralSummary {
-            peak_vertical_force_n: fz.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            min_vertical_force_n: fz.iter().copied().fold(f64::INFINITY, f64::min),
-            contact_loss_fraction: lost as f64 / run.len().max(1) as f64,
+            peak_vertical_force_n: run.peak_force_n(),
+            min_vertical_force_n: run.min_force_n(),
+            contact_loss_fraction: run.contact_loss_fraction(),
             vertical_force_spectrum: vertical_lines.spectrum,
-            peak_lateral_force_n: run.peak_lateral_force_n(),
-            max_lateral_to_normal_ratio: run.max_lateral_to_normal_ratio(),
+            peak_lateral_force_n: run.peak_lateral_force_n().unwrap_or(0.0),
+            max_lateral_to_normal_ratio: run.max_lateral_to_normal_ratio().unwrap_or(0.0),
             lateral_force_spectrum: lateral_lines.spectrum,
             diagnostics,
         };

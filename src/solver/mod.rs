@@ -9,11 +9,16 @@
 //!   streaming band spectrum ([`BandRecorder`], memory independent of the record length);
 //! * the observer of [`InteractionSolver::run_with`] sees the current [`Sample`] and may cancel;
 //! * [`WheelSetSolver`] — several wheels rolling together on one
-//!   [`MovingLoadRail`](crate::track::MovingLoadRail), each on its own contact.
+//!   [`MovingLoadRail`](crate::track::MovingLoadRail), each on its own contact;
+//! * [`TimeDomainSolver`] — the run protocol of every time-domain solver (these two and
+//!   [`LateralSolver`](crate::lateral::LateralSolver)): one excitation and one copy of the
+//!   recorder per contact, the observer seeing every contact, one [`Run`] of per-contact
+//!   outputs, so that one generic function runs any configuration.
 
 pub(crate) mod coupled;
 mod fixed;
 mod record;
+mod run;
 mod settings;
 mod wheel_set;
 
@@ -21,8 +26,9 @@ pub use record::{
     BandRecorder, BandSummary, ForceHistory, ForceRecorder, FullRecorder, PeakRecorder,
     PeakSummary, Recorder, RunInfo, Sample, Simulation,
 };
+pub use run::{Run, TimeDomainSolver};
 pub use settings::{RunSettings, RunSettingsBuilder};
-pub use wheel_set::{WheelSetRun, WheelSetSolver};
+pub use wheel_set::WheelSetSolver;
 
 use crate::contact::{ContactLaw, LinearContact};
 use crate::error::{Error, Result};
@@ -397,9 +403,22 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
         &self,
         excitation: &E,
         settings: &RunSettings,
-        mut recorder: R,
+        recorder: R,
         observer: &mut O,
     ) -> Result<R::Output> {
+        let (recorder, info, stats) = self.drive(excitation, settings, recorder, observer)?;
+        recorder.finish(&info, stats)
+    }
+
+    /// The run of [`InteractionSolver::run_with`]: the recorder as the run left it, the run's
+    /// information as it was begun with, the integrator's work.
+    fn drive<E: Excitation + ?Sized, R: Recorder, O: Observer + ?Sized>(
+        &self,
+        excitation: &E,
+        settings: &RunSettings,
+        mut recorder: R,
+        observer: &mut O,
+    ) -> Result<(R, RunInfo, StepStats)> {
         let w = settings.preload_n();
         let fs = settings.sample_rate_hz();
         let dt = 1.0 / fs;
@@ -454,7 +473,7 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             n_rec,
         };
         let stats = fixed::with_stepper(&sys, &self.integrator, plan, y, run)?;
-        recorder.finish(&info, stats)
+        Ok((recorder, info, stats))
     }
 
     /// The static state under `W`, checked to be an equilibrium of the models' own equations.
@@ -490,6 +509,28 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
             ));
         }
         Ok(y)
+    }
+}
+
+/// The one-contact case: `excitations` holds the one excitation, the output the one contact's.
+impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> TimeDomainSolver
+    for InteractionSolver<W, T, C, I>
+{
+    fn contacts(&self) -> usize {
+        1
+    }
+
+    fn run_contacts<R: Recorder + Clone, O: Observer + ?Sized>(
+        &self,
+        excitations: &[&dyn Excitation],
+        settings: &RunSettings,
+        recorder: R,
+        observer: &mut O,
+    ) -> Result<Run<R::Output>> {
+        crate::error::validate::same_len("excitations", excitations.len(), 1)?;
+        let (recorder, info, stats) = self.drive(excitations[0], settings, recorder, observer)?;
+        let output = recorder.finish(&info, stats)?;
+        Ok(Run::new(info, stats, vec![output]))
     }
 }
 

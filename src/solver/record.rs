@@ -26,16 +26,24 @@ pub use crate::observe::Sample;
 pub struct RunInfo {
     /// Output sample rate, Hz.
     pub sample_rate_hz: f64,
-    /// Static load `W`, N.
+    /// Static load `W`, N (per contact).
     pub preload_n: f64,
-    /// Number of samples that will be recorded.
+    /// Number of samples that will be recorded (per contact).
     pub recorded_samples: u64,
     /// Time of the first recorded sample, s.
     pub start_time_s: f64,
+    /// The contact this recorder keeps, `0..contacts` (0 for a one-contact run).
+    pub contact: usize,
+    /// Number of contacts in the run, each kept by its own recorder (1 for a single wheel).
+    pub contacts: usize,
+    /// Whether the samples carry lateral channels ([`Sample::lateral_force_n`] and the lateral
+    /// displacements): true for the vertical–lateral run of
+    /// [`LateralSolver`](crate::lateral::LateralSolver).
+    pub lateral: bool,
 }
 
 impl RunInfo {
-    /// Run information (for recorders tested outside a run).
+    /// Run information (for recorders tested outside a run): one vertical contact.
     pub fn new(
         sample_rate_hz: f64,
         preload_n: f64,
@@ -47,7 +55,25 @@ impl RunInfo {
             preload_n,
             recorded_samples,
             start_time_s,
+            contact: 0,
+            contacts: 1,
+            lateral: false,
         }
+    }
+
+    /// The same run told to the recorder of contact `contact` of `contacts`.
+    #[must_use]
+    pub fn with_contact(mut self, contact: usize, contacts: usize) -> Self {
+        self.contact = contact;
+        self.contacts = contacts;
+        self
+    }
+
+    /// The same run with (`true`) or without lateral channels.
+    #[must_use]
+    pub fn with_lateral(mut self, lateral: bool) -> Self {
+        self.lateral = lateral;
+        self
     }
 }
 
@@ -115,6 +141,9 @@ impl Peaks {
             s.wheel_displacement_m,
             s.rail_displacement_m,
             s.excitation_m,
+            s.lateral_force_n,
+            s.wheel_lateral_m,
+            s.rail_lateral_m,
         ]
         .iter()
         .all(|v| v.is_finite());
@@ -211,6 +240,10 @@ impl PeakSummary {
     pub fn contact_loss_fraction(&self) -> f64 {
         self.loss_samples as f64 / self.samples as f64
     }
+    /// Number of samples with `F ≤ 0`.
+    pub fn samples_without_contact(&self) -> u64 {
+        self.loss_samples
+    }
     /// Number of separate episodes of `F ≤ 0`.
     pub fn loss_episodes(&self) -> u64 {
         self.loss_episodes
@@ -234,6 +267,8 @@ pub struct FullRecorder {
     wheel: Vec<f64>,
     rail: Vec<f64>,
     excitation: Vec<f64>,
+    /// The lateral channels, kept when the run has them ([`RunInfo::lateral`]).
+    lateral: Option<LateralChannels>,
     peaks: Peaks,
 }
 
@@ -246,17 +281,29 @@ fn check_run(run: &RunInfo) -> Result<()> {
     if run.recorded_samples == 0 {
         return Err(Error::input("recorded_samples", "must be at least 1"));
     }
+    if run.contact >= run.contacts {
+        return Err(Error::input(
+            "contact",
+            format!(
+                "is {} of a run of {} contacts (0..contacts)",
+                run.contact, run.contacts
+            ),
+        ));
+    }
     Ok(())
 }
 
+/// The samples one recorder keeps, checked with those of the run's other contacts (each kept
+/// by its own copy of the recorder) against `limit`.
 fn check_recorded(run: &RunInfo, limit: usize, what: &'static str) -> Result<usize> {
     check_run(run)?;
-    if run.recorded_samples > limit as u64 {
+    let all = run.recorded_samples.saturating_mul(run.contacts as u64);
+    if all > limit as u64 {
         return Err(Error::TooLarge {
             name: "duration_s".into(),
             value: run.recorded_samples as f64 / run.sample_rate_hz,
             what,
-            requested: run.recorded_samples as f64,
+            requested: all as f64,
             limit: limit as f64,
         });
     }
@@ -282,6 +329,7 @@ impl Recorder for FullRecorder {
             v.clear();
             v.reserve_exact(n);
         }
+        self.lateral = run.lateral.then(|| LateralChannels::with_capacity(n));
         self.peaks = Peaks::default();
         Ok(())
     }
@@ -293,33 +341,68 @@ impl Recorder for FullRecorder {
         self.wheel.push(s.wheel_displacement_m);
         self.rail.push(s.rail_displacement_m);
         self.excitation.push(s.excitation_m);
+        if let Some(l) = &mut self.lateral {
+            l.force_n.push(s.lateral_force_n);
+            l.wheel_m.push(s.wheel_lateral_m);
+            l.rail_m.push(s.rail_lateral_m);
+        }
         self.peaks.add(s);
     }
 
     fn finish(self, run: &RunInfo, stats: StepStats) -> Result<Simulation> {
         Ok(Simulation {
             start_time_s: run.start_time_s,
+            contact: run.contact,
             summary: self.peaks.summary(run, stats)?,
             force_n: self.force,
             compression_m: self.compression,
             wheel_displacement_m: self.wheel,
             rail_displacement_m: self.rail,
             excitation_m: self.excitation,
+            lateral: self.lateral,
         })
     }
 }
 
-/// The result of a fully recorded run: sampled time histories and derived quantities.
+/// The lateral channels of a vertical–lateral contact's record.
+#[derive(Debug, Clone, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+struct LateralChannels {
+    force_n: Vec<f64>,
+    wheel_m: Vec<f64>,
+    rail_m: Vec<f64>,
+}
+
+impl LateralChannels {
+    fn with_capacity(n: usize) -> Self {
+        Self {
+            force_n: Vec::with_capacity(n),
+            wheel_m: Vec::with_capacity(n),
+            rail_m: Vec::with_capacity(n),
+        }
+    }
+}
+
+/// The fully recorded history of one contact: sampled time histories and derived quantities.
+///
+/// A single-wheel run gives one; a run of several contacts (a
+/// [`WheelSetSolver`](super::WheelSetSolver), or any [`TimeDomainSolver`](super::TimeDomainSolver)
+/// run with a [`FullRecorder`]) gives one per contact in its [`Run`](super::Run). The lateral
+/// channels ([`Simulation::lateral_force_n`] …) are there for a vertical–lateral contact
+/// ([`LateralSolver`](crate::lateral::LateralSolver)) and `None` otherwise.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Simulation {
     start_time_s: f64,
+    contact: usize,
     summary: PeakSummary,
     force_n: Vec<f64>,
     compression_m: Vec<f64>,
     wheel_displacement_m: Vec<f64>,
     rail_displacement_m: Vec<f64>,
     excitation_m: Vec<f64>,
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    lateral: Option<LateralChannels>,
 }
 
 impl Simulation {
@@ -338,6 +421,10 @@ impl Simulation {
     /// Static load, N.
     pub fn preload_n(&self) -> f64 {
         self.summary.preload_n
+    }
+    /// Time of the first sample (the settling time), s.
+    pub fn start_time_s(&self) -> f64 {
+        self.start_time_s
     }
     /// Time of sample `i`, s (the record starts after the settling time).
     pub fn time_s(&self, i: usize) -> f64 {
@@ -386,6 +473,61 @@ impl Simulation {
     /// Integrator counters.
     pub fn stats(&self) -> StepStats {
         self.summary.stats
+    }
+    /// Samples with `F ≤ 0` (no contact for the Hertzian law).
+    pub fn samples_without_contact(&self) -> u64 {
+        self.summary.loss_samples
+    }
+    /// Which contact of its run this record is (0 for a single wheel; wheel `i` of a wheel
+    /// set).
+    pub fn contact(&self) -> usize {
+        self.contact
+    }
+
+    /// Whether the record holds lateral channels (a vertical–lateral contact).
+    pub fn is_lateral(&self) -> bool {
+        self.lateral.is_some()
+    }
+    /// Lateral creep force on the rail `F_y`, N; `None` for a vertical-only contact.
+    pub fn lateral_force_n(&self) -> Option<&[f64]> {
+        self.lateral.as_ref().map(|l| l.force_n.as_slice())
+    }
+    /// Lateral displacement of the wheel at the contact, m; `None` for a vertical-only contact.
+    pub fn wheel_lateral_m(&self) -> Option<&[f64]> {
+        self.lateral.as_ref().map(|l| l.wheel_m.as_slice())
+    }
+    /// Lateral displacement of the rail at the contact, m; `None` for a vertical-only contact.
+    pub fn rail_lateral_m(&self) -> Option<&[f64]> {
+        self.lateral.as_ref().map(|l| l.rail_m.as_slice())
+    }
+    /// The largest lateral creep force in magnitude, N; `None` for a vertical-only contact.
+    pub fn peak_lateral_force_n(&self) -> Option<f64> {
+        self.lateral_force_n()
+            .map(|fy| fy.iter().fold(0.0_f64, |a, &f| a.max(f.abs())))
+    }
+    /// The largest lateral force in magnitude at a sample without contact (`F ≤ 0`), N (0 by
+    /// the creep law: the force vanishes with the normal load); `None` for a vertical-only
+    /// contact.
+    pub fn max_lateral_force_without_contact_n(&self) -> Option<f64> {
+        self.lateral_force_n().map(|fy| {
+            self.force_n
+                .iter()
+                .zip(fy)
+                .filter(|(z, _)| **z <= 0.0)
+                .fold(0.0_f64, |a, (_, y)| a.max(y.abs()))
+        })
+    }
+    /// The largest ratio `|F_y| / F` over the samples in contact: the linear creep law holds
+    /// while it stays well below the friction coefficient (0 when the contact never closes);
+    /// `None` for a vertical-only contact.
+    pub fn max_lateral_to_normal_ratio(&self) -> Option<f64> {
+        self.lateral_force_n().map(|fy| {
+            self.force_n
+                .iter()
+                .zip(fy)
+                .filter(|(z, _)| **z > 0.0)
+                .fold(0.0_f64, |a, (z, y)| a.max(y.abs() / z))
+        })
     }
 
     /// One-third-octave spectrum of the fluctuating force `F − W`, dB re 1 N (mean square over

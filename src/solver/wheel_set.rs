@@ -12,7 +12,9 @@ use crate::track::MovingLoadRail;
 use crate::wheel::WheelModel;
 use nalgebra::DMatrix;
 
-use super::{Recorder, RunInfo, RunSettings};
+use super::{
+    FullRecorder, Recorder, Run, RunInfo, RunSettings, Sample, Simulation, TimeDomainSolver,
+};
 
 /// Several identical wheels (a bogie, adjacent bogies) rolling together on one
 /// [`MovingLoadRail`], each on its own non-linear contact: the time-domain counterpart of
@@ -45,7 +47,7 @@ use super::{Recorder, RunInfo, RunSettings};
 /// let run = bogie.run(&[&Smooth as &dyn Excitation, &Smooth], &settings)?;
 /// // at rest on a smooth rail each wheel carries its preload
 /// for i in 0..2 {
-///     assert!(run.force_n(i).iter().all(|f| (f - 100e3).abs() < 1e-3));
+///     assert!(run[i].force_n().iter().all(|f| (f - 100e3).abs() < 1e-3));
 /// }
 /// # Ok::<(), wheelrail::Error>(())
 /// ```
@@ -56,52 +58,6 @@ pub struct WheelSetSolver<W, C, I> {
     contact: C,
     integrator: I,
     offsets_m: Vec<f64>,
-}
-
-/// The force records of a [`WheelSetSolver`] run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct WheelSetRun {
-    sample_rate_hz: f64,
-    start_time_s: f64,
-    forces_n: Vec<Vec<f64>>,
-}
-
-impl WheelSetRun {
-    /// Number of wheels.
-    pub fn wheels(&self) -> usize {
-        self.forces_n.len()
-    }
-    /// Samples per wheel.
-    pub fn len(&self) -> usize {
-        self.forces_n.first().map_or(0, Vec::len)
-    }
-    /// Whether the record is empty (never, for a run that returned).
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-    /// Sample rate, Hz.
-    pub fn sample_rate_hz(&self) -> f64 {
-        self.sample_rate_hz
-    }
-    /// Time of the first recorded sample (the settling time), s.
-    pub fn start_time_s(&self) -> f64 {
-        self.start_time_s
-    }
-    /// The contact force of wheel `i`, N (panics for `i ≥ wheels()`, like slice indexing).
-    pub fn force_n(&self, i: usize) -> &[f64] {
-        &self.forces_n[i]
-    }
-    /// The largest force of wheel `i`, N.
-    pub fn peak_force_n(&self, i: usize) -> f64 {
-        self.forces_n[i]
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max)
-    }
-    /// Samples of wheel `i` without contact (`F ≤ 0`).
-    pub fn samples_without_contact(&self, i: usize) -> usize {
-        self.forces_n[i].iter().filter(|f| **f <= 0.0).count()
-    }
 }
 
 impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
@@ -164,16 +120,19 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         }
     }
 
-    /// Runs the wheels, wheel `i` on `excitations[i]`.
+    /// Runs the wheels, wheel `i` on `excitations[i]`, recording everything: wheel `i`'s
+    /// [`Simulation`] is `run[i]`.
     ///
     /// # Errors
     /// As [`InteractionSolver::run_with`](super::InteractionSolver::run_with); one excitation
-    /// per wheel required; a run longer than [`WheelSetSolver::valid_until_s`].
+    /// per wheel required; a run longer than [`WheelSetSolver::valid_until_s`]; more than
+    /// [`MAX_RECORDED_SAMPLES`](crate::limits::MAX_RECORDED_SAMPLES) samples of all the wheels
+    /// together.
     pub fn run(
         &self,
         excitations: &[&dyn Excitation],
         settings: &RunSettings,
-    ) -> Result<WheelSetRun> {
+    ) -> Result<Run<Simulation>> {
         self.run_observed(excitations, settings, &mut Quiet)
     }
 
@@ -190,24 +149,17 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         excitations: &[&dyn Excitation],
         settings: &RunSettings,
         observer: &mut O,
-    ) -> Result<WheelSetRun> {
-        // its rate and start are set, its force columns allocated, when the run begins
-        let mut run = WheelSetRun {
-            sample_rate_hz: 0.0,
-            start_time_s: 0.0,
-            forces_n: Vec::new(),
-        };
-        self.drive(excitations, settings, observer, &mut run)?;
-        Ok(run)
+    ) -> Result<Run<Simulation>> {
+        self.run_with(excitations, settings, FullRecorder::default(), observer)
     }
 
     /// Runs the wheels as [`WheelSetSolver::run_observed`] does, each wheel's contact kept by
-    /// its own copy of `recorder` (a [`FullRecorder`](super::FullRecorder) keeps each wheel's
-    /// whole [`Simulation`](super::Simulation), a [`PeakRecorder`](super::PeakRecorder) its
-    /// peaks in constant memory, a [`BandRecorder`](super::BandRecorder) its band spectrum as it
-    /// runs): the outputs in the order of the wheels. Each wheel's [`Sample`](crate::observe::Sample) holds the rail's
-    /// displacement under it, the wheel's at its contact, its excitation, compression and force
-    /// (the force [`WheelSetSolver::run`] records, bit for bit).
+    /// its own copy of `recorder` (a [`FullRecorder`] keeps each wheel's whole
+    /// [`Simulation`], a [`PeakRecorder`](super::PeakRecorder) its peaks in constant memory, a
+    /// [`BandRecorder`](super::BandRecorder) its band spectrum as it runs), told which wheel it
+    /// keeps ([`RunInfo::contact`]): the outputs in the order of the wheels. Each wheel's
+    /// [`Sample`] holds the rail's displacement under it, the wheel's at its contact, its
+    /// excitation, compression and force.
     ///
     /// ```
     /// use wheelrail::excitation::{Excitation, Sinusoid};
@@ -223,9 +175,9 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
     /// let sine = Sinusoid::new(5e-6, 200.0)?;
     /// let excitations = [&sine as &dyn Excitation, &sine];
     /// let peaks = set.run_with(&excitations, &st, PeakRecorder::default(), &mut Quiet)?;
-    /// let forces = set.run(&excitations, &st)?;
-    /// for (i, p) in peaks.iter().enumerate() {
-    ///     assert_eq!(p.peak_force_n(), forces.peak_force_n(i));
+    /// let full = set.run(&excitations, &st)?;
+    /// for (p, f) in peaks.iter().zip(&full) {
+    ///     assert_eq!(p.peak_force_n(), f.peak_force_n());
     /// }
     /// # Ok::<(), wheelrail::Error>(())
     /// ```
@@ -239,25 +191,27 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         settings: &RunSettings,
         recorder: R,
         observer: &mut O,
-    ) -> Result<Vec<R::Output>> {
-        let mut per_wheel = PerWheel(vec![recorder; self.offsets_m.len()]);
-        let (stats, info) = self.drive(excitations, settings, observer, &mut per_wheel)?;
-        per_wheel
-            .0
+    ) -> Result<Run<R::Output>> {
+        let mut recorders = vec![recorder; self.offsets_m.len()];
+        let (stats, info) = self.drive(excitations, settings, observer, &mut recorders)?;
+        let outputs = recorders
             .into_iter()
-            .map(|r| r.finish(&info, stats))
-            .collect()
+            .enumerate()
+            .map(|(i, r)| r.finish(&info.with_contact(i, self.offsets_m.len()), stats))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Run::new(info, stats, outputs))
     }
 
-    /// The run: the checks, the coupled system, the plan, `keep`'s beginning, the static state
-    /// and the sample loop, each recorded sample's forces handed to `keep`; the integrator's
-    /// work and the run's information (as `keep` was begun with).
-    fn drive<O: Observer + ?Sized, K: Keep>(
+    /// The run: the checks, the coupled system, the plan, the recorders' beginning (one per
+    /// wheel), the static state and the sample loop, each wheel's recorded samples handed to
+    /// its recorder; the integrator's work and the run's information (as the first recorder
+    /// was begun with).
+    fn drive<O: Observer + ?Sized, R: Recorder>(
         &self,
         excitations: &[&dyn Excitation],
         settings: &RunSettings,
         observer: &mut O,
-        keep: &mut K,
+        recorders: &mut [R],
     ) -> Result<(StepStats, RunInfo)> {
         let n = self.offsets_m.len();
         validate::same_len("excitations", excitations.len(), n)?;
@@ -282,9 +236,11 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         let sys = self.system(excitations, settings.preload_n())?;
         let plan = super::checked_plan(&self.integrator, &sys, settings)?;
         let info = RunInfo::new(fs, settings.preload_n(), n_rec, n_settle as f64 * dt);
-        keep.begin(&info, n)?;
+        for (i, r) in recorders.iter_mut().enumerate() {
+            r.begin(&info.with_contact(i, n))?;
+        }
         let mut y = self.static_state(&sys, excitations)?;
-        let mut f = [0.0; MAX_WHEELS];
+        let mut samples = [Sample::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0); MAX_WHEELS];
         super::sample_loop(
             &sys,
             &self.integrator,
@@ -300,23 +256,26 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
                 Ok(())
             },
             |_, t, y, recording, contacts| {
-                sys.forces(t, y, &mut f[..n]);
-                if f[..n].iter().any(|v| !v.is_finite()) {
+                let s = &mut samples[..n];
+                sys.samples(t, y, s);
+                if s.iter().any(|v| !v.force_n.is_finite()) {
                     return Err(Error::Diverged {
                         time_s: t,
                         reason: "non-finite contact force",
                     });
                 }
                 if recording {
-                    keep.record(&sys, t, y, &f[..n]);
+                    for (r, si) in recorders.iter_mut().zip(s.iter()) {
+                        r.record(si);
+                    }
                 }
                 if let Some(contacts) = contacts {
-                    contacts.extend((0..n).map(|i| sys.sample(i, t, y, f[i])));
+                    contacts.extend_from_slice(s);
                 }
                 Ok(())
             },
         )
-        .map(|stats| (stats, info))
+        .map(|stats| (stats, info.with_contact(0, n)))
     }
 
     /// The coupled system of the rail and the wheels under the preload `w`, N, its states
@@ -425,73 +384,6 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
     }
 }
 
-/// What a wheel-set run keeps of its recorded samples.
-trait Keep {
-    /// Prepares for a run of `wheels` wheels.
-    fn begin(&mut self, info: &RunInfo, wheels: usize) -> Result<()>;
-    /// Keeps the sample at `t` of state `y`, the wheels' forces `f`.
-    fn record<W: WheelModel, C: ContactLaw>(
-        &mut self,
-        sys: &SetSystem<'_, W, C>,
-        t: f64,
-        y: &[f64],
-        f: &[f64],
-    );
-}
-
-/// Each wheel's force.
-impl Keep for WheelSetRun {
-    fn begin(&mut self, info: &RunInfo, wheels: usize) -> Result<()> {
-        let n_rec = info.recorded_samples;
-        crate::limits::check(
-            "duration_s",
-            n_rec as usize * wheels,
-            crate::limits::MAX_RECORDED_SAMPLES,
-            "recorded samples",
-        )?;
-        self.forces_n = vec![Vec::with_capacity(n_rec as usize); wheels];
-        self.sample_rate_hz = info.sample_rate_hz;
-        self.start_time_s = info.start_time_s;
-        Ok(())
-    }
-    #[inline]
-    fn record<W: WheelModel, C: ContactLaw>(
-        &mut self,
-        _: &SetSystem<'_, W, C>,
-        _: f64,
-        _: &[f64],
-        f: &[f64],
-    ) {
-        for (rec, v) in self.forces_n.iter_mut().zip(f) {
-            rec.push(*v);
-        }
-    }
-}
-
-/// One recorder per wheel ([`WheelSetSolver::run_with`]).
-struct PerWheel<R>(Vec<R>);
-
-impl<R: Recorder> Keep for PerWheel<R> {
-    fn begin(&mut self, info: &RunInfo, _: usize) -> Result<()> {
-        for r in &mut self.0 {
-            r.begin(info)?;
-        }
-        Ok(())
-    }
-    #[inline]
-    fn record<W: WheelModel, C: ContactLaw>(
-        &mut self,
-        sys: &SetSystem<'_, W, C>,
-        t: f64,
-        y: &[f64],
-        f: &[f64],
-    ) {
-        for (i, (r, fi)) in self.0.iter_mut().zip(f).enumerate() {
-            r.record(&sys.sample(i, t, y, *fi));
-        }
-    }
-}
-
 /// The coupled rail and wheels.
 struct SetSystem<'a, W, C> {
     wheel: &'a W,
@@ -509,13 +401,23 @@ struct SetSystem<'a, W, C> {
 }
 
 impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
-    /// The contact state of wheel `i` at time `t` for the state `y`, its force `force_n` (as
-    /// [`SetSystem::forces`] gave it): the rail's displacement under the wheel, the wheel's at
-    /// its contact, its excitation and compression.
-    fn sample(&self, i: usize, t: f64, y: &[f64], force_n: f64) -> crate::observe::Sample {
+    /// Every wheel's contact at time `t` for the state `y` (its force as
+    /// [`SetSystem::forces`] gives it, the rail's displacement under the wheel, the wheel's at
+    /// its contact, its excitation and compression), one evaluation of the law per wheel
+    /// counted against the interval's budget as [`SetSystem::forces`] counts it.
+    fn samples(&self, t: f64, y: &[f64], out: &mut [Sample]) {
+        let spent = self.budget.spend(out.len() as u64);
         let (z, ws) = y.split_at(self.n_rail);
-        let (_, x_r, x_w, r, d) = self.geometry(i, t, z, ws);
-        crate::observe::Sample::new(t, force_n, d, x_w, x_r, r)
+        for (i, s) in out.iter_mut().enumerate() {
+            let (x, x_r, x_w, r, d) = self.geometry(i, t, z, ws);
+            let c = self.rail.residual_compliance_m_per_n(x);
+            let f = if !spent || d.is_nan() {
+                f64::NAN
+            } else {
+                crate::solver::coupled::series_force(self.contact, d, t, c)
+            };
+            *s = Sample::new(t, f, d, x_w, x_r, r);
+        }
     }
 
     /// Where wheel `i` is at time `t` for the rail's states `z` and the wheels' `ws`: its
@@ -583,5 +485,22 @@ impl<W: WheelModel, C: ContactLaw> OdeSystem for SetSystem<'_, W, C> {
 
     fn max_rate_rad_per_s(&self) -> f64 {
         self.max_rate
+    }
+}
+
+/// Wheel `i` of the set is contact `i`, on `excitations[i]`.
+impl<W: WheelModel, C: ContactLaw, I: Integrator> TimeDomainSolver for WheelSetSolver<W, C, I> {
+    fn contacts(&self) -> usize {
+        self.offsets_m.len()
+    }
+
+    fn run_contacts<R: Recorder + Clone, O: Observer + ?Sized>(
+        &self,
+        excitations: &[&dyn Excitation],
+        settings: &RunSettings,
+        recorder: R,
+        observer: &mut O,
+    ) -> Result<Run<R::Output>> {
+        self.run_with(excitations, settings, recorder, observer)
     }
 }

@@ -82,7 +82,7 @@ fn run_writes_every_wheel_of_a_bogie() {
     let history = std::fs::read_to_string(dir.join("time_history.csv")).unwrap();
     let mut lines = history.lines();
     assert_eq!(lines.next(), Some("time_s,wheel_0_force_n,wheel_1_force_n"));
-    assert_eq!(lines.count(), lib.run().len());
+    assert_eq!(lines.count(), lib.run().recorded_samples() as usize);
     let row: Vec<f64> = history
         .lines()
         .nth(900)
@@ -90,8 +90,8 @@ fn run_writes_every_wheel_of_a_bogie() {
         .split(',')
         .map(|c| c.parse().unwrap())
         .collect();
-    assert_eq!(row[1], lib.run().force_n(0)[899]);
-    assert_eq!(row[2], lib.run().force_n(1)[899]);
+    assert_eq!(row[1], lib.run()[0].force_n()[899]);
+    assert_eq!(row[2], lib.run()[1].force_n()[899]);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     for i in 0..2 {

@@ -153,8 +153,8 @@ fn time_domain_matches_the_matrix_coupling() -> Result<()> {
                 .build()?;
             let run = solver.run(&Sinusoid::new(r0, f)?, &settings)?;
             let t0 = run.start_time_s();
-            let fz = amplitude(run.vertical_force_n(), fs, t0, f);
-            let fy = amplitude(run.lateral_force_n(), fs, t0, f);
+            let fz = amplitude(run.force_n(), fs, t0, f);
+            let fy = amplitude(run.lateral_force_n().unwrap(), fs, t0, f);
             let t = lin.transfer(hz(f))?;
             // r0 sin ωt has the complex amplitude −i r0
             let r = Complex64::new(0.0, -r0);
@@ -195,12 +195,12 @@ fn uncoupled_time_domain_is_the_vertical_solver() -> Result<()> {
     )
     .run(&exc, &settings)?;
     let worst = lateral
-        .vertical_force_n()
+        .force_n()
         .iter()
         .zip(vertical.force_n())
         .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
     assert!(worst < 1e-6 * W, "{worst} N");
-    assert!(lateral.lateral_force_n().iter().all(|&f| f == 0.0));
+    assert!(lateral.lateral_force_n().unwrap().iter().all(|&f| f == 0.0));
     Ok(())
 }
 
@@ -236,7 +236,7 @@ fn the_observer_sees_the_contact() -> Result<()> {
         let k = *k as usize;
         assert_eq!(contacts.len(), 1);
         let c = contacts[0];
-        assert_eq!(c.force_n, run.vertical_force_n()[k]);
+        assert_eq!(c.force_n, run.force_n()[k]);
         assert_eq!(c.compression_m, run.compression_m()[k]);
         assert_eq!(c.excitation_m, exc.displacement_m(c.time_s));
         let d = c.wheel_displacement_m - c.rail_displacement_m - c.excitation_m;
@@ -250,7 +250,7 @@ fn the_observer_sees_the_contact() -> Result<()> {
         wheelrail::solver::FullRecorder::default(),
         &mut wheelrail::observe::Quiet,
     )?;
-    assert_eq!(full.force_n(), run.vertical_force_n());
+    assert_eq!(full.force_n(), run.force_n());
     assert_eq!(full.compression_m(), run.compression_m());
     let peaks = solver.run_with(
         &exc,
@@ -258,7 +258,7 @@ fn the_observer_sees_the_contact() -> Result<()> {
         wheelrail::solver::PeakRecorder::default(),
         &mut wheelrail::observe::Quiet,
     )?;
-    assert_eq!(peaks.peak_force_n(), run.peak_vertical_force_n());
+    assert_eq!(peaks.peak_force_n(), run.peak_force_n());
     Ok(())
 }
 
@@ -291,18 +291,19 @@ fn creep_force_vanishes_with_the_contact() -> Result<()> {
         v,
     )?;
     let run = solver.run(&exc, &settings)?;
-    let lost = run.vertical_force_n().iter().filter(|&&f| f <= 0.0).count();
+    let lost = run.force_n().iter().filter(|&&f| f <= 0.0).count();
     assert!(
         lost > 100,
         "the flat should lift the wheel ({lost} samples)"
     );
-    for (fz, fy) in run.vertical_force_n().iter().zip(run.lateral_force_n()) {
+    for (fz, fy) in run.force_n().iter().zip(run.lateral_force_n().unwrap()) {
         if *fz <= 0.0 {
             assert_eq!(*fy, 0.0);
         }
     }
     let fy_peak = run
         .lateral_force_n()
+        .unwrap()
         .iter()
         .fold(0.0f64, |a, b| a.max(b.abs()));
     assert!(
@@ -311,7 +312,7 @@ fn creep_force_vanishes_with_the_contact() -> Result<()> {
     );
     let alone = solver.without_lateral_coupling().run(&exc, &settings)?;
     let peak = |x: &[f64]| x.iter().fold(0.0f64, |a, &b| a.max(b));
-    let (a, b) = (peak(run.vertical_force_n()), peak(alone.vertical_force_n()));
+    let (a, b) = (peak(run.force_n()), peak(alone.force_n()));
     assert!((a / b - 1.0).abs() < 0.05, "{a} vs {b}");
     Ok(())
 }
@@ -335,11 +336,11 @@ proptest! {
             .run(&Sinusoid::new(r0, f).unwrap(), &settings).unwrap();
         let t = LateralCoupling::new(&wheel, &track, &hertz, &creep, v).unwrap().transfer(hz(f)).unwrap();
         let r = Complex64::new(0.0, -r0);
-        let fz = amplitude(run.vertical_force_n(), fs, run.start_time_s(), f);
+        let fz = amplitude(run.force_n(), fs, run.start_time_s(), f);
         let ez = t.vertical_n_per_m * r;
         prop_assert!((fz - ez).norm() < 2e-3 * ez.norm(), "{} vs {}", fz, ez);
         if e_mm.abs() > 1.0 {
-            let fy = amplitude(run.lateral_force_n(), fs, run.start_time_s(), f);
+            let fy = amplitude(run.lateral_force_n().unwrap(), fs, run.start_time_s(), f);
             let ey = t.lateral_n_per_m * r;
             prop_assert!((fy - ey).norm() < 2e-3 * ey.norm(), "{} vs {}", fy, ey);
         }
@@ -496,11 +497,12 @@ fn hostile_input_is_refused() -> Result<()> {
     assert!(wheel.clone().with_modes(&vec![mode; 200]).is_err());
     // a smooth run stays at rest
     let run = solver.run(&wheelrail::excitation::Smooth, &s)?;
+    assert!(run.force_n().iter().all(|f| (f - W).abs() < 1e-6 * W));
     assert!(run
-        .vertical_force_n()
+        .lateral_force_n()
+        .unwrap()
         .iter()
-        .all(|f| (f - W).abs() < 1e-6 * W));
-    assert!(run.lateral_force_n().iter().all(|f| f.abs() < 1e-6));
+        .all(|f| f.abs() < 1e-6));
     assert!(hertz.static_compression(W).is_ok());
     Ok(())
 }
@@ -532,12 +534,13 @@ fn dormand_prince_agrees_with_rk4() -> Result<()> {
             .zip(y)
             .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()))
     };
-    assert!(diff(a.vertical_force_n(), b.vertical_force_n()) < 1e-4 * W);
+    assert!(diff(a.force_n(), b.force_n()) < 1e-4 * W);
     let fy = a
         .lateral_force_n()
+        .unwrap()
         .iter()
         .fold(0.0f64, |m, y| m.max(y.abs()));
     assert!(fy > 100.0, "{fy}");
-    assert!(diff(a.lateral_force_n(), b.lateral_force_n()) < 1e-3 * fy);
+    assert!(diff(a.lateral_force_n().unwrap(), b.lateral_force_n().unwrap()) < 1e-3 * fy);
     Ok(())
 }

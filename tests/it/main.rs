@@ -21,6 +21,7 @@ mod limits;
 mod mattress;
 mod measured_roughness;
 mod multiple_wheels;
+mod one_solver;
 mod properties;
 mod scenario;
 mod scenario_studies;

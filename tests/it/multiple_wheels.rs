@@ -205,7 +205,7 @@ mod time_domain {
         let single =
             InteractionSolver::new(RigidWheel::default(), r, presets::hertz(), Rk4::default())
                 .run(&sine, &st)?;
-        for (a, b) in set.force_n(0).iter().zip(single.force_n()) {
+        for (a, b) in set[0].force_n().iter().zip(single.force_n()) {
             assert!((a - b).abs() < 1e-9 * 100e3, "{a} vs {b}");
         }
         Ok(())
@@ -255,8 +255,8 @@ mod time_domain {
         let expect = set.forces(2.0 * PI * f, &rough)?;
         let mut worst = 0.0f64;
         for (i, e) in expect.iter().enumerate() {
-            let mean = run.force_n(i).iter().sum::<f64>() / run.len() as f64;
-            let got = phasor(run.force_n(i), fs, f, run.start_time_s(), mean);
+            let mean = run[i].force_n().iter().sum::<f64>() / run.recorded_samples() as f64;
+            let got = phasor(run[i].force_n(), fs, f, run.start_time_s(), mean);
             worst = worst.max((got - e).norm() / e.norm());
         }
         Ok(worst)
@@ -319,7 +319,7 @@ mod time_domain {
             for (i, c) in contacts.iter().enumerate() {
                 assert_eq!(
                     c.force_n,
-                    run.force_n(i)[*k as usize],
+                    run[i].force_n()[*k as usize],
                     "wheel {i}, sample {k}"
                 );
                 let t = run.start_time_s() + *k as f64 / 10_240.0;
@@ -364,20 +364,20 @@ mod time_domain {
             wheelrail::solver::BandRecorder::new(bands, 1024)?,
             &mut Quiet,
         )?;
-        assert_eq!(streamed.len(), 3);
+        assert_eq!(streamed.contact_count(), 3);
         for (i, b) in streamed.iter().enumerate() {
             let levels = b.spectrum().levels_db();
             assert!(
                 levels.iter().all(|l| l.is_finite()),
                 "wheel {i}: {levels:?}"
             );
-            assert_eq!(b.summary().peak_force_n(), run.peak_force_n(i));
+            assert_eq!(b.summary().peak_force_n(), run[i].peak_force_n());
         }
-        assert_eq!((full.len(), peaks.len()), (3, 3));
+        assert_eq!((full.contact_count(), peaks.contact_count()), (3, 3));
         for (i, sim) in full.iter().enumerate() {
-            assert_eq!(sim.force_n(), run.force_n(i), "wheel {i}");
-            assert_eq!(sim.len(), run.len());
-            assert_eq!(peaks[i].peak_force_n(), run.peak_force_n(i));
+            assert_eq!(sim.force_n(), run[i].force_n(), "wheel {i}");
+            assert_eq!(sim.len() as u64, run.recorded_samples());
+            assert_eq!(peaks[i].peak_force_n(), run[i].peak_force_n());
             for k in 0..sim.len() {
                 let d = sim.wheel_displacement_m()[k]
                     - sim.rail_displacement_m()[k]
@@ -429,10 +429,10 @@ mod time_domain {
         )?;
         let fp = r.sleeper_passing_frequency_hz();
         for i in 0..2 {
-            let mean = run.force_n(i).iter().sum::<f64>() / run.len() as f64;
+            let mean = run[i].force_n().iter().sum::<f64>() / run.recorded_samples() as f64;
             let (line, between) = (
-                phasor(run.force_n(i), fs, fp, 0.0, mean).norm(),
-                phasor(run.force_n(i), fs, 1.5 * fp, 0.0, mean).norm(),
+                phasor(run[i].force_n(), fs, fp, 0.0, mean).norm(),
+                phasor(run[i].force_n(), fs, 1.5 * fp, 0.0, mean).norm(),
             );
             assert!(
                 line > 10.0 * between && line > 1.0,

@@ -464,7 +464,7 @@ fn one_wheel_set_is_the_single_wheel_run() {
         .run_wheel_set()
         .unwrap();
     assert_eq!(set.wheels(), 1);
-    assert_eq!(set.run().force_n(0), single.simulation().force_n());
+    assert_eq!(set.run()[0].force_n(), single.simulation().force_n());
     let (a, b) = (&set.summaries()[0], single.summary());
     assert_eq!(a.peak_force_n(), b.peak_force_n());
     assert_eq!(a.min_force_n(), b.min_force_n());
@@ -529,7 +529,7 @@ fn the_bogie_passes_the_joint_wheel_by_wheel() {
     let run = out.run();
     let fs = run.sample_rate_hz();
     let peak_time = |i: usize| {
-        let f = run.force_n(i);
+        let f = run[i].force_n();
         let k = (0..f.len()).fold(0, |a, j| if f[j] > f[a] { j } else { a });
         run.start_time_s() + k as f64 / fs
     };
@@ -827,10 +827,7 @@ fn uncoupled_centred_lateral_run_is_the_vertical_run() {
         let mut spec = s.spec().clone();
         spec.lateral = None;
         let vertical = Scenario::new(spec).unwrap().run().unwrap();
-        let (a, b) = (
-            lat.run().vertical_force_n(),
-            vertical.simulation().force_n(),
-        );
+        let (a, b) = (lat.run().force_n(), vertical.simulation().force_n());
         assert_eq!(a.len(), b.len());
         let w = 100e3;
         let worst = a
@@ -846,8 +843,18 @@ fn uncoupled_centred_lateral_run_is_the_vertical_run() {
             vertical.summary().contact_loss_fraction()
         );
         // no creep force, and the centred contact does not roll the rail sideways
-        assert!(lat.run().lateral_force_n().iter().all(|f| f.abs() == 0.0));
-        assert!(lat.run().rail_lateral_m().iter().all(|x| x.abs() < 1e-15));
+        assert!(lat
+            .run()
+            .lateral_force_n()
+            .unwrap()
+            .iter()
+            .all(|f| f.abs() == 0.0));
+        assert!(lat
+            .run()
+            .rail_lateral_m()
+            .unwrap()
+            .iter()
+            .all(|x| x.abs() < 1e-15));
         eprintln!("{wheel} {integrator}: worst {worst:e} N");
     }
 }
@@ -860,7 +867,7 @@ fn coupled_offset_contact_has_a_creep_force_that_vanishes_without_contact() {
     let s = Scenario::from_json(LATERAL).unwrap();
     let out = s.run_lateral().unwrap();
     let r = out.run();
-    let (fz, fy) = (r.vertical_force_n(), r.lateral_force_n());
+    let (fz, fy) = (r.force_n(), r.lateral_force_n().unwrap());
     assert_eq!(r.len(), 10240);
     let off: Vec<usize> = (0..fz.len()).filter(|&i| fz[i] <= 0.0).collect();
     assert!(
@@ -902,7 +909,12 @@ fn coupled_offset_contact_has_a_creep_force_that_vanishes_without_contact() {
         sm.contact_loss_fraction()
     );
     assert!((p / q - 1.0).abs() < 0.05, "{p} {q}");
-    assert!(alone.run().lateral_force_n().iter().all(|f| f.abs() == 0.0));
+    assert!(alone
+        .run()
+        .lateral_force_n()
+        .unwrap()
+        .iter()
+        .all(|f| f.abs() == 0.0));
     // the time history's rows are the samples
     let csv = out.time_history_csv();
     let mut lines = csv.lines();
@@ -922,8 +934,8 @@ fn coupled_offset_contact_has_a_creep_force_that_vanishes_without_contact() {
     assert_eq!(row[1], fz[2000]);
     assert_eq!(row[2], fy[2000]);
     assert_eq!(row[3], r.compression_m()[2000]);
-    assert_eq!(row[4], r.wheel_lateral_m()[2000]);
-    assert_eq!(row[5], r.rail_lateral_m()[2000]);
+    assert_eq!(row[4], r.wheel_lateral_m().unwrap()[2000]);
+    assert_eq!(row[5], r.rail_lateral_m().unwrap()[2000]);
 }
 
 /// A sweep fits its track once, before its points, and shares it: every row equals the point run
