@@ -79,6 +79,9 @@ macro_rules! any_linear_model {
             fn fixed_form(&self) -> Option<crate::system::FixedForm> {
                 match self { $( $name::$variant(m) => m.fixed_form(), )* }
             }
+            fn derivative_work(&self) -> u64 {
+                match self { $( $name::$variant(m) => m.derivative_work(), )* }
+            }
         }
     };
 }

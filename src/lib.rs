@@ -104,7 +104,9 @@
 //! * [`excitation`] — roughness histories, sinusoids and profiles as time inputs `r(t)`.
 //! * [`integrate`] — fixed-step RK4 and adaptive Dormand–Prince integrators.
 //! * [`solver`] — the generic time-domain [`InteractionSolver`](solver::InteractionSolver),
-//!   run settings and recorders.
+//!   wheel sets on one rail, run settings and recorders, and the run protocol every
+//!   time-domain solver implements ([`TimeDomainSolver`](solver::TimeDomainSolver): one
+//!   excitation and one recorder per contact, one [`Run`](solver::Run) of their outputs).
 //! * [`linear`] — frequency-domain coupling (paper eq. 3), scalar and matrix, several wheels
 //!   on one rail, and the linear-validity advisor.
 //! * [`lateral`] — vertical–lateral coupling at the contact: rail and wheel receptance

@@ -21,7 +21,7 @@ use wheelrail::roughness::{
 };
 use wheelrail::solver::{
     BandRecorder, ForceRecorder, FullRecorder, InteractionSolver, PeakRecorder, Recorder, RunInfo,
-    RunSettings, Sample,
+    RunSettings, Sample, TimeDomainSolver,
 };
 use wheelrail::spectrum::{
     a_weighting_db, band_sums, check_bands_resolved, lines_per_band, narrowband_mean_squares,
@@ -1140,7 +1140,27 @@ fn run_solver<W, T, C, I>(
     C: ContactLaw,
     I: wheelrail::integrate::Integrator,
 {
-    match cx.pick(&[0, 1, 2, 3]) {
+    match cx.pick(&[0, 1, 2, 3, 4]) {
+        4 => {
+            // the run protocol of every solver, with a hostile number of excitations
+            let n = if cx.coin(0.8) { 1 } else { cx.len(2).min(16) };
+            let excitations = vec![exc; n];
+            cx.cancellable_with(
+                "TimeDomainSolver::run_contacts(Full)",
+                |d| solver.run_contacts(&excitations, s, FullRecorder::default(), d),
+                |run| {
+                    let mut v = vec![run.sample_rate_hz(), run.preload_n(), run.start_time_s()];
+                    for sim in run {
+                        v.extend_from_slice(sim.force_n());
+                        v.extend_from_slice(sim.compression_m());
+                        v.extend_from_slice(sim.wheel_displacement_m());
+                        v.extend_from_slice(sim.rail_displacement_m());
+                        v.extend_from_slice(sim.excitation_m());
+                    }
+                    v
+                },
+            );
+        }
         0 => {
             if let Some(sim) = cx.cancellable("InteractionSolver::run_with(Full)", |d| {
                 solver.run_with(exc, s, FullRecorder::default(), d)
@@ -1296,24 +1316,37 @@ fn fit(cx: &mut Cx) {
 /// Recorders driven by hand, as a user-written run loop would: hostile run descriptions and
 /// samples.
 fn recorder(cx: &mut Cx) {
-    let info = RunInfo::new(
+    let mut info = RunInfo::new(
         cx.num(20_000.0),
         cx.num(5e4),
         cx.count(256) as u64,
         cx.num(0.01) - 0.01,
     );
+    // the recorder of one contact of several, with or without lateral channels
+    if cx.coin(0.3) {
+        info = info.with_contact(cx.count(1), cx.count(3));
+    }
+    if cx.coin(0.3) {
+        info = info.with_lateral(true);
+    }
+    let lateral = cx.coin(0.3);
     let n = (info.recorded_samples as usize).min(4096);
     let samples: Vec<Sample> = (0..if cx.coin(0.9) { n } else { cx.len(10) })
         .map(|i| {
             let t = i as f64 / 20_000.0;
-            Sample::new(
+            let s = Sample::new(
                 t,
                 cx.num(5e4),
                 cx.num(5e-5),
                 cx.num(1e-4),
                 cx.num(1e-4),
                 cx.num(1e-6) - 1e-6,
-            )
+            );
+            if lateral {
+                s.with_lateral(cx.num(1e3), cx.num(1e-5), cx.num(1e-5))
+            } else {
+                s
+            }
         })
         .collect();
     let stats = StepStats::default();
@@ -1985,6 +2018,20 @@ fn discrete_supports(cx: &mut Cx) {
                     |d| solver.run_observed(&ex, &st, d),
                     forces,
                 );
+                if cx.coin(0.3) {
+                    // through the run protocol, the wheels' peaks, a hostile excitation count
+                    let m = if cx.coin(0.7) { n } else { cx.len(2).min(16) };
+                    let ex: Vec<&dyn Excitation> = vec![&Smooth; m];
+                    cx.cancellable_with(
+                        "TimeDomainSolver::run_contacts(Peak)",
+                        |d| solver.run_contacts(&ex, &st, PeakRecorder::default(), d),
+                        |run| {
+                            run.iter()
+                                .flat_map(|p| [p.peak_force_n(), p.min_force_n(), p.peak_time_s()])
+                                .collect()
+                        },
+                    );
+                }
             }
         }
     }

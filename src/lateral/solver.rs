@@ -151,7 +151,9 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
         excitation: &'a E,
         w: f64,
     ) -> Result<System<'a, C, I, E>> {
-        let d0 = self.contact.static_compression(w)?;
+        let d0 = crate::solver::coupled::carried(w, self.contact.static_compression(w)?, |d| {
+            self.contact.force(d)
+        })?;
         let (e, h) = (self.track.contact_offset_m(), self.track.contact_height_m());
         Ok(System {
             s: self,
@@ -254,6 +256,7 @@ impl<C: ContactLaw, I: Integrator> LateralSolver<C, I> {
             &self.integrator,
             &plan,
             &sys.budget,
+            (sys.layout.dim as u64).saturating_add(self.contact.evaluation_cost().min(1 << 30)),
             &mut y,
             (dt, n_settle, n_rec),
             observer,

@@ -65,6 +65,29 @@ pub(crate) fn series_force<C: ContactLaw + ?Sized>(contact: &C, delta: f64, t: f
     f
 }
 
+/// How far the force at a law's static compression may be from the preload it was asked for,
+/// relative: far looser than the crate's laws need (their static compressions give the preload
+/// to a few ulp), far tighter than a law whose `static_compression` and `force` disagree.
+const STATIC_FORCE_TOLERANCE: f64 = 1e-6;
+
+/// The static compression `d0` (m) a law gave for the preload `w` (N), checked against the law's
+/// own `force` at it: a run starts from it, so a user's law whose `static_compression` does not
+/// carry the preload (or is not finite) is named, before the run, instead of starting the run
+/// out of equilibrium.
+pub(crate) fn carried(w: f64, d0: f64, force: impl FnOnce(f64) -> f64) -> Result<f64> {
+    let f = if d0.is_finite() { force(d0) } else { f64::NAN };
+    if (f - w).abs() <= STATIC_FORCE_TOLERANCE * w.abs() {
+        Ok(d0)
+    } else {
+        Err(Error::input(
+            "contact",
+            format!(
+                "its static compression under the preload {w:e} N is {d0:e} m, where its force is {f:e} N: the run would not start in equilibrium"
+            ),
+        ))
+    }
+}
+
 /// The contact compression `d = x_w − x_r − r` (m) of every solver, formed as
 /// `(x_w − r) − x_r`: the rail's displacement, the freshest of the three within an integrator
 /// stage, enters last, one operation before the force instead of two. One function, so that the

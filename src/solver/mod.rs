@@ -114,6 +114,7 @@ impl IntervalBudget {
 
 /// When the next observer call is due (shared by every time-domain run loop).
 pub(crate) struct Cadence {
+    /// The work of one right-hand-side evaluation.
     dim: u64,
     /// Samples and evaluations at the last call; `None` before the first.
     last: Option<(u64, u64)>,
@@ -121,9 +122,12 @@ pub(crate) struct Cadence {
 }
 
 impl Cadence {
-    pub(crate) fn new(dim: usize) -> Self {
+    /// The cadence of a run whose right-hand side costs `work` units per evaluation (the
+    /// models' [`derivative_work`](crate::system::StateSpaceModel::derivative_work) and the
+    /// contact laws' evaluation cost).
+    pub(crate) fn new(work: u64) -> Self {
         Self {
-            dim: dim.max(1) as u64,
+            dim: work.max(1),
             last: None,
             samples: 0,
         }
@@ -187,7 +191,8 @@ impl Cadence {
     }
 }
 
-/// The sample loop of the wheel-set and lateral runs, over any integrator: for each of the
+/// The sample loop of the wheel-set and lateral runs, over any integrator, its observer paced
+/// by `work`, the work of one evaluation of `sys` (as [`Cadence::new`] counts it): for each of the
 /// `n_settle + n_rec` samples at `k · dt`, `check(t)` (the excitations), `sample(k, t, y,
 /// recording, contacts)` (the contact state, kept when recording; when the observer's report
 /// is due, every contact's [`Sample`] pushed into `contacts`), the report, then one output
@@ -198,6 +203,7 @@ pub(crate) fn sample_loop<S: OdeSystem, I: Integrator, O: Observer + ?Sized>(
     integrator: &I,
     plan: &I::Plan,
     budget: &IntervalBudget,
+    work: u64,
     y: &mut [f64],
     (dt, n_settle, n_rec): (f64, u64, u64),
     observer: &mut O,
@@ -206,7 +212,7 @@ pub(crate) fn sample_loop<S: OdeSystem, I: Integrator, O: Observer + ?Sized>(
 ) -> Result<StepStats> {
     let total = n_settle + n_rec;
     let mut ws = integrator.workspace(sys.dim());
-    let mut cadence = Cadence::new(sys.dim());
+    let mut cadence = Cadence::new(work);
     let mut contacts = Vec::with_capacity(crate::linear::MAX_WHEELS);
     for k in 0..total {
         let t = k as f64 * dt;
@@ -347,16 +353,19 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
     }
 
     fn max_rate(&self, preload_n: f64, t: &StateSpace, w: &StateSpace) -> Result<f64> {
-        let d0 = self.contact.static_compression(preload_n)?;
+        let d0 = coupled::carried(
+            preload_n,
+            self.contact.static_compression(preload_n)?,
+            |d| self.contact.force(d),
+        )?;
         let k = self
             .contact
             .stiffness(2.0 * d0)
             .max(self.contact.stiffness(d0));
         if !(k.is_finite() && k >= 0.0) {
-            return Err(Error::param(
-                "preload_n",
-                preload_n,
-                format!("the contact stiffness near it is {k:e}"),
+            return Err(Error::input(
+                "contact",
+                format!("its stiffness near its static compression under the preload {:e} N is {k:e} N/m", preload_n),
             ));
         }
         let a = coupled_matrix(t, w, k);
@@ -458,10 +467,12 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
         let y = self.static_equilibrium(&sys, excitation)?;
         let info = RunInfo::new(fs, w, n_rec, n_settle as f64 * dt);
         recorder.begin(&info)?;
-        // the work of one evaluation: the states' derivatives and the contact force
+        // the work of one evaluation: the models' derivatives and the contact force
         let cadence = Cadence::new(
-            sys.dim()
-                .saturating_add(self.contact.evaluation_cost().min(1 << 30) as usize),
+            self.track
+                .derivative_work()
+                .saturating_add(self.wheel.derivative_work())
+                .saturating_add(self.contact.evaluation_cost().min(1 << 30)),
         );
         let run = RunLoop {
             sys: &sys,
@@ -485,7 +496,9 @@ impl<W: WheelModel, T: TrackModel, C: ContactLaw, I: Integrator> InteractionSolv
         let w = sys.preload_n;
         let nt = sys.n_track;
         let mut y = vec![0.0; sys.dim()];
-        let d0 = self.contact.static_compression_at(w, 0.0)?;
+        let d0 = coupled::carried(w, self.contact.static_compression_at(w, 0.0)?, |d| {
+            self.contact.force_at(d, 0.0)
+        })?;
         let (z, wh) = y.split_at_mut(nt);
         self.track.static_state(w, z);
         // a compliance in series with the contact carries the preload too

@@ -246,6 +246,7 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
             &self.integrator,
             &plan,
             &sys.budget,
+            sys.work(),
             &mut y,
             (dt, n_settle, n_rec),
             observer,
@@ -327,7 +328,9 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
         excitations: &[&dyn Excitation],
     ) -> Result<Vec<f64>> {
         let (w, x0, nr, nw) = (sys.preload_n, &sys.x0, sys.n_rail, sys.n_wheel);
-        let d0 = self.contact.static_compression_at(w, 0.0)?;
+        let d0 = super::coupled::carried(w, self.contact.static_compression_at(w, 0.0)?, |d| {
+            self.contact.force_at(d, 0.0)
+        })?;
         let mut y = vec![0.0; sys.dim()];
         for x in x0 {
             let unit = self.rail.unit_static_at(*x)?;
@@ -348,16 +351,17 @@ impl<W: WheelModel, C: ContactLaw, I: Integrator> WheelSetSolver<W, C, I> {
     /// The fastest time scale of the coupled system with each contact at the stiffness of
     /// twice its static compression, rad/s.
     fn max_rate(&self, w: f64, rail: &StateSpace, wheel: &StateSpace, x0: &[f64]) -> Result<f64> {
-        let d0 = self.contact.static_compression(w)?;
+        let d0 = super::coupled::carried(w, self.contact.static_compression(w)?, |d| {
+            self.contact.force(d)
+        })?;
         let k = self
             .contact
             .stiffness(2.0 * d0)
             .max(self.contact.stiffness(d0));
         if !(k.is_finite() && k >= 0.0) {
-            return Err(Error::param(
-                "preload_n",
-                w,
-                format!("the contact stiffness near it is {k:e}"),
+            return Err(Error::input(
+                "contact",
+                format!("its stiffness near its static compression under the preload {:e} N is {k:e} N/m", w),
             ));
         }
         let (a_rail, inputs) = self.rail.multi_state_space(x0)?;
@@ -402,9 +406,10 @@ struct SetSystem<'a, W, C> {
 
 impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
     /// Every wheel's contact at time `t` for the state `y` (its force as
-    /// [`SetSystem::forces`] gives it, the rail's displacement under the wheel, the wheel's at
-    /// its contact, its excitation and compression), one evaluation of the law per wheel
-    /// counted against the interval's budget as [`SetSystem::forces`] counts it.
+    /// [`SetSystem::forces`] gives it, the rail's displacement under the wheel with the
+    /// residual compliance's share, the wheel's at its contact, its excitation, the compression
+    /// the law sees), one evaluation of the law per wheel counted against the interval's budget
+    /// as [`SetSystem::forces`] counts it.
     fn samples(&self, t: f64, y: &[f64], out: &mut [Sample]) {
         let spent = self.budget.spend(out.len() as u64);
         let (z, ws) = y.split_at(self.n_rail);
@@ -416,7 +421,13 @@ impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
             } else {
                 crate::solver::coupled::series_force(self.contact, d, t, c)
             };
-            *s = Sample::new(t, f, d, x_w, x_r, r);
+            // the rail under the wheel includes the residual compliance's share `c F`; the
+            // contact sees the rest (as the single-wheel run reports them)
+            *s = if c > 0.0 {
+                Sample::new(t, f, d - c * f, x_w, x_r + c * f, r)
+            } else {
+                Sample::new(t, f, d, x_w, x_r, r)
+            };
         }
     }
 
@@ -457,6 +468,21 @@ impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
                 crate::solver::coupled::series_force(self.contact, d, t, c)
             };
         }
+    }
+}
+
+impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
+    /// The work of one evaluation: the rail's derivative, each wheel's derivative and contact
+    /// (its law, and the rail's mode shapes at it twice: its displacement, its load).
+    fn work(&self) -> u64 {
+        let per_wheel = self
+            .wheel
+            .derivative_work()
+            .saturating_add(self.contact.evaluation_cost().min(1 << 30))
+            .saturating_add(2 * self.n_rail as u64);
+        self.rail
+            .derivative_work()
+            .saturating_add(per_wheel.saturating_mul(self.x0.len() as u64))
     }
 }
 

@@ -110,6 +110,16 @@ pub trait StateSpaceModel: Receptance {
     fn fixed_form(&self) -> Option<FixedForm> {
         None
     }
+
+    /// The work of one [`derivative`](Self::derivative) with its [`output`](Self::output), in
+    /// units of one state's share of a sparse derivative (a few floating-point operations); the
+    /// default is [`state_dim`](Self::state_dim). The time-domain runs pace their observer
+    /// calls by it, so a model whose states couple densely (the
+    /// [`MovingLoadRail`](crate::track::MovingLoadRail)'s modes through its sleepers) is still
+    /// reported on, and cancelled, every few milliseconds. It changes no result.
+    fn derivative_work(&self) -> u64 {
+        self.state_dim() as u64
+    }
 }
 
 impl<M: StateSpaceModel + ?Sized> StateSpaceModel for &M {
@@ -130,6 +140,9 @@ impl<M: StateSpaceModel + ?Sized> StateSpaceModel for &M {
     }
     fn fixed_form(&self) -> Option<FixedForm> {
         (**self).fixed_form()
+    }
+    fn derivative_work(&self) -> u64 {
+        (**self).derivative_work()
     }
 }
 

@@ -778,6 +778,14 @@ impl StateSpaceModel for MovingLoadRail {
             }
     }
 
+    /// The modal forces and the sleepers' coupling: each support's row of mode shapes is
+    /// read twice (the rail's displacement and velocity there, the pad force back onto the
+    /// modes), `4 n J` operations besides the states' own.
+    fn derivative_work(&self) -> u64 {
+        let (n, j) = (self.n() as u64, self.supports() as u64);
+        (self.state_dim() as u64).saturating_add(n.saturating_mul(j).saturating_mul(4))
+    }
+
     /// The realisation with the contact at its starting position.
     fn state_space(&self) -> Result<StateSpace> {
         let x0 = self.contact_position_m(0.0);

@@ -105,7 +105,10 @@ fn check_protocol<S: TimeDomainSolver>(s: &S, t: &Through, lateral: bool) {
         let k = *k as usize;
         assert_eq!(contacts.len(), n);
         for (c, full) in contacts.iter().zip(&t.full) {
-            assert_eq!(c.time_s, full.time_s(k));
+            // the sample's time is its index from the start of settling times the step, the
+            // record's its start plus its index over the rate: equal to an ulp or two
+            let t = full.time_s(k);
+            assert!((c.time_s - t).abs() <= 4.0 * f64::EPSILON * t, "{} vs {t}", c.time_s);
             assert_eq!(c.force_n, full.force_n()[k]);
             assert_eq!(c.compression_m, full.compression_m()[k]);
             assert_eq!(c.wheel_displacement_m, full.wheel_displacement_m()[k]);
@@ -276,5 +279,132 @@ fn the_protocol_refuses_what_it_cannot_run() -> Result<()> {
         matches!(&e, Error::TooLarge { name, .. } if name == "duration_s"),
         "{e}"
     );
+    Ok(())
+}
+
+/// A set of one wheel is the single-wheel run on the same rail, every channel bit for bit (the
+/// rail's displacement under the wheel includes the residual compliance's share `c F`, the
+/// compression is the one the law sees), at rest and rolling, over a wheel flat with loss of
+/// contact.
+#[test]
+fn a_set_of_one_wheel_is_the_single_wheel_run() -> Result<()> {
+    let flat = wheelrail::defect::WheelFlat::builder()
+        .depth_m(1e-3)
+        .wheel_radius_m(0.46)
+        .build()?;
+    for speed in [0.0, 20.0] {
+        let rail = MovingLoadRail::builder()
+            .bays(40)
+            .max_frequency_hz(1500.0)
+            .speed_m_per_s(speed)
+            .build()?;
+        let set = WheelSetSolver::new(
+            RigidWheel::default(),
+            rail.clone(),
+            presets::hertz(),
+            Rk4::default(),
+            vec![0.0],
+        )?;
+        let single = InteractionSolver::new(
+            RigidWheel::default(),
+            rail,
+            presets::hertz(),
+            Rk4::default(),
+        );
+        let st = RunSettings::builder()
+            .preload_n(W)
+            .sample_rate_hz(20_480.0)
+            .duration_s(0.05)
+            .build()?;
+        let sine = Sinusoid::new(20e-6, 200.0)?;
+        let pass = wheelrail::defect::Passage::builder()
+            .speed_m_per_s(20.0)
+            .arrival_s(0.01)
+            .duration_s(0.06)
+            .spacing_m(1e-4)
+            .build()?;
+        let impact = flat.excitation(&pass)?;
+        for e in [&sine as &dyn Excitation, &impact] {
+            let a = set.run_all(&[e], &st)?;
+            let b = single.run_all(&[e], &st)?;
+            assert_eq!(a, b, "speed {speed} m/s");
+            // the channels are consistent: d = x_w − x_r − r, and the law's force at d
+            let s = &a[0];
+            for k in 0..s.len() {
+                let d =
+                    s.wheel_displacement_m()[k] - s.rail_displacement_m()[k] - s.excitation_m()[k];
+                assert!((s.compression_m()[k] - d).abs() <= 1e-15, "sample {k}");
+                let f =
+                    wheelrail::contact::ContactLaw::force(&presets::hertz(), s.compression_m()[k]);
+                assert!(
+                    (f - s.force_n()[k]).abs() <= 1e-6 * W,
+                    "sample {k}: {f} vs {}",
+                    s.force_n()[k]
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A user's contact law whose static compression does not carry the preload is refused before
+/// the run by every solver, naming the contact (it ran, out of equilibrium).
+#[test]
+fn a_law_whose_static_compression_does_not_carry_the_preload_is_refused() -> Result<()> {
+    #[derive(Debug, Clone, Copy)]
+    struct Liar(f64);
+    impl wheelrail::contact::ContactLaw for Liar {
+        fn force(&self, d: f64) -> f64 {
+            1e9 * d.max(0.0)
+        }
+        fn stiffness(&self, d: f64) -> f64 {
+            if d > 0.0 {
+                1e9
+            } else {
+                0.0
+            }
+        }
+        fn static_compression(&self, _: f64) -> Result<f64> {
+            Ok(self.0)
+        }
+    }
+    let sine = Sinusoid::new(5e-6, 400.0)?;
+    let st = RunSettings::builder()
+        .preload_n(W)
+        .sample_rate_hz(10_240.0)
+        .duration_s(0.01)
+        .build()?;
+    let is_contact = |e: &Error| matches!(e, Error::InvalidInput { name, .. } if name == "contact");
+    for d0 in [2e-4, -1.0, 0.0, f64::INFINITY, f64::NAN] {
+        let single = InteractionSolver::new(
+            RigidWheel::default(),
+            presets::standard_track_fit(),
+            Liar(d0),
+            Rk4::default(),
+        );
+        let e = single.run_all(&[&sine], &st).unwrap_err();
+        assert!(is_contact(&e), "{d0}: {e}");
+        let rail = MovingLoadRail::builder()
+            .bays(40)
+            .max_frequency_hz(1500.0)
+            .build()?;
+        let set = WheelSetSolver::new(
+            RigidWheel::default(),
+            rail,
+            Liar(d0),
+            Rk4::default(),
+            vec![0.0],
+        )?;
+        let e = set.run_all(&[&sine], &st).unwrap_err();
+        assert!(is_contact(&e), "{d0}: {e}");
+    }
+    // the law that tells the truth runs
+    let honest = InteractionSolver::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        Liar(W / 1e9),
+        Rk4::default(),
+    );
+    assert!(honest.run_all(&[&sine], &st).is_ok());
     Ok(())
 }

@@ -363,8 +363,9 @@ fn too_coarse_steps_and_bad_settings_are_refused() {
 fn divergence_is_an_error() {
     struct Exploding;
     impl ContactLaw for Exploding {
+        // the preload at its static compression 1e-4 m, then a force that explodes above it
         fn force(&self, d: f64) -> f64 {
-            1e9 * d * (1.0 + 1e12 * d * d).exp()
+            1e9 * d * (1e12 * (d * d - 1e-8)).max(0.0).exp()
         }
         fn stiffness(&self, _d: f64) -> f64 {
             1e9
