@@ -514,19 +514,7 @@ pub fn wheel_set_runs(cx: &mut Cx) {
         })
         .collect();
     let refs: Vec<&dyn Excitation> = exc.iter().map(|e| e as &dyn Excitation).collect();
-    let forces = |run: &wheelrail::solver::Run<wheelrail::solver::Simulation>| {
-        run.iter()
-            .flat_map(|w| {
-                [
-                    w.force_n(),
-                    w.compression_m(),
-                    w.wheel_displacement_m(),
-                    w.rail_displacement_m(),
-                ]
-                .concat()
-            })
-            .collect()
-    };
+    let forces = wheel_set_channels;
     let samples = fs * (dur + st.settle_s());
     let ok = cx
         .run_call(
@@ -1006,4 +994,19 @@ pub fn spacings(cx: &mut Cx) {
     } else {
         spacing_elsewhere(cx, dx);
     }
+}
+
+/// Every number of a wheel set's records: each wheel's force, compression and displacements.
+pub fn wheel_set_channels(run: &wheelrail::solver::Run<wheelrail::solver::Simulation>) -> Vec<f64> {
+    run.iter()
+        .flat_map(|w| {
+            [
+                w.force_n(),
+                w.compression_m(),
+                w.wheel_displacement_m(),
+                w.rail_displacement_m(),
+            ]
+            .concat()
+        })
+        .collect()
 }

@@ -1998,19 +1998,7 @@ fn discrete_supports(cx: &mut Cx) {
                 |_| vec![],
             ) {
                 let ex: Vec<&dyn Excitation> = vec![&Smooth; n];
-                let forces = |run: &wheelrail::solver::Run<wheelrail::solver::Simulation>| {
-                    run.iter()
-                        .flat_map(|w| {
-                            [
-                                w.force_n(),
-                                w.compression_m(),
-                                w.wheel_displacement_m(),
-                                w.rail_displacement_m(),
-                            ]
-                            .concat()
-                        })
-                        .collect()
-                };
+                let forces = crate::composite::wheel_set_channels;
                 cx.run_call(
                     ("WheelSetSolver::run", "WheelSetSolver::run_observed"),
                     fs * (dur + st.settle_s()),

@@ -108,7 +108,11 @@ fn check_protocol<S: TimeDomainSolver>(s: &S, t: &Through, lateral: bool) {
             // the sample's time is its index from the start of settling times the step, the
             // record's its start plus its index over the rate: equal to an ulp or two
             let t = full.time_s(k);
-            assert!((c.time_s - t).abs() <= 4.0 * f64::EPSILON * t, "{} vs {t}", c.time_s);
+            assert!(
+                (c.time_s - t).abs() <= 4.0 * f64::EPSILON * t,
+                "{} vs {t}",
+                c.time_s
+            );
             assert_eq!(c.force_n, full.force_n()[k]);
             assert_eq!(c.compression_m, full.compression_m()[k]);
             assert_eq!(c.wheel_displacement_m, full.wheel_displacement_m()[k]);
@@ -125,6 +129,27 @@ fn check_protocol<S: TimeDomainSolver>(s: &S, t: &Through, lateral: bool) {
             }
         }
     }
+}
+
+/// A rigid wheel rolling at `speed_m_per_s` on the fitted standard lateral track, its contact
+/// 10 mm off the rail's centre, Hertz and Kalker's creep at 100 kN; the creep law.
+fn lateral_solver(
+    speed_m_per_s: f64,
+) -> Result<(LateralSolver<wheelrail::contact::Hertz>, KalkerCreep)> {
+    let o = FitOptions::default();
+    let track = LateralTrack::standard()
+        .with_contact_offset_m(0.01)?
+        .fit(&o, &FitOptions::builder().order(6).build()?, &o)?
+        .0;
+    let creep = KalkerCreep::new(&presets::hertz(), W, 8.1e10)?;
+    let solver = LateralSolver::new(
+        CoupledWheel::rigid(600.0, 600.0)?,
+        track,
+        presets::hertz(),
+        creep,
+        speed_m_per_s,
+    )?;
+    Ok((solver, creep))
 }
 
 #[test]
@@ -175,19 +200,7 @@ fn every_configuration_runs_through_one_function() -> Result<()> {
     assert!(t.full[1].peak_force_n() < t.full[0].peak_force_n());
 
     // the vertical–lateral contact: its samples carry the lateral channels
-    let o = FitOptions::default();
-    let track = LateralTrack::standard()
-        .with_contact_offset_m(0.01)?
-        .fit(&o, &FitOptions::builder().order(6).build()?, &o)?
-        .0;
-    let creep = KalkerCreep::new(&presets::hertz(), W, 8.1e10)?;
-    let lateral = LateralSolver::new(
-        CoupledWheel::rigid(600.0, 600.0)?,
-        track,
-        presets::hertz(),
-        creep,
-        27.8,
-    )?;
+    let (lateral, _) = lateral_solver(27.8)?;
     let t = through(&lateral, &one, &st)?;
     check_protocol(&lateral, &t, true);
     assert_eq!(t.full[0], lateral.run(&sine, &st)?);
@@ -199,20 +212,8 @@ fn every_configuration_runs_through_one_function() -> Result<()> {
 /// displacements (central differences), within the differences' own error.
 #[test]
 fn lateral_channels_satisfy_the_creep_law() -> Result<()> {
-    let o = FitOptions::default();
-    let track = LateralTrack::standard()
-        .with_contact_offset_m(0.01)?
-        .fit(&o, &FitOptions::builder().order(6).build()?, &o)?
-        .0;
-    let creep = KalkerCreep::new(&presets::hertz(), W, 8.1e10)?;
     let v = 27.8;
-    let solver = LateralSolver::new(
-        CoupledWheel::rigid(600.0, 600.0)?,
-        track,
-        presets::hertz(),
-        creep,
-        v,
-    )?;
+    let (solver, creep) = lateral_solver(v)?;
     let fs = 409_600.0;
     let st = RunSettings::builder()
         .preload_n(W)
