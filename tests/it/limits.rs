@@ -1,6 +1,6 @@
 //! Requests too large to attempt are refused with a typed error before anything is allocated (an
 //! attempted allocation of the sizes below would abort the test process), and parameters outside
-//! the physical ranges are refused by name. The fuzz harness (`examples/fuzz/`) covers hostile
+//! the physical ranges are refused by name. The fuzz harness (`fuzz/`) covers hostile
 //! input at large and times the worst admitted cases.
 
 use crate::common::{settings, synthesis};

@@ -10,9 +10,8 @@
 //! the Floquet receptance some 500–1500 times and draws its progress), and is allowed
 //! [`DOCUMENTED_FIT_S`]. A run must exit 0, 1 or 2, and its error must be short and not empty.
 //!
-//! The binary is `$WHEELRAIL_BIN`, or `wheelrail` next to the `examples` folder of this
-//! executable (`cargo build --release --features cli --bin wheelrail` with the same target
-//! directory). A missing binary, or one older than a file in `src/`, is not run: the family
+//! The binary is `$WHEELRAIL_BIN`, or `wheelrail` beside this executable
+//! (`cargo build --release --features cli --bin wheelrail` with the same target directory). A missing binary, or one older than a file in `src/`, is not run: the family
 //! then does nothing and the report says so.
 
 use crate::cx::{children_cpu_s, Cx, Kind, CPU_BUDGET_S, MAX_ERROR_BYTES};
@@ -112,18 +111,17 @@ fn find_binary() -> Result<PathBuf, String> {
     let path = match std::env::var_os("WHEELRAIL_BIN") {
         Some(p) => PathBuf::from(p),
         None => {
+            // target/release/fuzz, beside target/release/wheelrail
             let exe = std::env::current_exe().map_err(|e| e.to_string())?;
-            let release = exe
-                .parent()
-                .and_then(Path::parent)
-                .ok_or("no target folder")?;
+            let release = exe.parent().ok_or("no target folder")?;
             release.join("wheelrail")
         }
     };
     let built = std::fs::metadata(&path)
         .and_then(|m| m.modified())
         .map_err(|_| format!("{} not found: build it with `cargo build --release --features cli --bin wheelrail`", path.display()))?;
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    // the crate's sources, beside this package's folder
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../src");
     if newest_source(&src).is_some_and(|s| s > built) {
         return Err(format!("{} is older than src/: rebuild it (`cargo build --release --features cli --bin wheelrail`)", path.display()));
     }

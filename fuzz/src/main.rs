@@ -1,8 +1,14 @@
 //! Fuzz harness: seeded random calls across the public API with hostile inputs.
 //!
 //! ```text
-//! cargo run --release --features serde,testing --example fuzz -- --cases 100000 --seed 1
-//! cargo run --release --features serde,testing --example fuzz -- --case 4711 --seed 1   # replay one, traced
+//! cargo run --release -p wheelrail-fuzz -- --cases 100000 --seed 1
+//! cargo run --release -p wheelrail-fuzz -- --case 4711 --seed 1   # replay one, traced
+//! ```
+//!
+//! The harness is a package of the workspace of its own (`fuzz/`), so that the crate's `cargo
+//! test` does not compile it; it depends on the crate with every feature.
+//!
+//! ```text
 //! ```
 //!
 //! Every case draws a family of the public API (spectra, roughness, contact, wheels, tracks,
@@ -39,7 +45,8 @@
 //!
 //! The `cli` family and a probe beside the cases run the `wheelrail` binary on every JSON block
 //! of `docs/scenario.md` (see `cli.rs`); build it first into the same target directory,
-//! `cargo build --release --features cli --bin wheelrail`, or the report says it was not run.
+//! `cargo build --release --features cli --bin wheelrail` (beside `target/release/fuzz`), or the
+//! report says it was not run.
 //!
 //! Release builds wrap integer overflow silently (`(reach / dx).ceil() as usize + 1` at a spacing
 //! of 1e-300 becomes 0); to have such overflows reported as panics, build the crate with
@@ -391,8 +398,8 @@ fn report(args: &Args, t: &Totals, elapsed: f64) -> bool {
     }
     for ((k, place), (case, n, detail)) in &distinct {
         println!(
-            "  {} ×{n} at {place}: {}\n    replay: cargo run --release --features serde,testing \
-             --example fuzz -- --seed {} --case {case}",
+            "  {} ×{n} at {place}: {}\n    replay: cargo run --release -p wheelrail-fuzz -- \
+             --seed {} --case {case}",
             k.name(),
             detail.chars().take(300).collect::<String>(),
             args.seed
