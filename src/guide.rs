@@ -165,7 +165,7 @@
 //! wavelengths the segments resolve.
 //!
 //! ```
-//! use wheelrail::roughness::{ProfileAnalysis, RoughnessSpectrum};
+//! use wheelrail::roughness::{ProfileAnalysis, RoughnessSpectrum, Verdict};
 //! use wheelrail::units::km_per_h;
 //!
 //! // a synthetic 16 m record at the ISO 3095 limit, sampled every 0.25 mm
@@ -175,8 +175,12 @@
 //! let x: Vec<f64> = (0..record.samples().len()).map(|i| i as f64 * dx).collect();
 //!
 //! let measured = ProfileAnalysis::default().analyse_record(&x, record.samples())?;
-//! let check = measured.compare(&iso)?;
-//! let worst = check.worst();
+//! let check = measured.compare_iso3095()?;
+//! // 2 m segments (the default) assess the bands up to 25 mm; the limit's longer bands need
+//! // longer segments (`ProfileAnalysisSpec::segment_length_resolving_m`) and a longer record
+//! assert!(check.not_assessed_m().iter().any(|w| (w / 0.1 - 1.0).abs() < 0.02)); // 100 mm
+//! assert_ne!(check.verdict(), Verdict::Met); // never met with bands not assessed
+//! let worst = check.worst().expect("the bands up to 25 mm are assessed");
 //! assert!(worst.excess_db().abs() < 1.0); // at the limit, within the estimate's spread
 //! let r_rms = measured.spectrum().rms_m(km_per_h(80.0), 250.0, 5000.0)?;
 //! assert!(r_rms > 1e-6 && r_rms < 10e-6);

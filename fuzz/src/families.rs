@@ -1761,6 +1761,10 @@ fn measured(cx: &mut Cx) {
                 },
                 min_lines_per_band: cx.count(16),
             };
+            let longest = cx.num(0.4);
+            cx.call("ProfileAnalysisSpec::segment_length_resolving_m", || {
+                spec.segment_length_resolving_m(longest)
+            });
             let Some(a) = cx.call_with(
                 "ProfileAnalysis::new",
                 || ProfileAnalysis::new(spec),
@@ -1774,6 +1778,11 @@ fn measured(cx: &mut Cx) {
             if let Some(m) = cx.call("ProfileAnalysis::analyse", || a.analyse(dx, &r)) {
                 cx.call("MeasuredRoughness::compare", || {
                     m.compare(&RoughnessSpectrum::iso3095_limit())
+                });
+                cx.call("MeasuredRoughness::compare_iso3095", || m.compare_iso3095());
+                let (l, sh) = (cx.num(0.4), cx.num(3e-3));
+                cx.call("MeasuredRoughness::compare_in", || {
+                    m.compare_in(&RoughnessSpectrum::iso3095_limit(), l, sh)
                 });
             }
             let x: Vec<f64> = (0..n).map(|i| i as f64 * dx).collect();

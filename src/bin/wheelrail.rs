@@ -20,7 +20,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 use wheelrail::fit::FitOptions;
 use wheelrail::observe::{Observer, Progress, SweepObserver};
-use wheelrail::roughness::{ProfileAnalysis, ProfileAnalysisSpec, RoughnessSpectrum};
+use wheelrail::roughness::{ProfileAnalysis, ProfileAnalysisSpec, ISO3095_LONGEST_M};
 use wheelrail::scenario::{AnyOutput, Scenario, Sweep, SweepRow};
 use wheelrail::track::TimoshenkoTrack;
 
@@ -80,9 +80,10 @@ enum Command {
     Roughness {
         /// The record (CSV).
         record: PathBuf,
-        /// Segment length, m.
-        #[arg(long, default_value_t = 2.0)]
-        segment_m: f64,
+        /// Segment length, m [default: the length that resolves the ISO 3095 limit's longest
+        /// band, 400 mm, or the record's length if it is shorter].
+        #[arg(long)]
+        segment_m: Option<f64>,
         /// Spike curvature limit, 1/m (0: no spike removal).
         #[arg(long, default_value_t = 1e3)]
         spike_curvature_per_m: f64,
@@ -484,7 +485,7 @@ fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), Failure> {
 /// comparison.
 fn roughness(
     record: &Path,
-    segment_m: f64,
+    segment_m: Option<f64>,
     spike_curvature_per_m: f64,
     speed_kmh: Option<f64>,
     out: Option<&Path>,
@@ -492,19 +493,22 @@ fn roughness(
     let text = read(record)?;
     let (x, r) =
         wheelrail::csv::profile_from_csv(&text).map_err(|e| file_error(record, "invalid", e))?;
-    let analysis = ProfileAnalysis::new(ProfileAnalysisSpec {
-        segment_length_m: segment_m,
+    let mut spec = ProfileAnalysisSpec {
         // exactly 0 switches spike removal off; anything else is validated
         spike_curvature_per_m: (spike_curvature_per_m != 0.0).then_some(spike_curvature_per_m),
         ..ProfileAnalysisSpec::default()
-    })
-    .map_err(computation)?;
+    };
+    // by default the segments resolve the limit's whole range, the record permitting
+    let needed_m = spec
+        .segment_length_resolving_m(ISO3095_LONGEST_M)
+        .map_err(computation)?;
+    spec.segment_length_m = segment_m.unwrap_or(needed_m);
+    let analysis = ProfileAnalysis::new(spec).map_err(computation)?;
     let m = analysis
         .analyse_record(&x, &r)
         .map_err(|e| Failure(1, format!("{}: cannot be analysed: {e}", record.display())))?;
-    let iso = m
-        .compare(&RoughnessSpectrum::iso3095_limit())
-        .map_err(computation)?;
+    let iso = m.compare_iso3095().map_err(computation)?;
+    let record_m = x.last().copied().unwrap_or(0.0) - x.first().copied().unwrap_or(0.0);
     let csv = wheelrail::csv::roughness_spectrum_to_csv(m.spectrum());
     match out {
         Some(p) => write(p, &csv)?,
@@ -513,19 +517,77 @@ fn roughness(
     if let Some(kmh) = speed_kmh {
         rms_at_speed(&m, kmh)?;
     }
-    let worst = iso.worst();
     note!(
-        "{} segments of {} m, {} spikes removed, longest resolved wavelength {:.1} mm; \
-         ISO 3095:2013 limit {} (worst band {:.1} mm: {:+.1} dB)",
+        "{} segments of {} m, {} spikes removed, longest resolved wavelength {:.1} mm{}",
         m.segments(),
         m.segment_length_m(),
         m.spikes_removed(),
         1e3 * m.longest_resolved_wavelength_m(),
-        if iso.complies() { "met" } else { "exceeded" },
-        1e3 * worst.wavelength_m,
-        worst.excess_db()
+        match segment_m {
+            Some(_) => String::new(),
+            None if record_m < needed_m => format!(
+                " (the record is shorter than the {needed_m:.1} m segments that resolve the \
+                 limit's 400 mm band: one segment of its length)"
+            ),
+            None => " (the segments that resolve the limit's 400 mm band)".to_string(),
+        }
     );
+    note!("{}", iso3095_verdict(&iso));
     Ok(())
+}
+
+/// A one-third-octave band-centre wavelength (m) by its nominal name in mm (the R10 preferred
+/// numbers: 31.623 mm is the 31.5 mm band, 398.1 mm the 400 mm band).
+fn nominal_mm(w: f64) -> String {
+    const R10: [f64; 11] = [1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0, 10.0];
+    let v = 1e3 * w;
+    if !(v.is_finite() && v > 0.0) {
+        return format!("{v}");
+    }
+    let decade = 10f64.powf(v.log10().floor());
+    let m = v / decade;
+    let nearest = R10
+        .iter()
+        .copied()
+        .min_by(|a, b| (m / a).ln().abs().total_cmp(&(m / b).ln().abs()))
+        .unwrap_or(m);
+    // the name as printed: 400, 31.5, 3.15, 0.8
+    format!("{}", (nearest * decade * 1e3).round() / 1e3)
+}
+
+/// The ISO 3095 verdict as a line: met, exceeded (with the worst band) or not assessed, and
+/// the bands not assessed.
+fn iso3095_verdict(iso: &wheelrail::roughness::LimitComparison) -> String {
+    use wheelrail::roughness::Verdict;
+    let mm = nominal_mm;
+    let unassessed = match iso.not_assessed_m() {
+        [] => String::new(),
+        [one] => format!(
+            "; the {} mm band not assessed (longer segments resolve it)",
+            mm(*one)
+        ),
+        [first, .., last] => format!(
+            "; the bands {}–{} mm not assessed (longer segments resolve them)",
+            mm(*first),
+            mm(*last)
+        ),
+    };
+    let worst = iso
+        .worst()
+        .map(|b| {
+            format!(
+                " (worst band {} mm: {:+.1} dB)",
+                mm(b.wavelength_m),
+                b.excess_db()
+            )
+        })
+        .unwrap_or_default();
+    let verdict = match iso.verdict() {
+        Verdict::Met => "met in every band, 400–3.15 mm",
+        Verdict::Exceeded => "exceeded",
+        Verdict::NotAssessed => "not assessed over its whole range; met in the bands assessed",
+    };
+    format!("ISO 3095:2013 limit {verdict}{worst}{unassessed}")
 }
 
 /// The r.m.s. roughness of a measured record over 250–5000 Hz at `kmh` (`--speed-kmh`), and

@@ -91,6 +91,42 @@ impl Default for ProfileAnalysisSpec {
     }
 }
 
+impl ProfileAnalysisSpec {
+    /// The segment length, m, whose FFT lines resolve the one-third-octave band of centre
+    /// wavelength `wavelength_m` with [`min_lines_per_band`](Self::min_lines_per_band) lines, and
+    /// every shorter band: `(min_lines + 1) / Δk` for the band's width `Δk` (cycles/m), with 10 %
+    /// to spare for the rounding of a segment to a fast FFT length: 32.3 m for the 400 mm band
+    /// at 16 lines ([`ISO3095_LONGEST_M`]). A record shorter than the segment is analysed as one
+    /// segment of its own length ([`MeasuredRoughness::segment_length_m`]), which resolves less.
+    ///
+    /// ```
+    /// use wheelrail::roughness::{ProfileAnalysis, ProfileAnalysisSpec, ISO3095_LONGEST_M};
+    /// let mut spec = ProfileAnalysisSpec::default();
+    /// spec.segment_length_m = spec.segment_length_resolving_m(ISO3095_LONGEST_M)?;
+    /// // the band of centre 398.1 mm spans 2.226 … 2.806 cycles/m: 17 lines and 10 % to spare
+    /// assert!((spec.segment_length_m - 1.1 * 17.0 / 0.5797).abs() < 0.05);
+    /// # Ok::<(), wheelrail::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// A wavelength outside the crate's one-third-octave bands (1 µm … 1 km); a
+    /// `min_lines_per_band` outside `[1, 10 000]`.
+    pub fn segment_length_resolving_m(&self, wavelength_m: f64) -> Result<f64> {
+        validate::in_range("wavelength_m", wavelength_m, 1e-6, 1e3)?;
+        if self.min_lines_per_band == 0 || self.min_lines_per_band > 10_000 {
+            return Err(Error::param(
+                "min_lines_per_band",
+                self.min_lines_per_band as f64,
+                "must lie in [1, 10000]",
+            ));
+        }
+        let index = (10.0 * (1.0 / wavelength_m / 1000.0).log10()).round() as i32;
+        let band = ThirdOctaveBand::new(index).map_err(|e| e.within("wavelength_m"))?;
+        let width = band.upper_hz() - band.lower_hz();
+        Ok(1.1 * (self.min_lines_per_band as f64 + 1.0) / width)
+    }
+}
+
 impl Default for ProfileAnalysis {
     /// 2 m segments overlapping by half, spikes above 10³ m⁻¹ removed, 16 lines per band.
     fn default() -> Self {
@@ -456,47 +492,115 @@ impl MeasuredRoughness {
         self.spikes_removed
     }
 
-    /// The band levels against a limit spectrum (e.g. [`RoughnessSpectrum::iso3095_limit`]), in
-    /// the bands both cover.
+    /// The band levels against a limit spectrum over every band the limit tabulates: the bands
+    /// the segments resolve are assessed, the others are listed as not assessed
+    /// ([`LimitComparison::not_assessed_m`]), so that the [`verdict`](LimitComparison::verdict) is
+    /// [`Met`](Verdict::Met) only when every band of the limit was measured and met. For the
+    /// ISO 3095 limit over its own range, [`MeasuredRoughness::compare_iso3095`].
     ///
     /// # Errors
-    /// No band in common.
+    /// As [`MeasuredRoughness::compare_in`].
     pub fn compare(&self, limit: &RoughnessSpectrum) -> Result<LimitComparison> {
-        let mut bands = Vec::new();
-        for (w, l) in self
-            .spectrum
-            .wavelengths_m()
+        let w = limit.wavelengths_m();
+        let (longest, shortest) = w
             .iter()
-            .zip(self.spectrum.levels_db())
-        {
-            if let Some(lim) = exact_level(limit, *w) {
-                bands.push(BandMargin {
-                    wavelength_m: *w,
-                    level_db: *l,
-                    limit_db: lim,
-                });
-            }
-        }
-        if bands.is_empty() {
-            return Err(Error::input(
-                "limit",
-                "covers none of the measured wavelength bands",
+            .fold((0.0_f64, f64::INFINITY), |(l, s), &x| (l.max(x), s.min(x)));
+        self.compare_in(limit, longest, shortest)
+    }
+
+    /// The band levels against the ISO 3095:2013 limit
+    /// ([`RoughnessSpectrum::iso3095_limit`]) over the limit's own range, the bands of
+    /// [`ISO3095_LONGEST_M`] (400 mm) to [`ISO3095_SHORTEST_M`] (3.15 mm): a band of that range
+    /// the segments do not resolve is not assessed (resolving 400 mm takes segments of about
+    /// 32 m at 16 lines per band, [`ProfileAnalysisSpec::segment_length_resolving_m`]).
+    ///
+    /// ```
+    /// use wheelrail::roughness::{ProfileAnalysis, Verdict};
+    /// // 8 m of a 5 µm, 50 mm corrugation, sampled every 0.25 mm
+    /// let dx = 2.5e-4;
+    /// let r: Vec<f64> = (0..32_000)
+    ///     .map(|i| 5e-6 * (2.0 * std::f64::consts::PI * i as f64 * dx / 0.05).sin())
+    ///     .collect();
+    /// // 2 m segments resolve the bands up to 25 mm: the corrugation is not assessed, not met
+    /// let short = ProfileAnalysis::default().analyse(dx, &r)?.compare_iso3095()?;
+    /// assert_eq!(short.verdict(), Verdict::NotAssessed);
+    /// assert!(short.not_assessed_m().iter().any(|w| (w / 0.05 - 1.0).abs() < 0.02));
+    /// # Ok::<(), wheelrail::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`MeasuredRoughness::compare_in`].
+    pub fn compare_iso3095(&self) -> Result<LimitComparison> {
+        self.compare_in(
+            &RoughnessSpectrum::iso3095_limit(),
+            ISO3095_LONGEST_M,
+            ISO3095_SHORTEST_M,
+        )
+    }
+
+    /// The band levels against a limit spectrum in the limit's bands of centre wavelength
+    /// `shortest_wavelength_m` … `longest_wavelength_m` (m, within 2 % of a band centre): those
+    /// the segments resolve are assessed, the others listed as not assessed.
+    ///
+    /// # Errors
+    /// A wavelength that is not positive and finite, a shortest above the longest; a range
+    /// holding none of the limit's bands.
+    pub fn compare_in(
+        &self,
+        limit: &RoughnessSpectrum,
+        longest_wavelength_m: f64,
+        shortest_wavelength_m: f64,
+    ) -> Result<LimitComparison> {
+        validate::positive("longest_wavelength_m", longest_wavelength_m)?;
+        validate::positive("shortest_wavelength_m", shortest_wavelength_m)?;
+        if shortest_wavelength_m > longest_wavelength_m {
+            return Err(Error::param(
+                "shortest_wavelength_m",
+                shortest_wavelength_m,
+                format!("is above longest_wavelength_m = {longest_wavelength_m:e} m"),
             ));
         }
-        Ok(LimitComparison { bands })
+        let in_range =
+            |w: f64| w <= longest_wavelength_m * 1.02 && w >= shortest_wavelength_m / 1.02;
+        let (mut bands, mut not_assessed_m) = (Vec::new(), Vec::new());
+        for (lw, lim) in limit.wavelengths_m().iter().zip(limit.levels_db()) {
+            if !in_range(*lw) {
+                continue;
+            }
+            let measured = self
+                .spectrum
+                .wavelengths_m()
+                .iter()
+                .zip(self.spectrum.levels_db())
+                .find(|(w, _)| (*lw / **w - 1.0).abs() < 0.02);
+            match measured {
+                Some((w, l)) => bands.push(BandMargin {
+                    wavelength_m: *w,
+                    level_db: *l,
+                    limit_db: *lim,
+                }),
+                None => not_assessed_m.push(*lw),
+            }
+        }
+        if bands.is_empty() && not_assessed_m.is_empty() {
+            return Err(Error::input(
+                "limit",
+                format!(
+                    "has no band between {shortest_wavelength_m:e} m and {longest_wavelength_m:e} m"
+                ),
+            ));
+        }
+        Ok(LimitComparison {
+            bands,
+            not_assessed_m,
+        })
     }
 }
 
-/// The limit's level in the band of centre `w`: its tabulated value at a centre within 2 % of
-/// `w` (nominal and exact band centres differ by up to 1.6 %).
-fn exact_level(limit: &RoughnessSpectrum, w: f64) -> Option<f64> {
-    limit
-        .wavelengths_m()
-        .iter()
-        .zip(limit.levels_db())
-        .find(|(lw, _)| (*lw / w - 1.0).abs() < 0.02)
-        .map(|(_, l)| *l)
-}
+/// The longest band of the ISO 3095:2013 rail roughness limit, m (its 400 mm band).
+pub const ISO3095_LONGEST_M: f64 = 0.4;
+/// The shortest band of the ISO 3095:2013 rail roughness limit, m (its 3.15 mm band).
+pub const ISO3095_SHORTEST_M: f64 = 0.00315;
 
 /// One band of a [`LimitComparison`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -517,30 +621,61 @@ impl BandMargin {
     }
 }
 
-/// Measured band levels against a limit spectrum.
+/// Whether a measured roughness meets a limit over the range compared.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Verdict {
+    /// Every band of the range was measured, none above the limit.
+    Met,
+    /// At least one measured band lies above the limit (whatever the bands not assessed hold).
+    Exceeded,
+    /// Every measured band is at or below the limit, but some bands of the range were not
+    /// resolved by the segments: the record may exceed the limit there.
+    NotAssessed,
+}
+
+/// Measured band levels against a limit spectrum over a range of its bands: the bands assessed
+/// and those the measurement does not resolve.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct LimitComparison {
     bands: Vec<BandMargin>,
+    not_assessed_m: Vec<f64>,
 }
 
 impl LimitComparison {
-    /// The bands compared.
+    /// The bands assessed (measured and compared), longest wavelength first.
     pub fn bands(&self) -> &[BandMargin] {
         &self.bands
     }
-    /// Whether every compared band is at or below the limit.
-    pub fn complies(&self) -> bool {
-        self.bands.iter().all(|b| b.excess_db() <= 0.0)
+    /// The limit's band-centre wavelengths of the range that the measurement does not resolve
+    /// (m, as the limit tabulates them): not assessed, neither met nor exceeded.
+    pub fn not_assessed_m(&self) -> &[f64] {
+        &self.not_assessed_m
     }
-    /// The largest excess over the limit, dB, and its band.
-    pub fn worst(&self) -> BandMargin {
-        self.bands.iter().copied().fold(self.bands[0], |a, b| {
-            if b.excess_db() > a.excess_db() {
-                b
-            } else {
-                a
-            }
-        })
+    /// The verdict: exceeded if any assessed band exceeds, met only if every band of the range
+    /// was assessed and none exceeds, not assessed otherwise.
+    pub fn verdict(&self) -> Verdict {
+        if self.bands.iter().any(|b| b.excess_db() > 0.0) {
+            Verdict::Exceeded
+        } else if self.not_assessed_m.is_empty() {
+            Verdict::Met
+        } else {
+            Verdict::NotAssessed
+        }
+    }
+    /// Whether the limit is met: every band of the range assessed and at or below it
+    /// ([`Verdict::Met`]).
+    pub fn complies(&self) -> bool {
+        self.verdict() == Verdict::Met
+    }
+    /// The assessed band of the largest excess over the limit (dB, negative: the smallest
+    /// margin below it); `None` when no band was assessed.
+    pub fn worst(&self) -> Option<BandMargin> {
+        self.bands
+            .iter()
+            .copied()
+            .reduce(|a, b| if b.excess_db() > a.excess_db() { b } else { a })
     }
 }

@@ -27,7 +27,10 @@ pub mod measured;
 mod synthesis;
 
 pub use builtin::{BrakeType, PaperRoughness};
-pub use measured::{LimitComparison, MeasuredRoughness, ProfileAnalysis, ProfileAnalysisSpec};
+pub use measured::{
+    LimitComparison, MeasuredRoughness, ProfileAnalysis, ProfileAnalysisSpec, Verdict,
+    ISO3095_LONGEST_M, ISO3095_SHORTEST_M,
+};
 pub use synthesis::{RoughnessHistory, RoughnessHistorySpec, Synthesis, SynthesisBuilder};
 
 use crate::error::{validate, Error, Result};

@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 use std::process::Command;
-use wheelrail::roughness::{ProfileAnalysis, RoughnessSpectrum};
+use wheelrail::roughness::{ProfileAnalysis, ProfileAnalysisSpec, RoughnessSpectrum};
 use wheelrail::scenario::Scenario;
 use wheelrail::track::TimoshenkoTrack;
 
@@ -185,15 +185,61 @@ fn roughness_of_a_record() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // 8 m of record: one segment of its length, shorter than the 32 m that resolve the
+    // limit's 400 mm band, so the longest bands are not assessed and the limit is not "met"
     let message = String::from_utf8_lossy(&out.stderr);
-    assert!(message.contains("ISO 3095:2013 limit met"), "{message}");
+    assert!(message.contains("the record is shorter"), "{message}");
+    assert!(
+        message.contains("ISO 3095:2013 limit not assessed over its whole range")
+            && message.contains("not assessed (longer segments resolve them)"),
+        "{message}"
+    );
     let got =
         wheelrail::csv::roughness_spectrum_from_csv(&std::fs::read_to_string(&spectrum).unwrap())
             .unwrap();
-    let want = ProfileAnalysis::default()
-        .analyse_record(&x, r.samples())
-        .unwrap();
+    let spec = ProfileAnalysisSpec::default();
+    let want = ProfileAnalysis::new(ProfileAnalysisSpec {
+        segment_length_m: spec
+            .segment_length_resolving_m(wheelrail::roughness::ISO3095_LONGEST_M)
+            .unwrap(),
+        ..spec
+    })
+    .unwrap()
+    .analyse_record(&x, r.samples())
+    .unwrap();
     assert_eq!(&got, want.spectrum());
+    assert_eq!(want.segments(), 1);
+
+    // a 5 µm, 50 mm corrugation on 40 m of record below the limit: exceeded by default, not
+    // assessed with 2 m segments — never met
+    let r = iso
+        .shifted_db(-6.0)
+        .unwrap()
+        .synthesize_profile(dx, 160_000, 7)
+        .unwrap();
+    let mut csv = String::from("distance_m,displacement_m\n");
+    for (i, b) in r.samples().iter().enumerate() {
+        let c = 5e-6 * (2.0 * std::f64::consts::PI * i as f64 * dx / 0.05).sin();
+        csv.push_str(&format!("{:e},{:e}\n", i as f64 * dx, b + c));
+    }
+    std::fs::write(&record, csv).unwrap();
+    let said = |args: &[&str]| {
+        let out = bin()
+            .arg("roughness")
+            .arg(&record)
+            .args(args)
+            .arg("--out")
+            .arg(&spectrum)
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let m = said(&[]);
+    assert!(m.contains("limit exceeded (worst band 50 mm"), "{m}");
+    let m = said(&["--segment-m", "2"]);
+    assert!(m.contains("limit not assessed over its whole range"), "{m}");
+    assert!(m.contains("400–31.5 mm not assessed"), "{m}");
 }
 
 #[test]
@@ -477,7 +523,7 @@ fn roughness_rms_at_a_speed() {
     let out = bin()
         .args(["roughness"])
         .arg(&record)
-        .args(["--speed-kmh", "80"])
+        .args(["--speed-kmh", "80", "--segment-m", "2"])
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);

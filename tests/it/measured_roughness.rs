@@ -4,7 +4,8 @@
 
 use std::f64::consts::PI;
 use wheelrail::roughness::{
-    PaperRoughness, ProfileAnalysis, ProfileAnalysisSpec, RoughnessSpectrum,
+    PaperRoughness, ProfileAnalysis, ProfileAnalysisSpec, RoughnessSpectrum, Verdict,
+    ISO3095_LONGEST_M,
 };
 
 /// Exact one-third-octave band-centre wavelength of wavenumber band index `x` (1/λ = 1000·10^{x/10}).
@@ -184,9 +185,14 @@ fn records_and_the_iso_comparison() {
         .unwrap()
         .compare(&iso)
         .unwrap();
-    assert!(cb.complies(), "worst {:?}", cb.worst());
-    assert!(!ca.complies());
-    assert!((ca.worst().excess_db() - 6.0).abs() < 0.6);
+    // 2 m segments of a 16 m record assess the bands up to 25 mm: below the limit there, the
+    // longer bands not assessed, so the limit is not met; 6 dB above it is exceeded
+    let worst_below = cb.worst().expect("bands assessed");
+    assert_eq!(cb.verdict(), Verdict::NotAssessed, "worst {worst_below:?}");
+    assert!(!cb.complies() && worst_below.excess_db() <= 0.0);
+    assert!(cb.not_assessed_m().iter().all(|w| *w > 0.026));
+    assert_eq!(ca.verdict(), Verdict::Exceeded);
+    assert!((ca.worst().expect("bands assessed").excess_db() - 6.0).abs() < 0.6);
     let mut gap = x.clone();
     for v in gap.iter_mut().skip(100) {
         *v += 0.01;
@@ -264,10 +270,10 @@ fn spike_removal_does_not_erase_real_roughness() {
     .analyse(dx, &r)
     .unwrap();
     let c = m.compare(&RoughnessSpectrum::iso3095_limit()).unwrap();
+    let worst = c.worst().expect("bands assessed");
     assert!(
-        !c.complies() && c.worst().excess_db() > 40.0,
-        "{:?}",
-        c.worst()
+        c.verdict() == Verdict::Exceeded && worst.excess_db() > 40.0,
+        "{worst:?}"
     );
 }
 
@@ -293,4 +299,60 @@ fn prime_record_lengths_are_cheap() {
         }
     }
     assert_eq!(k, 1, "{seg} has a factor other than 2, 3, 5");
+}
+
+/// A 5 µm, 50 mm corrugation on a record below the ISO 3095 limit (12 dB above the limit in its
+/// band): never reported as met. Segments that resolve the limit's whole range (the
+/// default of `wheelrail roughness`) find it exceeded at 50 mm; 2 m segments, which resolve only
+/// the bands up to 25 mm, report the 50 mm band not assessed; a record shorter than the
+/// segments is one segment of its own length, which leaves the longest bands not assessed.
+#[test]
+fn a_corrugation_the_segments_do_not_resolve_is_not_assessed_never_met() {
+    let dx = 2.5e-4;
+    let n = 160_000; // 40 m
+    let base = RoughnessSpectrum::iso3095_limit()
+        .shifted_db(-6.0)
+        .unwrap()
+        .synthesize_profile(dx, n, 7)
+        .unwrap();
+    let r: Vec<f64> = base
+        .samples()
+        .iter()
+        .enumerate()
+        .map(|(i, b)| b + 5e-6 * (2.0 * PI * i as f64 * dx / 0.05).sin())
+        .collect();
+    let near = |w: f64, target: f64| (w / target - 1.0).abs() < 0.02;
+    let spec = ProfileAnalysisSpec::default();
+    let whole = ProfileAnalysisSpec {
+        segment_length_m: spec.segment_length_resolving_m(ISO3095_LONGEST_M).unwrap(),
+        ..spec
+    };
+    let m = ProfileAnalysis::new(whole)
+        .unwrap()
+        .analyse(dx, &r)
+        .unwrap();
+    assert!(m.longest_resolved_wavelength_m() >= 0.4 / 1.02);
+    let c = m.compare_iso3095().unwrap();
+    assert_eq!(c.verdict(), Verdict::Exceeded, "{:?}", c.worst());
+    assert!(c.not_assessed_m().is_empty(), "{:?}", c.not_assessed_m());
+    let worst = c.worst().unwrap();
+    // 5 µm amplitude: 3.54 µm r.m.s., 11.0 dB re 1 µm, against −1.1 dB at 50 mm
+    assert!(near(worst.wavelength_m, 0.05), "{worst:?}");
+    assert!((worst.excess_db() - 12.1).abs() < 0.5, "{worst:?}");
+
+    let short = ProfileAnalysis::default().analyse(dx, &r).unwrap();
+    let c = short.compare_iso3095().unwrap();
+    assert_eq!(c.verdict(), Verdict::NotAssessed);
+    assert!(c.not_assessed_m().iter().any(|w| near(*w, 0.05)));
+    assert!(c.bands().iter().all(|b| !near(b.wavelength_m, 0.05)));
+
+    // 8 m of it, analysed with the segments the whole range needs: one segment of 8 m
+    let m = ProfileAnalysis::new(whole)
+        .unwrap()
+        .analyse(dx, &r[..32_000])
+        .unwrap();
+    assert_eq!(m.segments(), 1);
+    let c = m.compare_iso3095().unwrap();
+    assert_ne!(c.verdict(), Verdict::Met);
+    assert!(c.not_assessed_m().iter().any(|w| near(*w, 0.4)));
 }
