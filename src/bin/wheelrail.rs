@@ -147,6 +147,16 @@ fn file_error(path: &Path, what: &str, e: impl std::fmt::Display) -> Failure {
     Failure(2, format!("{}: {what}: {e}", path.display()))
 }
 
+/// Creates the folder `out` and checks that a file can be written in it (a probe file, removed).
+fn writable_folder(out: &Path) -> Result<(), Failure> {
+    std::fs::create_dir_all(out).map_err(|e| file_error(out, "cannot create", e))?;
+    let probe = out.join(".wheelrail-write-check");
+    std::fs::write(&probe, b"").map_err(|e| file_error(out, "cannot write in", e))?;
+    // a probe that cannot be removed is harmless: the folder is writable
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
 /// Reads a regular file of at most 512 MiB (a device or a pipe is refused: it could block or
 /// never end).
 fn read(path: &Path) -> Result<String, Failure> {
@@ -305,8 +315,8 @@ fn run(command: Command) -> Result<(), Failure> {
 fn run_scenario(scenario: &Path, out: &Path, time_limit_s: Option<f64>) -> Result<(), Failure> {
     let mut progress = RunBar::new(time_limit_s)?;
     let s = Scenario::from_file(scenario).map_err(|e| file_error(scenario, "invalid", e))?;
-    // an output folder that cannot be made is found before the computation
-    std::fs::create_dir_all(out).map_err(|e| file_error(out, "cannot create", e))?;
+    // an output folder that cannot be made or written is found before the computation
+    writable_folder(out)?;
     let o = s.run_any_observed(&mut progress);
     let o = progress.finish(o)?;
     for (name, text) in o.files().map_err(computation)? {
@@ -344,6 +354,8 @@ fn run_sweep(sweep: &Path, out: &Path, shard: Option<&str>) -> Result<(), Failur
     let indices = sw
         .shard(k, n)
         .map_err(|e| Failure(2, format!("--shard: {e}")))?;
+    // an output folder that cannot be made or written is found before the computation
+    writable_folder(out)?;
     let progress = SweepBar(bar(indices.len() as u64, "sweep"));
     let rows = sw.run_observed(&indices, &progress);
     progress.0.finish_and_clear();
@@ -358,7 +370,6 @@ fn run_sweep(sweep: &Path, out: &Path, shard: Option<&str>) -> Result<(), Failur
         csv.push_str(&row.to_csv_line());
         csv.push('\n');
     }
-    std::fs::create_dir_all(out).map_err(|e| file_error(out, "cannot create", e))?;
     let name = if shard.is_some() {
         format!("sweep-{k}-of-{n}.csv")
     } else {
@@ -509,13 +520,15 @@ fn roughness(
         .map_err(|e| Failure(1, format!("{}: cannot be analysed: {e}", record.display())))?;
     let iso = m.compare_iso3095().map_err(computation)?;
     let record_m = x.last().copied().unwrap_or(0.0) - x.first().copied().unwrap_or(0.0);
+    // every step that can fail comes before the spectrum is written: a failing command
+    // writes nothing
+    if let Some(kmh) = speed_kmh {
+        rms_at_speed(&m, kmh)?;
+    }
     let csv = wheelrail::csv::roughness_spectrum_to_csv(m.spectrum());
     match out {
         Some(p) => write(p, &csv)?,
         None => out_text(&csv)?,
-    }
-    if let Some(kmh) = speed_kmh {
-        rms_at_speed(&m, kmh)?;
     }
     note!(
         "{} segments of {} m, {} spikes removed, longest resolved wavelength {:.1} mm{}",

@@ -698,3 +698,52 @@ fn time_limit_stops_a_run() {
         lib.summary().peak_force_n()
     );
 }
+
+/// A command that fails writes nothing, and finds an output it cannot write before computing:
+/// `roughness` with a bad `--speed-kmh` leaves no spectrum file; `sweep` and `run` into a folder
+/// that cannot be made (a path under a file) stop with exit 2 naming the folder, the computation
+/// not begun (nothing is written, no progress drawn).
+#[test]
+fn failing_commands_write_nothing_and_check_their_output_first() {
+    let dir = scratch("cli_write_nothing");
+    let dx = 2.5e-4;
+    let r = RoughnessSpectrum::iso3095_limit()
+        .synthesize_profile(dx, 1 << 14, 3)
+        .unwrap();
+    let mut csv = String::from("distance_m,displacement_m\n");
+    for (i, v) in r.samples().iter().enumerate() {
+        csv.push_str(&format!("{:e},{v:e}\n", i as f64 * dx));
+    }
+    let record = dir.join("record.csv");
+    std::fs::write(&record, csv).unwrap();
+    let spectrum = dir.join("spectrum.csv");
+    let out = bin()
+        .arg("roughness")
+        .arg(&record)
+        .args(["--speed-kmh", "-5", "--out"])
+        .arg(&spectrum)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!spectrum.exists(), "a failed command wrote its spectrum");
+
+    let under_a_file = record.join("out");
+    let docs = concat!(env!("CARGO_MANIFEST_DIR"), "/docs");
+    for args in [
+        vec!["sweep".to_string(), format!("{docs}/sweep.json")],
+        vec!["run".to_string(), format!("{docs}/scenario.json")],
+    ] {
+        let out = bin()
+            .args(&args)
+            .arg("--out")
+            .arg(&under_a_file)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("cannot create") && stderr.contains("record.csv/out"),
+            "{args:?}: {stderr}"
+        );
+    }
+}
