@@ -223,6 +223,28 @@ impl ImpactNoise {
     pub fn record_s(&self) -> f64 {
         self.record_s
     }
+    /// The A-weighted sound energy of the event, dB(A) re 1 pJ: the mean power over the record
+    /// times the record's length ([`SoundPower::energy_level_a_db`]). For a record that holds
+    /// the whole event it does not depend on the record's length (lengthening the record 4×
+    /// around one joint changes it by less than 0.1 dB, tests/it/defects.rs), unlike the mean
+    /// power [`SoundPower::lwa_db`] of [`ImpactNoise::sound`].
+    ///
+    /// # Errors
+    /// A record outside 1 µs – 10⁶ s.
+    pub fn sound_energy_a_db(&self) -> Result<f64> {
+        self.sound.energy_level_a_db(self.record_s)
+    }
+    /// The A-weighted equivalent sound power level of the event's energy spread over
+    /// `averaging_s` (s; the paper's window for joints, the passage of a joint spacing, a train):
+    /// `L_EA − 10 log₁₀(averaging_s / 1 s)`, dB(A) re 1 pW. Over the record itself it is the
+    /// record's mean [`SoundPower::lwa_db`].
+    ///
+    /// # Errors
+    /// A record or an averaging time outside 1 µs – 10⁶ s.
+    pub fn equivalent_lwa_db(&self, averaging_s: f64) -> Result<f64> {
+        crate::error::validate::in_range("averaging_s", averaging_s, 1e-6, 1e6)?;
+        Ok(self.sound_energy_a_db()? - 10.0 * averaging_s.log10())
+    }
 }
 
 /// The paper's §3.2 chain for a transient (a flat, a joint): the non-linear simple model in the

@@ -189,10 +189,14 @@ impl ScenarioRun {
         match &self.output {
             AnyOutput::Single(o) => {
                 let sm = o.summary();
-                let lwa = sm
-                    .lwa_db()
-                    .map(|l| format!(", L_WA {l:.1} dB(A)"))
-                    .unwrap_or_default();
+                let lwa = match (sm.lwa_db(), sm.sound_energy_a_db()) {
+                    (Some(l), Some(e)) => format!(
+                        ", L_WA {l:.1} dB(A) over the {:.3} s record (sound energy {e:.1} dB(A) re 1 pJ)",
+                        sm.record_s()
+                    ),
+                    (Some(l), None) => format!(", L_WA {l:.1} dB(A) over the {:.3} s record", sm.record_s()),
+                    _ => String::new(),
+                };
                 vec![format!(
                     "{}{lwa}",
                     line(

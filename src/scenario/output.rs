@@ -10,6 +10,8 @@ pub struct Summary {
     pub(super) contact_loss_fraction: f64,
     pub(super) force_spectrum: BandSpectrum,
     pub(super) lwa_db: Option<f64>,
+    pub(super) sound_energy_a_db: Option<f64>,
+    pub(super) record_s: f64,
     pub(super) diagnostics: Vec<Diagnostic>,
 }
 
@@ -34,6 +36,18 @@ impl Summary {
     /// silence).
     pub fn lwa_db(&self) -> Option<f64> {
         self.lwa_db
+    }
+    /// The A-weighted sound energy over the record, dB(A) re 1 pJ (`L_WA + 10 log₁₀(record_s)`,
+    /// [`SoundPower::energy_level_a_db`](crate::radiation::SoundPower::energy_level_a_db)),
+    /// when sound was asked for: for an impact whose response the record holds whole, it does
+    /// not depend on the record's length, while [`Summary::lwa_db`] (its mean power) does.
+    pub fn sound_energy_a_db(&self) -> Option<f64> {
+        self.sound_energy_a_db
+    }
+    /// The length of the record the levels are taken over, s (the scenario's
+    /// `settings.duration_s` as sampled).
+    pub fn record_s(&self) -> f64 {
+        self.record_s
     }
     /// The warnings of the run ([`crate::diagnostics`]).
     pub fn diagnostics(&self) -> &[Diagnostic] {

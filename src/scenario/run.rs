@@ -88,6 +88,7 @@ impl Scenario {
         }
         let linear = self.linear_outputs(track, &contact, &built, &simulation, &lines)?;
         let sound = linear.sound;
+        let record_s = simulation.len() as f64 / fs;
         let summary = Summary {
             peak_force_n: simulation.peak_force_n(),
             min_force_n: simulation.min_force_n(),
@@ -98,6 +99,11 @@ impl Scenario {
                 .as_ref()
                 .map(SoundPower::lwa_db)
                 .filter(|l| l.is_finite()),
+            sound_energy_a_db: match &sound {
+                Some(p) => Some(p.energy_level_a_db(record_s)?).filter(|l| l.is_finite()),
+                None => None,
+            },
+            record_s,
             diagnostics,
         };
         Ok(ScenarioOutput {
@@ -141,6 +147,8 @@ impl Scenario {
                 contact_loss_fraction: wheel.contact_loss_fraction(),
                 force_spectrum: lines.spectrum,
                 lwa_db: None,
+                sound_energy_a_db: None,
+                record_s: wheel.len() as f64 / fs,
                 diagnostics,
             });
         }

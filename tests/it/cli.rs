@@ -486,6 +486,14 @@ fn run_writes_every_output_and_the_warnings() {
         lib.summary().lwa_db().unwrap()
     );
     assert_eq!(
+        summary["sound_energy_a_db"].as_f64().unwrap(),
+        lib.summary().sound_energy_a_db().unwrap()
+    );
+    assert_eq!(
+        summary["record_s"].as_f64().unwrap(),
+        lib.summary().record_s()
+    );
+    assert_eq!(
         summary["diagnostics"].as_array().unwrap().len(),
         lib.diagnostics().len()
     );

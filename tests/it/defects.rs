@@ -378,3 +378,70 @@ fn pin_jointed_equivalent_roughness_recovers_the_joint() -> wheelrail::Result<()
     assert!(with_continuous > 3.0, "{with_continuous} dB");
     Ok(())
 }
+
+/// Issue 25 item 2: the A-weighted sound energy of one impact (a 7 mm joint with a 1 mm
+/// step-up at 50 km/h) does not depend on the record around it — lengthening the record 4×
+/// changes it by less than 0.1 dB — while the record's mean power falls by 10 log₁₀ 4; the
+/// equivalent level over a named averaging time follows from the energy alone.
+#[test]
+fn impact_sound_energy_does_not_depend_on_the_record_around_it() -> wheelrail::Result<()> {
+    use wheelrail::hybrid::impact_noise;
+    use wheelrail::observe::Quiet;
+    use wheelrail::radiation::{NoiseModel, Radiation};
+    use wheelrail::spectrum::BandSet;
+    let v = 50.0 / 3.6;
+    let fs = 40_960.0;
+    let joint = RailJoint::builder().gap_m(7e-3).step_up_m(1e-3).build()?;
+    let simple = InteractionSolver::new(
+        MassSpringWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+    );
+    let (modal, track) = (
+        presets::modal_wheel(),
+        wheelrail::track::TimoshenkoTrack::standard(),
+    );
+    let model = NoiseModel::new(&modal, &track, &presets::hertz(), W, Radiation::reference())?;
+    let noise = |record_s: f64| {
+        // the joint reaches the contact 30 ms into the record, after 20 ms of settling
+        let pass = Passage::builder()
+            .speed_m_per_s(v)
+            .arrival_s(0.05)
+            .duration_s(0.02 + record_s + 0.01)
+            .spacing_m(5e-5)
+            .build()?;
+        let exc = joint.excitation(&pass, presets::WHEEL_RADIUS_M)?;
+        impact_noise(
+            &simple,
+            &exc,
+            &settled(W, fs, record_s, 0.02),
+            &model,
+            v,
+            BandSet::rolling_noise(),
+            &mut Quiet,
+        )
+    };
+    let (short, long) = (noise(0.125)?, noise(0.5)?);
+    let (e_short, e_long) = (short.sound_energy_a_db()?, long.sound_energy_a_db()?);
+    // measured: 103.782 and 103.783 dB(A) re 1 pJ (7e-4 dB apart); the issue's floor is 0.1 dB
+    assert!(
+        (e_short - e_long).abs() < 0.1,
+        "energy {e_short} vs {e_long} dB(A) re 1 pJ"
+    );
+    // the mean power over the record is what changes
+    let (p_short, p_long) = (short.sound().lwa_db(), long.sound().lwa_db());
+    let ratio = 10.0 * (long.record_s() / short.record_s()).log10();
+    assert!(
+        (p_short - p_long - ratio).abs() < 0.1,
+        "power {p_short} vs {p_long} dB(A), ratio {ratio} dB"
+    );
+    // over the record the equivalent level is the record's mean power; over any averaging
+    // time it differs by exactly 10 log₁₀ of the time ratio
+    let own = short.equivalent_lwa_db(short.record_s())?;
+    assert!((own - p_short).abs() < 1e-9, "{own} vs {p_short}");
+    let (a, b) = (long.equivalent_lwa_db(0.125)?, long.equivalent_lwa_db(1.0)?);
+    assert!((a - b - 10.0 * 8f64.log10()).abs() < 1e-9);
+    assert!(long.equivalent_lwa_db(0.0).is_err());
+    Ok(())
+}

@@ -568,6 +568,13 @@ fn sound_output_is_the_library_hybrid_chain() {
     let lwa = out.summary().lwa_db().unwrap();
     assert_eq!(lwa, hand.lwa_db());
     assert!(lwa > 90.0 && lwa < 140.0, "{lwa}");
+    // the energy over the record: the record's length as sampled, the same chain
+    let record_s = out.simulation().len() as f64 / 40960.0;
+    assert_eq!(out.summary().record_s(), record_s);
+    assert_eq!(
+        out.summary().sound_energy_a_db(),
+        Some(hand.energy_level_a_db(record_s).unwrap())
+    );
 }
 
 /// A sweep from a file finds its scenario's files; the parallel run equals point-by-point runs.
