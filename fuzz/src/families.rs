@@ -1695,6 +1695,8 @@ fn sound(cx: &mut Cx) {
             cx.call("SoundPower::spacing_average_lwa_db", || {
                 sp.spacing_average_lwa_db(w, v, spc)
             });
+            let t = cx.num(0.25);
+            cx.call("SoundPower::energy_level_a_db", || sp.energy_level_a_db(t));
         }
     }
     let simple_wheel = presets::mass_spring_wheel();
@@ -1735,9 +1737,13 @@ fn sound(cx: &mut Cx) {
         );
         let Some(s) = settings(cx) else { return };
         let e = Sinusoid::new(1e-6, 500.0).unwrap_or_else(|_| unreachable!());
-        cx.cancellable("hybrid::impact_noise", |d| {
+        if let Some(n) = cx.cancellable("hybrid::impact_noise", |d| {
             wheelrail::hybrid::impact_noise(&solver, &e, &s, &model, v, b, d)
-        });
+        }) {
+            cx.call("ImpactNoise::sound_energy_a_db", || n.sound_energy_a_db());
+            let t = cx.num(0.125);
+            cx.call("ImpactNoise::equivalent_lwa_db", || n.equivalent_lwa_db(t));
+        }
     }
 }
 

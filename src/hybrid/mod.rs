@@ -230,7 +230,7 @@ impl ImpactNoise {
     /// power [`SoundPower::lwa_db`] of [`ImpactNoise::sound`].
     ///
     /// # Errors
-    /// A record outside 1 µs – 10⁶ s.
+    /// A record outside 1 µs – 10⁶ s; silence (a sound power zero in every band).
     pub fn sound_energy_a_db(&self) -> Result<f64> {
         self.sound.energy_level_a_db(self.record_s)
     }
@@ -240,7 +240,7 @@ impl ImpactNoise {
     /// record's mean [`SoundPower::lwa_db`].
     ///
     /// # Errors
-    /// A record or an averaging time outside 1 µs – 10⁶ s.
+    /// A record or an averaging time outside 1 µs – 10⁶ s; silence.
     pub fn equivalent_lwa_db(&self, averaging_s: f64) -> Result<f64> {
         crate::error::validate::in_range("averaging_s", averaging_s, 1e-6, 1e6)?;
         Ok(self.sound_energy_a_db()? - 10.0 * averaging_s.log10())

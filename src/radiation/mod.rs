@@ -346,28 +346,22 @@ impl SoundPower {
     /// a transient averaged over a record of `duration_s` that holds the whole event (an
     /// impact's response decayed within it), the level of the event's energy: it does not
     /// change when the record is lengthened around the same event, while [`SoundPower::lwa_db`]
-    /// falls by `10 log₁₀` of the lengthening. −∞ for silence.
+    /// falls by `10 log₁₀` of the lengthening. Per band, the energy levels (dB re 1 pJ) are
+    /// those of `self.rescaled(duration_s, 1.0)?.total()`: the power spread over one second.
     ///
     /// # Errors
-    /// A duration outside 1 µs – 10⁶ s.
+    /// A duration outside 1 µs – 10⁶ s; a power that is zero in every band (silence has no
+    /// level).
     pub fn energy_level_a_db(&self, duration_s: f64) -> Result<f64> {
         validate::in_range("duration_s", duration_s, 1e-6, 1e6)?;
-        Ok(self.lwa_db() + 10.0 * duration_s.log10())
-    }
-
-    /// The total sound energy per band of this power taken over `duration_s` (s), dB re 1 pJ
-    /// (unweighted; −∞ for a silent band), as [`SoundPower::energy_level_a_db`] sums them.
-    ///
-    /// # Errors
-    /// A duration outside 1 µs – 10⁶ s.
-    pub fn energy_levels_db(&self, duration_s: f64) -> Result<Vec<f64>> {
-        validate::in_range("duration_s", duration_s, 1e-6, 1e6)?;
-        Ok(self
-            .total
-            .mean_squares()
-            .iter()
-            .map(|p| 10.0 * (p * duration_s / 1e-12).log10())
-            .collect())
+        let lwa = self.lwa_db();
+        if !lwa.is_finite() {
+            return Err(Error::input(
+                "sound",
+                "the sound power is zero in every band: silence has no energy level",
+            ));
+        }
+        Ok(lwa + 10.0 * duration_s.log10())
     }
 
     /// The same energy averaged over `window_s` instead of `record_s` (e.g. a joint's record

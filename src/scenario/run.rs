@@ -99,10 +99,12 @@ impl Scenario {
                 .as_ref()
                 .map(SoundPower::lwa_db)
                 .filter(|l| l.is_finite()),
-            sound_energy_a_db: match &sound {
-                Some(p) => Some(p.energy_level_a_db(record_s)?).filter(|l| l.is_finite()),
-                None => None,
-            },
+            // silence has no energy level, as it has no L_WA
+            sound_energy_a_db: sound
+                .as_ref()
+                .filter(|p| p.lwa_db().is_finite())
+                .map(|p| p.energy_level_a_db(record_s))
+                .transpose()?,
             record_s,
             diagnostics,
         };

@@ -443,5 +443,18 @@ fn impact_sound_energy_does_not_depend_on_the_record_around_it() -> wheelrail::R
     let (a, b) = (long.equivalent_lwa_db(0.125)?, long.equivalent_lwa_db(1.0)?);
     assert!((a - b - 10.0 * 8f64.log10()).abs() < 1e-9);
     assert!(long.equivalent_lwa_db(0.0).is_err());
+    // silence has no energy level: an error, not −∞ inside Ok
+    let (sw, st) = (MassSpringWheel::default(), presets::standard_track_fit());
+    let coupling = wheelrail::linear::LinearCoupling::from_contact(&sw, &st, &presets::hertz(), W)?;
+    let silent = model.from_force_lines(
+        &[100.0, 1000.0],
+        &[0.0, 0.0],
+        &coupling,
+        v,
+        BandSet::rolling_noise(),
+    )?;
+    assert_eq!(silent.lwa_db(), f64::NEG_INFINITY);
+    let e = silent.energy_level_a_db(0.125).unwrap_err();
+    assert!(e.to_string().contains("silence"), "{e}");
     Ok(())
 }
