@@ -1169,6 +1169,7 @@ fn run_solver<W, T, C, I>(
                 cx.call("Simulation::force_band_spectrum", || {
                     sim.force_band_spectrum(b)
                 });
+                cx.call("Simulation::loss_episodes", || Ok(sim.loss_episodes()));
             }
         }
         1 => {

@@ -23,8 +23,8 @@ mod settings;
 mod wheel_set;
 
 pub use record::{
-    BandRecorder, BandSummary, ForceHistory, ForceRecorder, FullRecorder, PeakRecorder,
-    PeakSummary, Recorder, RunInfo, Sample, Simulation,
+    BandRecorder, BandSummary, ForceHistory, ForceRecorder, FullRecorder, LossEpisode,
+    PeakRecorder, PeakSummary, Recorder, RunInfo, Sample, Simulation,
 };
 pub use run::{Run, TimeDomainSolver};
 pub use settings::{RunSettings, RunSettingsBuilder};

@@ -364,6 +364,22 @@ impl Recorder for FullRecorder {
     }
 }
 
+/// One loss of contact of a [`Simulation`] ([`Simulation::loss_episodes`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[non_exhaustive]
+pub struct LossEpisode {
+    /// Time of its first sample without contact, s.
+    pub start_s: f64,
+    /// How long the contact stays lost, s (its samples over the sample rate).
+    pub duration_s: f64,
+    /// The impact that ends it: the largest force, N, from the regained contact to the next
+    /// loss; `None` when the record ends without contact.
+    pub impact_force_n: Option<f64>,
+    /// When that impact's force peaks, s.
+    pub impact_time_s: Option<f64>,
+}
+
 /// The lateral channels of a vertical–lateral contact's record.
 #[derive(Debug, Clone, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -477,6 +493,45 @@ impl Simulation {
     /// Samples with `F ≤ 0` (no contact for the Hertzian law).
     pub fn samples_without_contact(&self) -> u64 {
         self.summary.loss_samples
+    }
+    /// Every loss of contact in the record (`F ≤ 0` on consecutive samples), in time order,
+    /// each with the impact that ends it: the largest force from the sample contact is regained
+    /// to the next loss (or the record's end). Times as [`Simulation::time_s`]; a duration is
+    /// the episode's samples over the sample rate. The count is
+    /// [`PeakSummary::loss_episodes`], the durations sum to
+    /// [`Simulation::samples_without_contact`] samples.
+    pub fn loss_episodes(&self) -> Vec<LossEpisode> {
+        let fs = self.summary.sample_rate_hz;
+        let f = &self.force_n;
+        let mut out: Vec<LossEpisode> = Vec::new();
+        let mut k = 0;
+        while k < f.len() {
+            if f[k] > 0.0 {
+                k += 1;
+                continue;
+            }
+            let start = k;
+            while k < f.len() && f[k] <= 0.0 {
+                k += 1;
+            }
+            let (lost, back) = (k - start, k);
+            // the impact: the largest force until the next loss
+            let mut end = back;
+            while end < f.len() && f[end] > 0.0 {
+                end += 1;
+            }
+            let impact = (back..end).fold(None, |best: Option<(f64, usize)>, i| match best {
+                Some((p, _)) if p >= f[i] => best,
+                _ => Some((f[i], i)),
+            });
+            out.push(LossEpisode {
+                start_s: self.time_s(start),
+                duration_s: lost as f64 / fs,
+                impact_force_n: impact.map(|(p, _)| p),
+                impact_time_s: impact.map(|(_, i)| self.time_s(i)),
+            });
+        }
+        out
     }
     /// Which contact of its run this record is (0 for a single wheel; wheel `i` of a wheel
     /// set).

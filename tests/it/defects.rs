@@ -458,3 +458,43 @@ fn impact_sound_energy_does_not_depend_on_the_record_around_it() -> wheelrail::R
     assert!(e.to_string().contains("silence"), "{e}");
     Ok(())
 }
+
+/// Issue 25 item 5: each loss of contact over a new 2 mm flat at 50 km/h with its duration and
+/// the impact that ends it; consistent with the peak summary (count, samples, first loss) and
+/// the record (the impact is the largest force after the loss, the record's peak among them).
+#[test]
+fn loss_episodes_and_the_impacts_that_end_them() {
+    let fs = 102_400.0;
+    let s = run_flat(&new_flat(2e-3), 50.0, fs);
+    let ep = s.loss_episodes();
+    assert!(!ep.is_empty());
+    assert_eq!(ep.len(), episodes(&s));
+    let lost: f64 = ep.iter().map(|e| e.duration_s).sum();
+    assert!((lost * fs - s.samples_without_contact() as f64).abs() < 1e-6);
+    let first = s.summary().first_loss_time_s().unwrap();
+    assert!(
+        (ep[0].start_s - first).abs() <= 1e-12,
+        "{} vs {first}",
+        ep[0].start_s
+    );
+    for e in &ep {
+        // contact is lost over the whole episode and regained after it
+        let k0 = (e.start_s * fs).round() as usize;
+        let n = (e.duration_s * fs).round() as usize;
+        assert!(s.force_n()[k0..k0 + n].iter().all(|f| *f <= 0.0));
+        assert!(k0 == 0 || s.force_n()[k0 - 1] > 0.0);
+        if let (Some(p), Some(t)) = (e.impact_force_n, e.impact_time_s) {
+            assert!(t > e.start_s + e.duration_s - 0.5 / fs && p > 0.0);
+            assert_eq!(s.force_n()[(t * fs).round() as usize], p);
+        }
+    }
+    let strongest = ep
+        .iter()
+        .filter_map(|e| e.impact_force_n)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(
+        strongest,
+        s.peak_force_n(),
+        "the flat's peak is a re-contact impact"
+    );
+}
