@@ -11,6 +11,7 @@
 //! | [`history_excitation`] | a periodic history is shorter than the run (it repeats) |
 //! | (scenarios) | a paper roughness case is rescaled at the run's speed ([`Diagnostic::RoughnessRescaledWithSpeed`]) |
 //! | [`sampled_peak`] | the curvature of the recorded force at its peak says that the true peak may lie more than 0.2 % of the force fluctuation above the largest sample: the sample rate is too low for the impact |
+//! | [`undecayed_end`] | the record ends before an impact's response has decayed (the last 5 ms hold more than 10 % of the largest fluctuation): its spectra and sound energy include the cut |
 //!
 //! ```
 //! use wheelrail::diagnostics::{band_coverage, Diagnostic};
@@ -100,6 +101,18 @@ pub enum Diagnostic {
         /// The estimated worst-case shortfall of the peak, N.
         shortfall_n: f64,
     },
+    /// The record ends before the force's response to an impact has decayed: the last
+    /// [`UNDECAYED_WINDOW_S`] of the record still hold more than [`UNDECAYED_LIMIT`] of its
+    /// largest fluctuation. The record's spectra treat it as periodic, so the cut adds energy
+    /// that is not the event's (more than 0.5 dB to a joint's sound energy 5 ms before the end,
+    /// 2 dB 2 ms before it, tests/it/defects.rs): lengthen the record after the impact.
+    #[non_exhaustive]
+    ImpactNotDecayed {
+        /// The largest `|F − W|` over the record's last [`UNDECAYED_WINDOW_S`], N.
+        end_fluctuation_n: f64,
+        /// The largest `|F − W|` over the record, N.
+        peak_fluctuation_n: f64,
+    },
 }
 
 impl fmt::Display for Diagnostic {
@@ -142,6 +155,14 @@ impl fmt::Display for Diagnostic {
             } => write!(
                 f,
                 "at {sample_rate_hz:.4e} Hz the recorded peak {peak_force_n:.5e} N may be low by up to about {shortfall_n:.3e} N (its curvature over one sample): raise the sample rate"
+            ),
+            Diagnostic::ImpactNotDecayed {
+                end_fluctuation_n,
+                peak_fluctuation_n,
+            } => write!(
+                f,
+                "the record ends before the impact's response has decayed (|F − W| reaches {end_fluctuation_n:.3e} N in its last {} ms, against {peak_fluctuation_n:.3e} N at most): its spectra, sound power and sound energy include the cut; lengthen the record after the impact",
+                1e3 * UNDECAYED_WINDOW_S
             ),
         }
     }
@@ -215,6 +236,44 @@ pub fn history_excitation(history: &RoughnessHistory, settings: &RunSettings) ->
     } else {
         Vec::new()
     }
+}
+
+/// The end of a record [`undecayed_end`] looks at, s (at most the record's last tenth).
+pub const UNDECAYED_WINDOW_S: f64 = 5e-3;
+/// The fraction of a record's largest force fluctuation above which [`undecayed_end`] warns.
+pub const UNDECAYED_LIMIT: f64 = 0.1;
+
+/// Checks that a recorded force has decayed by the record's end: warns
+/// ([`Diagnostic::ImpactNotDecayed`]) when the largest `|F − W|` over the last
+/// [`UNDECAYED_WINDOW_S`] (at most the last tenth of the record, at least one sample) exceeds
+/// [`UNDECAYED_LIMIT`] of the largest `|F − W|` of the record. Calibrated on a joint's impact at
+/// 50 km/h (mass–spring wheel, fitted track, 40.96 kHz, 0.125 s record; tests/it/defects.rs): it
+/// warns for the impact 15 ms or less before the end (its sound energy then too high by up to
+/// 2 dB and more), not 20 ms or more (within 0.1 dB of the event's). A fluctuation below 10⁻⁶
+/// of the force is not checked.
+pub fn undecayed_end(force_n: &[f64], sample_rate_hz: f64, preload_n: f64) -> Option<Diagnostic> {
+    if force_n.len() < 2 || !(sample_rate_hz > 0.0) {
+        return None;
+    }
+    let fl = |f: &f64| (f - preload_n).abs();
+    let peak = force_n
+        .iter()
+        .map(fl)
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    let window = ((UNDECAYED_WINDOW_S * sample_rate_hz).ceil() as usize)
+        .min(force_n.len() / 10)
+        .max(1);
+    let end = force_n[force_n.len() - window..]
+        .iter()
+        .map(fl)
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    let floor = 1e-6 * preload_n.abs().max(peak);
+    (peak > floor && end > UNDECAYED_LIMIT * peak).then_some(Diagnostic::ImpactNotDecayed {
+        end_fluctuation_n: end,
+        peak_fluctuation_n: peak,
+    })
 }
 
 /// Checks a recorded force for a peak that may fall between samples: with `κ = F[i−1] − 2F[i] +

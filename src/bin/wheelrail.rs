@@ -82,13 +82,13 @@ enum Command {
         record: PathBuf,
         /// Segment length, m [default: the length that resolves the ISO 3095 limit's longest
         /// band, 400 mm, or the record's length if it is shorter].
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         segment_m: Option<f64>,
         /// Spike curvature limit, 1/m (0: no spike removal).
-        #[arg(long, default_value_t = 1e3)]
+        #[arg(long, default_value_t = 1e3, allow_negative_numbers = true)]
         spike_curvature_per_m: f64,
         /// Also report the r.m.s. roughness over 250–5000 Hz at this train speed, km/h.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         speed_kmh: Option<f64>,
         /// Write the spectrum here (CSV `wavelength_m,level_db`); otherwise to standard output.
         #[arg(long)]
@@ -531,8 +531,9 @@ fn roughness(
         None => out_text(&csv)?,
     }
     note!(
-        "{} segments of {} m, {} spikes removed, longest resolved wavelength {:.1} mm{}",
+        "{} segment{} of {} m, {} spikes removed, longest resolved wavelength {:.1} mm{}",
         m.segments(),
+        if m.segments() == 1 { "" } else { "s" },
         m.segment_length_m(),
         m.spikes_removed(),
         1e3 * m.longest_resolved_wavelength_m(),
@@ -545,7 +546,10 @@ fn roughness(
             None => " (the segments that resolve the limit's 400 mm band)".to_string(),
         }
     );
-    note!("{}", iso3095_verdict(&iso));
+    note!(
+        "{}",
+        iso3095_verdict(&iso, m.longest_resolved_wavelength_m())
+    );
     Ok(())
 }
 
@@ -570,21 +574,31 @@ fn nominal_mm(w: f64) -> String {
 
 /// The ISO 3095 verdict as a line: met, exceeded (with the worst band) or not assessed, and
 /// the bands not assessed.
-fn iso3095_verdict(iso: &wheelrail::roughness::LimitComparison) -> String {
+fn iso3095_verdict(iso: &wheelrail::roughness::LimitComparison, longest_resolved_m: f64) -> String {
     use wheelrail::roughness::Verdict;
     let mm = nominal_mm;
-    let unassessed = match iso.not_assessed_m() {
+    // bands longer than the segments resolve, and bands shorter than the spacing resolves
+    let (long, short): (Vec<f64>, Vec<f64>) = iso
+        .not_assessed_m()
+        .iter()
+        .partition(|w| **w > longest_resolved_m);
+    let list = |bands: &[f64], cure: &str| match bands {
         [] => String::new(),
         [one] => format!(
-            "; the {} mm band not assessed (longer segments resolve it)",
+            "; the {} mm band not assessed ({cure} resolve it)",
             mm(*one)
         ),
         [first, .., last] => format!(
-            "; the bands {}–{} mm not assessed (longer segments resolve them)",
+            "; the bands {}–{} mm not assessed ({cure} resolve them)",
             mm(*first),
             mm(*last)
         ),
     };
+    let unassessed = format!(
+        "{}{}",
+        list(&long, "longer segments"),
+        list(&short, "a finer sample spacing would")
+    );
     let worst = iso
         .worst()
         .map(|b| {
@@ -609,7 +623,7 @@ fn rms_at_speed(m: &wheelrail::roughness::MeasuredRoughness, kmh: f64) -> Result
     if !(kmh > 0.0 && kmh <= 3600.0) {
         return Err(Failure(
             2,
-            format!("--speed-kmh {kmh}: must lie in (0, 3600] km/h"),
+            format!("--speed-kmh {}: must lie in (0, 3600] km/h", readable(kmh)),
         ));
     }
     let v = wheelrail::units::km_per_h(kmh);

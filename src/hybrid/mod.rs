@@ -200,6 +200,7 @@ pub struct ImpactNoise {
     equivalent_roughness: BandSpectrum,
     sound: SoundPower,
     record_s: f64,
+    diagnostics: Vec<crate::diagnostics::Diagnostic>,
 }
 
 impl ImpactNoise {
@@ -223,11 +224,21 @@ impl ImpactNoise {
     pub fn record_s(&self) -> f64 {
         self.record_s
     }
+    /// The warnings of the record: a peak between samples
+    /// ([`sampled_peak`](crate::diagnostics::sampled_peak)), a record that ends before the
+    /// impact's response has decayed ([`undecayed_end`](crate::diagnostics::undecayed_end): the
+    /// sound energy then includes the cut).
+    pub fn diagnostics(&self) -> &[crate::diagnostics::Diagnostic] {
+        &self.diagnostics
+    }
     /// The A-weighted sound energy of the event, dB(A) re 1 pJ: the mean power over the record
     /// times the record's length ([`SoundPower::energy_level_a_db`]). For a record that holds
     /// the whole event it does not depend on the record's length (lengthening the record 4×
     /// around one joint changes it by less than 0.1 dB, tests/it/defects.rs), unlike the mean
     /// power [`SoundPower::lwa_db`] of [`ImpactNoise::sound`].
+    ///
+    /// A record that ends before the impact's response has decayed gives too much energy (the
+    /// cut adds some): [`ImpactNoise::diagnostics`] says so.
     ///
     /// # Errors
     /// A record outside 1 µs – 10⁶ s; silence (a sound power zero in every band).
@@ -300,12 +311,20 @@ where
         bands,
     )?;
     let force = lines.spectrum;
+    let diagnostics = [
+        crate::diagnostics::sampled_peak(history.force_n(), fs, w),
+        crate::diagnostics::undecayed_end(history.force_n(), fs, w),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
     Ok(ImpactNoise {
         summary: *history.summary(),
         force,
         equivalent_roughness: equivalent,
         sound,
         record_s: history.force_n().len() as f64 / fs,
+        diagnostics,
     })
 }
 

@@ -109,7 +109,8 @@ impl ProfileAnalysisSpec {
     /// ```
     ///
     /// # Errors
-    /// A wavelength outside the crate's one-third-octave bands (1 µm … 1 km); a
+    /// A wavelength outside the crate's one-third-octave bands (1 µm … 1 km), or one whose
+    /// segment lies outside the 0.1 mm – 1 km a [`ProfileAnalysis`] takes; a
     /// `min_lines_per_band` outside `[1, 10 000]`.
     pub fn segment_length_resolving_m(&self, wavelength_m: f64) -> Result<f64> {
         validate::in_range("wavelength_m", wavelength_m, 1e-6, 1e3)?;
@@ -123,7 +124,18 @@ impl ProfileAnalysisSpec {
         let index = (10.0 * (1.0 / wavelength_m / 1000.0).log10()).round() as i32;
         let band = ThirdOctaveBand::new(index).map_err(|e| e.within("wavelength_m"))?;
         let width = band.upper_hz() - band.lower_hz();
-        Ok(1.1 * (self.min_lines_per_band as f64 + 1.0) / width)
+        let length = 1.1 * (self.min_lines_per_band as f64 + 1.0) / width;
+        if !(1e-4..=1e3).contains(&length) {
+            return Err(Error::param(
+                "wavelength_m",
+                wavelength_m,
+                format!(
+                    "needs segments of {length:e} m at {} lines per band, outside the 0.1 mm – 1 km a ProfileAnalysis takes",
+                    self.min_lines_per_band
+                ),
+            ));
+        }
+        Ok(length)
     }
 }
 

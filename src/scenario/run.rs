@@ -85,6 +85,7 @@ impl Scenario {
         let mut diagnostics = std::mem::take(&mut built.diagnostics);
         if s.excitation.is_impact() {
             diagnostics.extend(diagnostics::sampled_peak(simulation.force_n(), fs, w));
+            diagnostics.extend(diagnostics::undecayed_end(simulation.force_n(), fs, w));
         }
         let linear = self.linear_outputs(track, &contact, &built, &simulation, &lines)?;
         let sound = linear.sound;

@@ -733,6 +733,12 @@ fn failing_commands_write_nothing_and_check_their_output_first() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
+    // a negative number is a value, refused by its range, not an unknown argument
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        said.contains("--speed-kmh -5: must lie in (0, 3600] km/h"),
+        "{said}"
+    );
     assert!(!spectrum.exists(), "a failed command wrote its spectrum");
 
     let under_a_file = record.join("out");

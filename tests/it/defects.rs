@@ -498,3 +498,72 @@ fn loss_episodes_and_the_impacts_that_end_them() {
         "the flat's peak is a re-contact impact"
     );
 }
+
+/// A record that ends before the impact's response has decayed: the sound energy includes the
+/// cut (more than 0.5 dB too much with the joint 5 ms before the end, 2 dB at 2 ms), and
+/// `ImpactNoise::diagnostics` says so from 15 ms before the end on; 20 ms and more before it,
+/// no warning, and the energy is the event's within 0.1 dB. (An outside check found the
+/// inflation; the documented figures of `Diagnostic::ImpactNotDecayed` are these.)
+#[test]
+fn an_impact_cut_by_the_record_end_is_reported() -> wheelrail::Result<()> {
+    use wheelrail::diagnostics::Diagnostic;
+    use wheelrail::hybrid::impact_noise;
+    use wheelrail::observe::Quiet;
+    use wheelrail::radiation::{NoiseModel, Radiation};
+    use wheelrail::spectrum::BandSet;
+    let v = 50.0 / 3.6;
+    let fs = 40_960.0;
+    let joint = RailJoint::builder().gap_m(7e-3).step_up_m(1e-3).build()?;
+    let simple = InteractionSolver::new(
+        MassSpringWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+    );
+    let (modal, track) = (
+        presets::modal_wheel(),
+        wheelrail::track::TimoshenkoTrack::standard(),
+    );
+    let model = NoiseModel::new(&modal, &track, &presets::hertz(), W, Radiation::reference())?;
+    // the joint `before_end_s` before the end of a 0.125 s record
+    let noise = |before_end_s: f64| {
+        let pass = Passage::builder()
+            .speed_m_per_s(v)
+            .arrival_s(0.02 + 0.125 - before_end_s)
+            .duration_s(0.2)
+            .spacing_m(5e-5)
+            .build()?;
+        let exc = joint.excitation(&pass, presets::WHEEL_RADIUS_M)?;
+        impact_noise(
+            &simple,
+            &exc,
+            &settled(W, fs, 0.125, 0.02),
+            &model,
+            v,
+            BandSet::rolling_noise(),
+            &mut Quiet,
+        )
+    };
+    let cut = |n: &wheelrail::hybrid::ImpactNoise| {
+        n.diagnostics()
+            .iter()
+            .any(|d| matches!(d, Diagnostic::ImpactNotDecayed { .. }))
+    };
+    let reference = noise(0.06)?;
+    assert!(!cut(&reference));
+    let e0 = reference.sound_energy_a_db()?;
+    for d in [0.04, 0.02] {
+        let n = noise(d)?;
+        assert!(!cut(&n), "{d} s before the end");
+        assert!(
+            (n.sound_energy_a_db()? - e0).abs() < 0.1,
+            "{d} s before the end"
+        );
+    }
+    for d in [0.015, 0.01, 0.005, 0.002] {
+        assert!(cut(&noise(d)?), "{d} s before the end: no warning");
+    }
+    assert!(noise(0.005)?.sound_energy_a_db()? > e0 + 0.5);
+    assert!(noise(0.002)?.sound_energy_a_db()? > e0 + 2.0);
+    Ok(())
+}
