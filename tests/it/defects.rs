@@ -379,18 +379,13 @@ fn pin_jointed_equivalent_roughness_recovers_the_joint() -> wheelrail::Result<()
     Ok(())
 }
 
-/// Issue 25 item 2: the A-weighted sound energy of one impact (a 7 mm joint with a 1 mm
-/// step-up at 50 km/h) does not depend on the record around it — lengthening the record 4×
-/// changes it by less than 0.1 dB — while the record's mean power falls by 10 log₁₀ 4; the
-/// equivalent level over a named averaging time follows from the energy alone.
-#[test]
-fn impact_sound_energy_does_not_depend_on_the_record_around_it() -> wheelrail::Result<()> {
-    use wheelrail::hybrid::impact_noise;
-    use wheelrail::observe::Quiet;
+/// The hybrid noise of a 7 mm joint with a 1 mm step-up at 50 km/h (the mass–spring wheel on
+/// the fitted track; detailed model: the 12-mode wheel on the Timoshenko track, reference
+/// radiation) at 40.96 kHz: the joint reaches the contact at `arrival_s` (from the start of 20 ms
+/// of settling), the record lasts `record_s`.
+fn joint_noise(arrival_s: f64, record_s: f64) -> wheelrail::Result<wheelrail::hybrid::ImpactNoise> {
     use wheelrail::radiation::{NoiseModel, Radiation};
-    use wheelrail::spectrum::BandSet;
     let v = 50.0 / 3.6;
-    let fs = 40_960.0;
     let joint = RailJoint::builder().gap_m(7e-3).step_up_m(1e-3).build()?;
     let simple = InteractionSolver::new(
         MassSpringWheel::default(),
@@ -403,25 +398,32 @@ fn impact_sound_energy_does_not_depend_on_the_record_around_it() -> wheelrail::R
         wheelrail::track::TimoshenkoTrack::standard(),
     );
     let model = NoiseModel::new(&modal, &track, &presets::hertz(), W, Radiation::reference())?;
-    let noise = |record_s: f64| {
-        // the joint reaches the contact 30 ms into the record, after 20 ms of settling
-        let pass = Passage::builder()
-            .speed_m_per_s(v)
-            .arrival_s(0.05)
-            .duration_s(0.02 + record_s + 0.01)
-            .spacing_m(5e-5)
-            .build()?;
-        let exc = joint.excitation(&pass, presets::WHEEL_RADIUS_M)?;
-        impact_noise(
-            &simple,
-            &exc,
-            &settled(W, fs, record_s, 0.02),
-            &model,
-            v,
-            BandSet::rolling_noise(),
-            &mut Quiet,
-        )
-    };
+    let pass = Passage::builder()
+        .speed_m_per_s(v)
+        .arrival_s(arrival_s)
+        .duration_s((0.02 + record_s + 0.01).max(arrival_s + 0.05))
+        .spacing_m(5e-5)
+        .build()?;
+    let exc = joint.excitation(&pass, presets::WHEEL_RADIUS_M)?;
+    wheelrail::hybrid::impact_noise(
+        &simple,
+        &exc,
+        &settled(W, 40_960.0, record_s, 0.02),
+        &model,
+        v,
+        wheelrail::spectrum::BandSet::rolling_noise(),
+        &mut wheelrail::observe::Quiet,
+    )
+}
+
+/// Issue 25 item 2: the A-weighted sound energy of one impact (a 7 mm joint with a 1 mm
+/// step-up at 50 km/h) does not depend on the record around it — lengthening the record 4×
+/// changes it by less than 0.1 dB — while the record's mean power falls by 10 log₁₀ 4; the
+/// equivalent level over a named averaging time follows from the energy alone.
+#[test]
+fn impact_sound_energy_does_not_depend_on_the_record_around_it() -> wheelrail::Result<()> {
+    // the joint reaches the contact 30 ms into the record, after 20 ms of settling
+    let noise = |record_s: f64| joint_noise(0.05, record_s);
     let (short, long) = (noise(0.125)?, noise(0.5)?);
     let (e_short, e_long) = (short.sound_energy_a_db()?, long.sound_energy_a_db()?);
     // measured: 103.782 and 103.783 dB(A) re 1 pJ (7e-4 dB apart); the issue's floor is 0.1 dB
@@ -444,6 +446,14 @@ fn impact_sound_energy_does_not_depend_on_the_record_around_it() -> wheelrail::R
     assert!((a - b - 10.0 * 8f64.log10()).abs() < 1e-9);
     assert!(long.equivalent_lwa_db(0.0).is_err());
     // silence has no energy level: an error, not −∞ inside Ok
+    use wheelrail::radiation::{NoiseModel, Radiation};
+    use wheelrail::spectrum::BandSet;
+    let (modal, track) = (
+        presets::modal_wheel(),
+        wheelrail::track::TimoshenkoTrack::standard(),
+    );
+    let model = NoiseModel::new(&modal, &track, &presets::hertz(), W, Radiation::reference())?;
+    let v = 50.0 / 3.6;
     let (sw, st) = (MassSpringWheel::default(), presets::standard_track_fit());
     let coupling = wheelrail::linear::LinearCoupling::from_contact(&sw, &st, &presets::hertz(), W)?;
     let silent = model.from_force_lines(
@@ -507,43 +517,8 @@ fn loss_episodes_and_the_impacts_that_end_them() {
 #[test]
 fn an_impact_cut_by_the_record_end_is_reported() -> wheelrail::Result<()> {
     use wheelrail::diagnostics::Diagnostic;
-    use wheelrail::hybrid::impact_noise;
-    use wheelrail::observe::Quiet;
-    use wheelrail::radiation::{NoiseModel, Radiation};
-    use wheelrail::spectrum::BandSet;
-    let v = 50.0 / 3.6;
-    let fs = 40_960.0;
-    let joint = RailJoint::builder().gap_m(7e-3).step_up_m(1e-3).build()?;
-    let simple = InteractionSolver::new(
-        MassSpringWheel::default(),
-        presets::standard_track_fit(),
-        presets::hertz(),
-        Rk4::default(),
-    );
-    let (modal, track) = (
-        presets::modal_wheel(),
-        wheelrail::track::TimoshenkoTrack::standard(),
-    );
-    let model = NoiseModel::new(&modal, &track, &presets::hertz(), W, Radiation::reference())?;
     // the joint `before_end_s` before the end of a 0.125 s record
-    let noise = |before_end_s: f64| {
-        let pass = Passage::builder()
-            .speed_m_per_s(v)
-            .arrival_s(0.02 + 0.125 - before_end_s)
-            .duration_s(0.2)
-            .spacing_m(5e-5)
-            .build()?;
-        let exc = joint.excitation(&pass, presets::WHEEL_RADIUS_M)?;
-        impact_noise(
-            &simple,
-            &exc,
-            &settled(W, fs, 0.125, 0.02),
-            &model,
-            v,
-            BandSet::rolling_noise(),
-            &mut Quiet,
-        )
-    };
+    let noise = |before_end_s: f64| joint_noise(0.02 + 0.125 - before_end_s, 0.125);
     let cut = |n: &wheelrail::hybrid::ImpactNoise| {
         n.diagnostics()
             .iter()
