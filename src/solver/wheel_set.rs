@@ -415,12 +415,8 @@ impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
         let (z, ws) = y.split_at(self.n_rail);
         for (i, s) in out.iter_mut().enumerate() {
             let (x, x_r, x_w, r, d) = self.geometry(i, t, z, ws);
-            let c = self.rail.residual_compliance_m_per_n(x);
-            let f = if !spent || d.is_nan() {
-                f64::NAN
-            } else {
-                crate::solver::coupled::series_force(self.contact, d, t, c)
-            };
+            let (c, f) = self.force_at(x, d, t);
+            let f = if spent { f } else { f64::NAN };
             // the rail under the wheel includes the residual compliance's share `c F`; the
             // contact sees the rest (as the single-wheel run reports them)
             *s = if c > 0.0 {
@@ -451,6 +447,20 @@ impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
         )
     }
 
+    /// The residual compliance `c` (m/N) at the rail position `x` and the contact force there
+    /// for the compression `d` at time `t` (NaN for a NaN compression): one rule for the
+    /// right-hand side and the recorded samples.
+    #[inline(always)]
+    fn force_at(&self, x: f64, d: f64, t: f64) -> (f64, f64) {
+        let c = self.rail.residual_compliance_m_per_n(x);
+        let f = if d.is_nan() {
+            f64::NAN
+        } else {
+            crate::solver::coupled::series_force(self.contact, d, t, c)
+        };
+        (c, f)
+    }
+
     /// The contact forces at time `t` for the state `y`.
     #[inline]
     fn forces(&self, t: f64, y: &[f64], f: &mut [f64]) {
@@ -461,12 +471,7 @@ impl<W: WheelModel, C: ContactLaw> SetSystem<'_, W, C> {
         let (z, ws) = y.split_at(self.n_rail);
         for (i, fi) in f.iter_mut().enumerate() {
             let (x, _, _, _, d) = self.geometry(i, t, z, ws);
-            let c = self.rail.residual_compliance_m_per_n(x);
-            *fi = if d.is_nan() {
-                f64::NAN
-            } else {
-                crate::solver::coupled::series_force(self.contact, d, t, c)
-            };
+            *fi = self.force_at(x, d, t).1;
         }
     }
 }
