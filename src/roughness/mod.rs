@@ -31,7 +31,9 @@ pub use measured::{
     LimitComparison, MeasuredRoughness, ProfileAnalysis, ProfileAnalysisSpec, Verdict,
     ISO3095_LONGEST_M, ISO3095_SHORTEST_M,
 };
-pub use synthesis::{RoughnessHistory, RoughnessHistorySpec, Synthesis, SynthesisBuilder};
+pub use synthesis::{
+    Amplitudes, RoughnessHistory, RoughnessHistorySpec, Synthesis, SynthesisBuilder,
+};
 
 use crate::error::{validate, Error, Result};
 use crate::limits::MAX_SPECTRUM_ENTRIES;

@@ -40,6 +40,28 @@ pub struct SynthesisBuilder {
     seed: u64,
     #[cfg_attr(feature = "serde", serde(default))]
     bands: Option<BandSet>,
+    #[cfg_attr(feature = "serde", serde(default))]
+    amplitudes: Amplitudes,
+}
+
+/// How a synthesis draws each FFT line's amplitude.
+///
+/// Configuration form: `"deterministic"` or `"gaussian"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
+pub enum Amplitudes {
+    /// The paper's §2.2 procedure (the default): every line carries exactly its share of the
+    /// band's mean square, with a random phase, so a band of the whole period has exactly the
+    /// target level in every realisation.
+    #[default]
+    Deterministic,
+    /// A Gaussian random process: every line's mean square is an exponential variable whose
+    /// mean is that share (a Rayleigh amplitude with a random phase), as a measured record of a
+    /// random roughness. A band's level then scatters from realisation to realisation as the
+    /// χ² interval of [`BandEstimate`](crate::spectrum::BandEstimate) states.
+    Gaussian,
 }
 
 impl Default for SynthesisBuilder {
@@ -51,6 +73,7 @@ impl Default for SynthesisBuilder {
             samples: 0,
             seed: 0,
             bands: None,
+            amplitudes: Amplitudes::Deterministic,
         }
     }
 }
@@ -65,6 +88,9 @@ impl SynthesisBuilder {
         samples: usize,
         /// Seed of the ChaCha8 generator that draws the phases.
         seed: u64,
+        /// How each line's amplitude is drawn (default: the paper's deterministic amplitudes;
+        /// [`Amplitudes::Gaussian`] draws the phases from another stream of the same seed).
+        amplitudes: Amplitudes,
     }
 
     /// Synthesise only `bands` (default: every band from the one holding the first FFT line up
@@ -137,6 +163,10 @@ impl Synthesis {
     /// The seed.
     pub fn seed(&self) -> u64 {
         self.p.seed
+    }
+    /// How each line's amplitude is drawn.
+    pub fn amplitudes(&self) -> Amplitudes {
+        self.p.amplitudes
     }
     /// The same settings with another seed.
     #[must_use]
@@ -336,12 +366,18 @@ impl RoughnessSpectrum {
         for (k, x) in spectrum.iter_mut().enumerate().take(n_lines).skip(1) {
             // draw a phase for every line so that the phases do not depend on the band choice
             let phase = 2.0 * std::f64::consts::PI * rng.random::<f64>();
+            // an exponential variable of mean 1: the line's share of the band's mean square
+            let share = match s.p.amplitudes {
+                Amplitudes::Deterministic => 1.0,
+                // 1 − u lies in (0, 1]: its logarithm is finite
+                Amplitudes::Gaussian => -(1.0 - rng.random::<f64>()).ln(),
+            };
             let i = band_index_of(k as f64 * df);
             if !(bands.first_index()..=bands.last_index()).contains(&i) {
                 continue;
             }
             let b = (i - bands.first_index()) as usize;
-            let amplitude = (2.0 * target.mean_squares()[b] / per_band[b] as f64).sqrt();
+            let amplitude = (2.0 * share * target.mean_squares()[b] / per_band[b] as f64).sqrt();
             *x = Complex64::from_polar(amplitude / 2.0, phase);
         }
         out.clear();

@@ -9,6 +9,7 @@
 mod analysis;
 mod band_spectrum;
 mod bands;
+mod confidence;
 mod weighting;
 
 pub use analysis::{band_sums, check_bands_resolved, lines_per_band, narrowband_mean_squares};
@@ -16,4 +17,9 @@ pub(crate) use analysis::{check_bands_resolved_as, SpectrumScratch};
 pub use band_spectrum::{BandSpectrum, BandSpectrumSpec, EmptyBands, Reference};
 pub(crate) use bands::band_index_of;
 pub use bands::{BandSet, BandSetSpec, ThirdOctaveBand};
+pub use confidence::{
+    band_degrees_of_freedom, chi_squared_offsets_db, chi_squared_quantile, student_t_quantile,
+    BandDifference, BandEstimate, BandEstimateSpec, BandIntervals, EnsembleBands,
+    DEFAULT_CONFIDENCE,
+};
 pub use weighting::a_weighting_db;

@@ -11,6 +11,7 @@ mod common;
 mod allocation;
 mod architecture;
 mod cli;
+mod confidence;
 mod conformance;
 mod defects;
 mod discrete_track;

@@ -1,0 +1,869 @@
+//! The uncertainty of band levels taken from random records: χ² intervals for one record,
+//! Student-t intervals from the spread of an ensemble, and the quantiles they need.
+//!
+//! # One record
+//! The band level of one record of a stationary Gaussian random signal is itself random: with a
+//! rectangular window each FFT line's mean square is an exponential variable (two degrees of
+//! freedom, one for the Nyquist line), and a band's sum over `M` lines of a spectrum that is
+//! smooth within the band has `ν = 2M ≈ 2 B T` degrees of freedom (`B` the bandwidth, `T` the
+//! record length): `ν P̂ / P ~ χ²_ν`, with `P` the band's true (expected) mean square. The
+//! interval of confidence `c` of the true level is therefore
+//! `[L̂ + 10 log₁₀(ν/χ²_{ν,(1+c)/2}), L̂ + 10 log₁₀(ν/χ²_{ν,(1−c)/2})]`, whose width falls as
+//! `1/√(B T)`. It is *the* interval of a measured record or of a Gaussian roughness
+//! ([`Amplitudes::Gaussian`](crate::roughness::Amplitudes::Gaussian)); the paper's random-phase
+//! synthesis fixes every line's amplitude, so a record spanning most of its period scatters less
+//! and the interval is conservative for it. A band whose spectrum varies strongly across it (a
+//! tone, a sharp resonance) has fewer effective degrees of freedom than `2M` and a wider true
+//! interval.
+//!
+//! # An ensemble
+//! `N` records of independent seeds give `N` estimates of each band's mean square; their mean
+//! estimates the expectation, and the Student-t interval `m ± t_{N−1,(1+c)/2} s/√N` from their
+//! spread `s` assumes nothing about the records' statistics ([`EnsembleBands`]).
+
+use super::{BandSet, BandSpectrum, Reference, ThirdOctaveBand};
+use crate::error::{validate, Error, Result};
+
+/// The confidence of the intervals the crate reports when none is named: 90 %.
+pub const DEFAULT_CONFIDENCE: f64 = 0.9;
+
+/// `ln Γ(x)` for `x > 0` (Lanczos, g = 7, nine terms: relative error about 1e-15).
+fn ln_gamma(x: f64) -> f64 {
+    const C: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        // reflection
+        let pi = std::f64::consts::PI;
+        return (pi / (pi * x).sin()).ln() - ln_gamma(1.0 - x);
+    }
+    let x = x - 1.0;
+    let mut a = C[0];
+    let t = x + 7.5;
+    for (i, c) in C.iter().enumerate().skip(1) {
+        a += c / (x + i as f64);
+    }
+    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
+}
+
+/// The regularised lower incomplete gamma function `P(a, x)`, `a > 0`, `x ≥ 0`.
+fn gamma_p(a: f64, x: f64) -> f64 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    let log_prefactor = -x + a * x.ln() - ln_gamma(a);
+    if x < a + 1.0 {
+        // series Σ xⁿ / (a (a+1) … (a+n))
+        let (mut term, mut sum, mut ap) = (1.0 / a, 1.0 / a, a);
+        for _ in 0..100_000 {
+            ap += 1.0;
+            term *= x / ap;
+            sum += term;
+            if term.abs() < sum.abs() * 1e-16 {
+                break;
+            }
+        }
+        (sum.ln() + log_prefactor).exp().min(1.0)
+    } else {
+        // continued fraction for Q(a, x) (modified Lentz)
+        let tiny = 1e-300;
+        let mut b = x + 1.0 - a;
+        let mut c = 1.0 / tiny;
+        let mut d = 1.0 / b;
+        let mut h = d;
+        for i in 1..100_000 {
+            let an = -(i as f64) * (i as f64 - a);
+            b += 2.0;
+            d = an * d + b;
+            if d.abs() < tiny {
+                d = tiny;
+            }
+            c = b + an / c;
+            if c.abs() < tiny {
+                c = tiny;
+            }
+            d = 1.0 / d;
+            let delta = d * c;
+            h *= delta;
+            if (delta - 1.0).abs() < 1e-16 {
+                break;
+            }
+        }
+        (1.0 - (h.ln() + log_prefactor).exp()).max(0.0)
+    }
+}
+
+/// The regularised incomplete beta function `I_x(a, b)`, `a, b > 0`, `0 ≤ x ≤ 1`.
+fn beta_i(a: f64, b: f64, x: f64) -> f64 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    if x >= 1.0 {
+        return 1.0;
+    }
+    let log_front = ln_gamma(a + b) - ln_gamma(a) - ln_gamma(b) + a * x.ln() + b * (1.0 - x).ln();
+    // the continued fraction converges fast for x < (a+1)/(a+b+2); use the symmetry otherwise
+    if x < (a + 1.0) / (a + b + 2.0) {
+        (log_front.exp() * beta_fraction(a, b, x) / a).min(1.0)
+    } else {
+        (1.0 - log_front.exp() * beta_fraction(b, a, 1.0 - x) / b).max(0.0)
+    }
+}
+
+/// The continued fraction of the incomplete beta function (modified Lentz).
+fn beta_fraction(a: f64, b: f64, x: f64) -> f64 {
+    let tiny = 1e-300;
+    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
+    let mut c = 1.0;
+    let mut d = 1.0 - qab * x / qap;
+    if d.abs() < tiny {
+        d = tiny;
+    }
+    d = 1.0 / d;
+    let mut h = d;
+    for m in 1..100_000 {
+        let m = m as f64;
+        let m2 = 2.0 * m;
+        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
+        d = 1.0 + aa * d;
+        if d.abs() < tiny {
+            d = tiny;
+        }
+        c = 1.0 + aa / c;
+        if c.abs() < tiny {
+            c = tiny;
+        }
+        d = 1.0 / d;
+        h *= d * c;
+        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
+        d = 1.0 + aa * d;
+        if d.abs() < tiny {
+            d = tiny;
+        }
+        c = 1.0 + aa / c;
+        if c.abs() < tiny {
+            c = tiny;
+        }
+        d = 1.0 / d;
+        let delta = d * c;
+        h *= delta;
+        if (delta - 1.0).abs() < 1e-16 {
+            break;
+        }
+    }
+    h
+}
+
+/// The root of the increasing function `cdf(x) = p` in `[low, high]` by bisection (to the
+/// resolution of `f64`).
+fn invert(cdf: impl Fn(f64) -> f64, p: f64, mut low: f64, mut high: f64) -> f64 {
+    for _ in 0..2000 {
+        let mid = 0.5 * (low + high);
+        if mid <= low || mid >= high {
+            break;
+        }
+        if cdf(mid) < p {
+            low = mid;
+        } else {
+            high = mid;
+        }
+    }
+    0.5 * (low + high)
+}
+
+/// The checks of a quantile's arguments.
+fn check_quantile_args(probability: f64, degrees_of_freedom: f64) -> Result<()> {
+    validate::positive("degrees_of_freedom", degrees_of_freedom)?;
+    if degrees_of_freedom > 1e12 {
+        return Err(Error::param(
+            "degrees_of_freedom",
+            degrees_of_freedom,
+            "must be at most 1e12",
+        ));
+    }
+    if !(probability > 0.0 && probability < 1.0) {
+        return Err(Error::param(
+            "probability",
+            probability,
+            "must lie strictly between 0 and 1",
+        ));
+    }
+    Ok(())
+}
+
+/// The quantile `x` of the χ² distribution with `degrees_of_freedom` (`ν > 0`, not necessarily
+/// an integer): `P(χ²_ν ≤ x) = probability`.
+///
+/// ```
+/// use wheelrail::spectrum::chi_squared_quantile;
+/// // the tabulated 5 % and 95 % points of χ² with 10 degrees of freedom
+/// assert!((chi_squared_quantile(0.95, 10.0)? - 18.307).abs() < 1e-3);
+/// assert!((chi_squared_quantile(0.05, 10.0)? - 3.940).abs() < 1e-3);
+/// # Ok::<(), wheelrail::Error>(())
+/// ```
+///
+/// # Errors
+/// A probability outside `(0, 1)`; degrees of freedom not positive, not finite or above 1e12.
+pub fn chi_squared_quantile(probability: f64, degrees_of_freedom: f64) -> Result<f64> {
+    check_quantile_args(probability, degrees_of_freedom)?;
+    let (a, nu) = (0.5 * degrees_of_freedom, degrees_of_freedom);
+    // the quantile lies within ~40 standard deviations of the mean for any p representable
+    // away from 0 and 1 by more than 1e-300
+    let high = nu + 40.0 * (2.0 * nu).sqrt() + 800.0;
+    Ok(invert(|x| gamma_p(a, 0.5 * x), probability, 0.0, high))
+}
+
+/// The quantile `t` of Student's t distribution with `degrees_of_freedom` (`ν > 0`):
+/// `P(T_ν ≤ t) = probability`.
+///
+/// ```
+/// use wheelrail::spectrum::student_t_quantile;
+/// assert!((student_t_quantile(0.95, 1.0)? - 6.3138).abs() < 1e-4);
+/// assert!((student_t_quantile(0.95, 9.0)? - 1.8331).abs() < 1e-4);
+/// assert!((student_t_quantile(0.05, 9.0)? + 1.8331).abs() < 1e-4);
+/// # Ok::<(), wheelrail::Error>(())
+/// ```
+///
+/// # Errors
+/// As [`chi_squared_quantile`].
+pub fn student_t_quantile(probability: f64, degrees_of_freedom: f64) -> Result<f64> {
+    check_quantile_args(probability, degrees_of_freedom)?;
+    let nu = degrees_of_freedom;
+    let p = probability.max(1.0 - probability);
+    let sign = if probability < 0.5 { -1.0 } else { 1.0 };
+    if nu > 1e5 {
+        // the incomplete beta function loses digits at such ν; the Cornish–Fisher expansion
+        // about the normal quantile z (from χ²₁) is exact to O(ν⁻³) there
+        let z = chi_squared_quantile(2.0 * p - 1.0, 1.0)?.sqrt();
+        let t = z
+            + (z.powi(3) + z) / (4.0 * nu)
+            + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * nu * nu);
+        return Ok(sign * t);
+    }
+    // P(T ≤ t) for t ≥ 0
+    let upper = |t: f64| 1.0 - 0.5 * beta_i(0.5 * nu, 0.5, nu / (nu + t * t));
+    // t grows as p^(−1/ν) near 1: bracket by doubling
+    let mut high = 1.0;
+    while upper(high) < p && high < 1e300 {
+        high *= 2.0;
+    }
+    Ok(sign * invert(upper, p, 0.0, high))
+}
+
+/// The check of a confidence level.
+fn check_confidence(confidence: f64) -> Result<f64> {
+    if confidence > 0.0 && confidence < 1.0 {
+        Ok(confidence)
+    } else {
+        Err(Error::param(
+            "confidence",
+            confidence,
+            "must lie strictly between 0 and 1 (e.g. 0.9 for 90 %)",
+        ))
+    }
+}
+
+/// The offsets `(low, high)`, dB, from a band level estimated with `ν` degrees of freedom to the
+/// ends of the interval of confidence `c` of the true level:
+/// `(10 log₁₀(ν/χ²_{ν,(1+c)/2}), 10 log₁₀(ν/χ²_{ν,(1−c)/2}))`; `low < 0 < high`.
+///
+/// ```
+/// use wheelrail::spectrum::chi_squared_offsets_db;
+/// let (low, high) = chi_squared_offsets_db(12.0, 0.9)?; // a 50 Hz band over 0.5 s
+/// assert!(low < -2.0 && low > -2.5 && high > 3.0 && high < 4.0);
+/// # Ok::<(), wheelrail::Error>(())
+/// ```
+///
+/// # Errors
+/// A confidence outside `(0, 1)`; degrees of freedom not positive, not finite or above 1e12.
+pub fn chi_squared_offsets_db(degrees_of_freedom: f64, confidence: f64) -> Result<(f64, f64)> {
+    let c = check_confidence(confidence)?;
+    let nu = degrees_of_freedom;
+    let hi = chi_squared_quantile(0.5 * (1.0 + c), nu)?;
+    let lo = chi_squared_quantile(0.5 * (1.0 - c), nu)?;
+    // a very high confidence at ν ≤ 1 puts the lower quantile below the smallest normal number
+    if lo <= 0.0 || !lo.is_normal() {
+        return Err(Error::param(
+            "confidence",
+            confidence,
+            format!(
+                "is too close to 1 for {nu:e} degrees of freedom: the interval has no upper end"
+            ),
+        ));
+    }
+    Ok((10.0 * (nu / hi).log10(), 10.0 * (nu / lo).log10()))
+}
+
+/// The number of degrees of freedom of each band's mean square in the spectrum of one record of
+/// `n_samples` at `sample_rate_hz` (rectangular window, [`BandSpectrum::from_signal`]): two per
+/// FFT line in the band, one for the Nyquist line of an even record.
+///
+/// ```
+/// use wheelrail::spectrum::{band_degrees_of_freedom, BandSet};
+/// // 1 Hz lines: the 1 kHz band (891–1122 Hz) holds 231 of them
+/// let nu = band_degrees_of_freedom(8192, 8192.0, BandSet::new(1000.0, 1000.0)?)?;
+/// assert_eq!(nu, vec![462.0]);
+/// # Ok::<(), wheelrail::Error>(())
+/// ```
+///
+/// # Errors
+/// As [`lines_per_band`](super::lines_per_band).
+pub fn band_degrees_of_freedom(
+    n_samples: usize,
+    sample_rate_hz: f64,
+    bands: BandSet,
+) -> Result<Vec<f64>> {
+    let lines = super::lines_per_band(n_samples, sample_rate_hz, bands)?;
+    let mut dof: Vec<f64> = lines.iter().map(|&m| 2.0 * m as f64).collect();
+    if n_samples.is_multiple_of(2) && n_samples >= 2 {
+        let nyquist_hz = 0.5 * sample_rate_hz;
+        let i = super::band_index_of(nyquist_hz);
+        if let Some(p) = bands.position(ThirdOctaveBand::at(i)) {
+            if dof[p] > 0.0 {
+                dof[p] -= 1.0;
+            }
+        }
+    }
+    Ok(dof)
+}
+
+/// A band spectrum estimated from a random record, with the degrees of freedom of each band's
+/// estimate: the intervals and the significance tests of one realisation (module docs).
+///
+/// ```
+/// use wheelrail::spectrum::{BandEstimate, BandSet, Reference};
+/// use rand::{Rng, SeedableRng};
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let x: Vec<f64> = (0..8192).map(|_| rng.random::<f64>() - 0.5).collect();
+/// let e = BandEstimate::from_signal(&x, 8192.0, BandSet::new(100.0, 1000.0)?, Reference::Force)?;
+/// let i = e.interval(0.9)?;
+/// // the 100 Hz band holds 23 lines (46 degrees of freedom): about −2 … +3 dB
+/// assert_eq!(e.degrees_of_freedom()[0], 46.0);
+/// assert!(i.low_db()[0] < i.level_db()[0] && i.level_db()[0] < i.high_db()[0]);
+/// # Ok::<(), wheelrail::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct BandEstimate {
+    spectrum: BandSpectrum,
+    degrees_of_freedom: Vec<f64>,
+}
+
+impl BandEstimate {
+    /// A spectrum with the degrees of freedom of each band (`ν > 0`).
+    ///
+    /// # Errors
+    /// A count different from the band count; a value not positive or not finite.
+    pub fn new(spectrum: BandSpectrum, degrees_of_freedom: Vec<f64>) -> Result<Self> {
+        validate::same_len(
+            "degrees_of_freedom",
+            degrees_of_freedom.len(),
+            spectrum.bands().len(),
+        )?;
+        for (i, &nu) in degrees_of_freedom.iter().enumerate() {
+            validate::positive(&format!("degrees_of_freedom[{i}]"), nu)?;
+            if nu > 1e12 {
+                return Err(Error::param(
+                    &format!("degrees_of_freedom[{i}]"),
+                    nu,
+                    "must be at most 1e12",
+                ));
+            }
+        }
+        Ok(Self {
+            spectrum,
+            degrees_of_freedom,
+        })
+    }
+
+    /// [`BandSpectrum::from_signal`] with the degrees of freedom of one record
+    /// ([`band_degrees_of_freedom`]).
+    ///
+    /// # Errors
+    /// As [`BandSpectrum::from_signal`].
+    pub fn from_signal(
+        signal: &[f64],
+        sample_rate_hz: f64,
+        bands: BandSet,
+        reference: Reference,
+    ) -> Result<Self> {
+        let spectrum = BandSpectrum::from_signal(signal, sample_rate_hz, bands, reference)?;
+        Self::of_record(spectrum, signal.len(), sample_rate_hz)
+    }
+
+    /// A spectrum taken from one record of `n_samples` at `sample_rate_hz`, with that record's
+    /// degrees of freedom.
+    ///
+    /// # Errors
+    /// As [`band_degrees_of_freedom`]; a band that holds no line.
+    pub fn of_record(
+        spectrum: BandSpectrum,
+        n_samples: usize,
+        sample_rate_hz: f64,
+    ) -> Result<Self> {
+        let dof = band_degrees_of_freedom(n_samples, sample_rate_hz, spectrum.bands())?;
+        Self::new(spectrum, dof)
+    }
+
+    /// A spectrum taken from one record whose *expected* narrow-band spectrum is known in
+    /// shape (`expected_mean_squares` at `frequencies_hz`, the lines of the record: e.g. eq. 3
+    /// line by line for a roughness spectrum): each band's degrees of freedom are the
+    /// Satterthwaite count `ν = 2 (Σ w_k)² / Σ w_k²` of its lines' expected mean squares `w_k`,
+    /// which is `2M` for a spectrum flat across the band and fewer where it varies. A band
+    /// whose expected lines are all zero keeps `2M`.
+    ///
+    /// # Errors
+    /// Length mismatch, non-finite or negative expected mean squares; a band that holds no line.
+    pub fn with_expected_lines(
+        spectrum: BandSpectrum,
+        frequencies_hz: &[f64],
+        expected_mean_squares: &[f64],
+    ) -> Result<Self> {
+        let bands = spectrum.bands();
+        let sums = super::band_sums(frequencies_hz, expected_mean_squares, bands)?;
+        // squares scaled by the largest line: no overflow
+        let scale = expected_mean_squares.iter().fold(0.0f64, |a, b| a.max(*b));
+        let squares: Vec<f64> = expected_mean_squares
+            .iter()
+            .map(|w| {
+                if scale > 0.0 {
+                    (w / scale).powi(2)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let sum_sq = super::band_sums(frequencies_hz, &squares, bands)?;
+        let lines = super::band_sums(frequencies_hz, &vec![1.0; frequencies_hz.len()], bands)?;
+        let mut dof = Vec::with_capacity(bands.len());
+        for (i, ((s, q), m)) in sums.iter().zip(&sum_sq).zip(&lines).enumerate() {
+            if *m == 0.0 {
+                return Err(Error::input(
+                    "frequencies_hz",
+                    format!("holds no line in band {i} of the spectrum"),
+                ));
+            }
+            let s = if scale > 0.0 { s / scale } else { 0.0 };
+            dof.push(if *q > 0.0 {
+                (2.0 * s * s / q).min(2.0 * m)
+            } else {
+                2.0 * m
+            });
+        }
+        Self::new(spectrum, dof)
+    }
+
+    /// The estimated spectrum.
+    pub fn spectrum(&self) -> &BandSpectrum {
+        &self.spectrum
+    }
+
+    /// The degrees of freedom of each band.
+    pub fn degrees_of_freedom(&self) -> &[f64] {
+        &self.degrees_of_freedom
+    }
+
+    /// The interval of confidence `confidence` (e.g. 0.9) of each band's true level.
+    ///
+    /// # Errors
+    /// A confidence outside `(0, 1)`, or too close to 1 for a band's degrees of freedom.
+    pub fn interval(&self, confidence: f64) -> Result<BandIntervals> {
+        let mut low = Vec::with_capacity(self.degrees_of_freedom.len());
+        let mut high = Vec::with_capacity(self.degrees_of_freedom.len());
+        for &nu in &self.degrees_of_freedom {
+            let (l, h) = chi_squared_offsets_db(nu, confidence)?;
+            low.push(l);
+            high.push(h);
+        }
+        BandIntervals::from_offsets(&self.spectrum, confidence, low, high)
+    }
+
+    /// Compares the estimate with an expected spectrum (eq. 3, a limit, another model's
+    /// prediction) band by band: the difference `estimate − expectation`, the interval of the
+    /// true difference, and whether the expectation lies outside the estimate's interval of
+    /// confidence `confidence` (the difference is then larger than the record's scatter).
+    ///
+    /// ```
+    /// use wheelrail::spectrum::{BandEstimate, BandSet, BandSpectrum, Reference};
+    /// let bands = BandSet::new(50.0, 1000.0)?;
+    /// let est = BandSpectrum::from_levels_db(bands, vec![60.0; 14], Reference::Force)?;
+    /// let lines = vec![12.0; 14]; // few lines per band: ±3 dB of scatter
+    /// let e = BandEstimate::new(est, lines)?;
+    /// let mut exp = vec![62.0; 14];
+    /// exp[0] = 70.0;
+    /// let d = e.compare(&BandSpectrum::from_levels_db(bands, exp, Reference::Force)?, 0.9)?;
+    /// assert!(d[0].significant && !d[1].significant);
+    /// # Ok::<(), wheelrail::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// Different bands or references; a band empty in either spectrum; as
+    /// [`BandEstimate::interval`].
+    pub fn compare(
+        &self,
+        expectation: &BandSpectrum,
+        confidence: f64,
+    ) -> Result<Vec<BandDifference>> {
+        let d = self.spectrum.difference_db(expectation)?;
+        let iv = self.interval(confidence)?;
+        Ok(self
+            .spectrum
+            .bands()
+            .bands()
+            .zip(d)
+            .zip(iv.low_offset_db.iter().zip(&iv.high_offset_db))
+            .map(|((band, d), (lo, hi))| BandDifference {
+                center_hz: band.center_hz(),
+                nominal_hz: band.nominal_hz(),
+                difference_db: d,
+                low_db: d + lo,
+                high_db: d + hi,
+                significant: d + lo > 0.0 || d + hi < 0.0,
+            })
+            .collect())
+    }
+}
+
+/// The serialised form of a [`BandEstimate`].
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct BandEstimateSpec {
+    /// The estimated spectrum.
+    pub spectrum: BandSpectrum,
+    /// The degrees of freedom of each band.
+    pub degrees_of_freedom: Vec<f64>,
+}
+
+impl TryFrom<BandEstimateSpec> for BandEstimate {
+    type Error = Error;
+    fn try_from(s: BandEstimateSpec) -> Result<Self> {
+        BandEstimate::new(s.spectrum, s.degrees_of_freedom)
+    }
+}
+impl From<BandEstimate> for BandEstimateSpec {
+    fn from(e: BandEstimate) -> Self {
+        BandEstimateSpec {
+            spectrum: e.spectrum,
+            degrees_of_freedom: e.degrees_of_freedom,
+        }
+    }
+}
+serde_via!(BandEstimate, BandEstimateSpec);
+
+/// One band of [`BandEstimate::compare`]: the difference estimate − expectation, dB, and the
+/// interval of the true difference.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct BandDifference {
+    /// The band's exact centre frequency, Hz.
+    pub center_hz: f64,
+    /// The band's nominal frequency, Hz.
+    pub nominal_hz: f64,
+    /// The estimated level minus the expected level, dB.
+    pub difference_db: f64,
+    /// The lower end of the interval of the true difference, dB.
+    pub low_db: f64,
+    /// The upper end of the interval of the true difference, dB.
+    pub high_db: f64,
+    /// Whether the interval excludes 0 dB: the difference is larger than the scatter of the
+    /// record (at the stated confidence).
+    pub significant: bool,
+}
+
+/// Band levels with the interval of confidence of each (from [`BandEstimate::interval`] or
+/// [`EnsembleBands`]): the interval of the band's *true* (expected) level.
+///
+/// A band without energy has the level −∞ and an interval from −∞ to −∞; its offsets are
+/// finite.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct BandIntervals {
+    bands: BandSet,
+    reference: Reference,
+    confidence: f64,
+    level_db: Vec<f64>,
+    low_offset_db: Vec<f64>,
+    high_offset_db: Vec<f64>,
+}
+
+impl BandIntervals {
+    fn from_offsets(
+        spectrum: &BandSpectrum,
+        confidence: f64,
+        low_offset_db: Vec<f64>,
+        high_offset_db: Vec<f64>,
+    ) -> Result<Self> {
+        Ok(Self {
+            bands: spectrum.bands(),
+            reference: spectrum.reference(),
+            confidence: check_confidence(confidence)?,
+            level_db: spectrum.levels_db(),
+            low_offset_db,
+            high_offset_db,
+        })
+    }
+
+    /// The bands.
+    pub fn bands(&self) -> BandSet {
+        self.bands
+    }
+    /// The dB reference of the levels.
+    pub fn reference(&self) -> Reference {
+        self.reference
+    }
+    /// The confidence of the intervals (e.g. 0.9).
+    pub fn confidence(&self) -> f64 {
+        self.confidence
+    }
+    /// The estimated level of each band, dB re the reference.
+    pub fn level_db(&self) -> &[f64] {
+        &self.level_db
+    }
+    /// The lower end of each band's interval, dB re the reference (−∞ for an empty band).
+    pub fn low_db(&self) -> Vec<f64> {
+        self.level_db
+            .iter()
+            .zip(&self.low_offset_db)
+            .map(|(l, o)| l + o)
+            .collect()
+    }
+    /// The upper end of each band's interval, dB re the reference (−∞ for an empty band).
+    pub fn high_db(&self) -> Vec<f64> {
+        self.level_db
+            .iter()
+            .zip(&self.high_offset_db)
+            .map(|(l, o)| l + o)
+            .collect()
+    }
+    /// The offsets from each level to the lower end of its interval, dB (≤ 0).
+    pub fn low_offset_db(&self) -> &[f64] {
+        &self.low_offset_db
+    }
+    /// The offsets from each level to the upper end of its interval, dB (≥ 0).
+    pub fn high_offset_db(&self) -> &[f64] {
+        &self.high_offset_db
+    }
+    /// Whether each band's interval contains `level_db` (e.g. an expectation's level).
+    ///
+    /// # Errors
+    /// A count different from the band count.
+    pub fn contains_db(&self, level_db: &[f64]) -> Result<Vec<bool>> {
+        validate::same_len("level_db", level_db.len(), self.level_db.len())?;
+        Ok(self
+            .low_db()
+            .iter()
+            .zip(self.high_db())
+            .zip(level_db)
+            .map(|((lo, hi), l)| *lo <= *l && *l <= hi)
+            .collect())
+    }
+}
+
+/// Band statistics over an ensemble of records of independent seeds (the same bands and
+/// reference): the mean mean-square, the spread of the levels, and the Student-t interval of the
+/// expected mean square from that spread (module docs).
+///
+/// ```
+/// use wheelrail::spectrum::{BandEstimate, BandSet, EnsembleBands, Reference};
+/// use rand::{Rng, SeedableRng};
+/// let bands = BandSet::new(100.0, 1000.0)?;
+/// let runs: Vec<_> = (0..16u64)
+///     .map(|seed| {
+///         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+///         let x: Vec<f64> = (0..4096).map(|_| rng.random::<f64>() - 0.5).collect();
+///         wheelrail::spectrum::BandSpectrum::from_signal(&x, 8192.0, bands, Reference::Force)
+///     })
+///     .collect::<Result<_, _>>()?;
+/// let e = EnsembleBands::new(&runs, 0.9)?;
+/// assert_eq!(e.realisations(), 16);
+/// // uniform noise of variance 1/12: each 2 Hz line holds 2σ²/N of it on average
+/// let lines = wheelrail::spectrum::lines_per_band(4096, 8192.0, bands)?;
+/// let expected_db = 10.0 * (2.0 / 12.0 / 4096.0 * lines[10] as f64).log10(); // 1 kHz
+/// assert!((e.mean().levels_db()[10] - expected_db).abs() < 0.5);
+/// let i = e.intervals();
+/// assert!(i.low_db()[10] < i.level_db()[10] && i.level_db()[10] < i.high_db()[10]);
+/// # Ok::<(), wheelrail::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct EnsembleBands {
+    realisations: usize,
+    mean: BandSpectrum,
+    level_std_db: Vec<Option<f64>>,
+    intervals: BandIntervals,
+}
+
+impl EnsembleBands {
+    /// The statistics of `spectra` (at least two, the same bands and reference), their
+    /// intervals of confidence `confidence`.
+    ///
+    /// # Errors
+    /// Fewer than two spectra; different bands or references; a confidence outside `(0, 1)`.
+    pub fn new(spectra: &[BandSpectrum], confidence: f64) -> Result<Self> {
+        let c = check_confidence(confidence)?;
+        let Some(first) = spectra.first() else {
+            return Err(Error::input(
+                "spectra",
+                "must hold at least two realisations, not 0",
+            ));
+        };
+        let n = spectra.len();
+        if n < 2 {
+            return Err(Error::input(
+                "spectra",
+                "must hold at least two realisations (one has no spread), not 1",
+            ));
+        }
+        for (i, s) in spectra.iter().enumerate() {
+            if s.bands() != first.bands() || s.reference() != first.reference() {
+                return Err(Error::input(
+                    &format!("spectra[{i}]"),
+                    "has other bands or another dB reference than spectra[0]",
+                ));
+            }
+        }
+        let bands = first.bands().len();
+        let nf = n as f64;
+        let t = student_t_quantile(0.5 * (1.0 + c), nf - 1.0)?;
+        let mut mean_ms = Vec::with_capacity(bands);
+        let mut std_db = Vec::with_capacity(bands);
+        let mut low = Vec::with_capacity(bands);
+        let mut high = Vec::with_capacity(bands);
+        for b in 0..bands {
+            let ms = spectra.iter().map(|s| s.mean_squares()[b]);
+            // scaled by the largest value: no overflow of the squares
+            let scale = ms.clone().fold(0.0, f64::max);
+            let (m, s) = if scale > 0.0 {
+                let m = ms.clone().map(|x| x / scale).sum::<f64>() / nf;
+                let v = ms.clone().map(|x| (x / scale - m).powi(2)).sum::<f64>() / (nf - 1.0);
+                (m * scale, v.sqrt() * scale)
+            } else {
+                (0.0, 0.0)
+            };
+            mean_ms.push(m);
+            let levels: Vec<f64> = ms.filter(|x| *x > 0.0).map(|x| 10.0 * x.log10()).collect();
+            std_db.push((levels.len() >= 2).then(|| {
+                let k = levels.len() as f64;
+                let lm = levels.iter().sum::<f64>() / k;
+                (levels.iter().map(|l| (l - lm).powi(2)).sum::<f64>() / (k - 1.0)).sqrt()
+            }));
+            // the interval of the expected mean square, as offsets from its level
+            let half = t * s / nf.sqrt();
+            let (lo, hi) = if m > 0.0 {
+                let lo = if m > half {
+                    10.0 * ((m - half) / m).log10()
+                } else {
+                    f64::NEG_INFINITY
+                };
+                (lo, 10.0 * ((m + half) / m).log10())
+            } else {
+                (0.0, 0.0)
+            };
+            low.push(lo);
+            high.push(hi);
+        }
+        let mean = BandSpectrum::from_mean_squares(first.bands(), mean_ms, first.reference())?;
+        let intervals = BandIntervals::from_offsets(&mean, c, low, high)?;
+        Ok(Self {
+            realisations: n,
+            mean,
+            level_std_db: std_db,
+            intervals,
+        })
+    }
+
+    /// The number of realisations.
+    pub fn realisations(&self) -> usize {
+        self.realisations
+    }
+    /// The mean over the realisations of each band's mean square: the ensemble's estimate of
+    /// the expected spectrum.
+    pub fn mean(&self) -> &BandSpectrum {
+        &self.mean
+    }
+    /// The standard deviation of each band's level over the realisations, dB (`None` where
+    /// fewer than two realisations have energy in the band): the scatter of one record.
+    pub fn level_std_db(&self) -> &[Option<f64>] {
+        &self.level_std_db
+    }
+    /// The interval of each band's expected level (Student t on the mean square; a lower end of
+    /// −∞ where the spread reaches zero).
+    pub fn intervals(&self) -> &BandIntervals {
+        &self.intervals
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gamma_and_beta_functions_have_their_closed_forms() {
+        // Γ(n) = (n−1)!, Γ(1/2) = √π
+        assert!((ln_gamma(5.0) - 24f64.ln()).abs() < 1e-13);
+        assert!((ln_gamma(0.5) - std::f64::consts::PI.sqrt().ln()).abs() < 1e-13);
+        assert!((ln_gamma(171.0) - (1..171).map(|k| (k as f64).ln()).sum::<f64>()).abs() < 1e-9);
+        // P(1, x) = 1 − e^{−x}
+        for x in [0.01, 0.5, 1.0, 3.0, 20.0] {
+            assert!((gamma_p(1.0, x) - (1.0 - (-x).exp())).abs() < 1e-14);
+        }
+        // I_x(1, 1) = x; I_x(a, 1) = x^a
+        for x in [0.1, 0.5, 0.9] {
+            assert!((beta_i(1.0, 1.0, x) - x).abs() < 1e-14);
+            assert!((beta_i(3.0, 1.0, x) - x.powi(3)).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn quantiles_match_tables() {
+        // χ² table values (Abramowitz & Stegun 26.8)
+        for (p, nu, x) in [
+            (0.95, 1.0, 3.841_46),
+            (0.05, 1.0, 0.003_932_14),
+            (0.95, 2.0, 5.991_46),
+            (0.95, 100.0, 124.342),
+            (0.05, 100.0, 77.929_5),
+        ] {
+            let q = chi_squared_quantile(p, nu).unwrap();
+            assert!((q - x).abs() < 1e-5 * x.max(1.0), "{p} {nu}: {q} vs {x}");
+        }
+        // ν = 2: P(χ² ≤ x) = 1 − e^{−x/2}
+        let q = chi_squared_quantile(0.3, 2.0).unwrap();
+        assert!((q + 2.0 * 0.7f64.ln()).abs() < 1e-12);
+        // t with large ν tends to the normal quantile
+        assert!((student_t_quantile(0.95, 1e9).unwrap() - 1.644_853_6).abs() < 1e-6);
+        // either side of the switch to the expansion
+        let (a, b) = (
+            student_t_quantile(0.95, 0.999e5).unwrap(),
+            student_t_quantile(0.95, 1.001e5).unwrap(),
+        );
+        assert!((a - b).abs() < 1e-7, "{a} {b}");
+        // the normal quantile itself, from χ²₁
+        assert!((chi_squared_quantile(0.9, 1.0).unwrap().sqrt() - 1.644_853_6).abs() < 1e-7);
+        assert!((student_t_quantile(0.975, 30.0).unwrap() - 2.042_27).abs() < 1e-5);
+        // large ν: the χ² quantile tends to ν + z √(2ν)
+        let nu = 1e8;
+        let q = chi_squared_quantile(0.95, nu).unwrap();
+        assert!(((q - nu) / (2.0 * nu).sqrt() - 1.644_853_6).abs() < 1e-3);
+    }
+
+    #[test]
+    fn quantile_arguments_are_checked() {
+        assert!(chi_squared_quantile(0.0, 3.0).is_err());
+        assert!(chi_squared_quantile(1.0, 3.0).is_err());
+        assert!(chi_squared_quantile(f64::NAN, 3.0).is_err());
+        assert!(chi_squared_quantile(0.5, 0.0).is_err());
+        assert!(chi_squared_quantile(0.5, f64::INFINITY).is_err());
+        assert!(student_t_quantile(0.5, -1.0).is_err());
+        assert!(chi_squared_offsets_db(10.0, 1.0).is_err());
+        assert!(chi_squared_offsets_db(10.0, 0.0).is_err());
+    }
+}
