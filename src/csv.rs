@@ -6,10 +6,12 @@
 //!
 //! | table | columns (header) | units |
 //! |---|---|---|
-//! | roughness spectrum | `wavelength_m,level_db` (or `wavelength_mm,level_db`) | m (mm), dB re 1 µm |
+//! | roughness spectrum | `wavelength_m,level_db_re_1um` (or `wavelength_mm`; `level_db` also read) | m (mm), dB re 1 µm |
 //! | measured profile | `distance_m,displacement_m` (or `distance_m,displacement_um`) | m, m (µm) |
-//! | band spectrum (out) | `centre_hz,nominal_hz,level_db,mean_square` | Hz, Hz, dB re the spectrum's reference, reference units² |
-//! | sound power (out) | `centre_hz,nominal_hz,rail_db,wheel_db,sleeper_db,total_db,total_dba` | Hz, Hz, dB re 1 pW (the last A-weighted) |
+//! | band spectrum (out) | `centre_hz,nominal_hz,level_db_re_1n,mean_square_n2` (a force; [`reference_suffixes`] for the others) | Hz, Hz, dB re 1 N, N² |
+//! | band spectrum with intervals (out) | `centre_hz,nominal_hz,level_db_re_1n,low_db_re_1n,high_db_re_1n,mean_square_n2` | Hz, Hz, dB re 1 N, N² |
+//! | linear comparison (out) | [`LinearComparison::to_csv`](crate::scenario::LinearComparison::to_csv) | Hz, dB |
+//! | sound power (out) | `centre_hz,nominal_hz,rail_db_re_1pw,wheel_db_re_1pw,sleeper_db_re_1pw,total_db_re_1pw,total_dba_re_1pw` | Hz, Hz, dB re 1 pW (the last A-weighted) |
 //! | time history (out) | `time_s,force_n,compression_m,wheel_displacement_m,rail_displacement_m,excitation_m` | s, N, m, m, m, m |
 //!
 //! ```
@@ -24,7 +26,7 @@
 
 use crate::error::{Error, Result};
 use crate::roughness::RoughnessSpectrum;
-use crate::spectrum::BandSpectrum;
+use crate::spectrum::{BandIntervals, BandSpectrum, Reference};
 use std::fmt::Write as _;
 
 /// Columns of a CSV table's header at most.
@@ -175,7 +177,10 @@ pub fn roughness_spectrum_from_csv(text: &str) -> Result<RoughnessSpectrum> {
     let (which, cols) = columns(
         text,
         "roughness CSV",
-        &[&["wavelength_m", "wavelength_mm"], &["level_db"]],
+        &[
+            &["wavelength_m", "wavelength_mm"],
+            &["level_db_re_1um", "level_db"],
+        ],
         crate::limits::MAX_SPECTRUM_ENTRIES,
     )?;
     let scale = if which[0] == 1 { 1e-3 } else { 1.0 };
@@ -185,10 +190,10 @@ pub fn roughness_spectrum_from_csv(text: &str) -> Result<RoughnessSpectrum> {
         .map_err(|e| e.within("roughness CSV"))
 }
 
-/// A roughness spectrum as CSV (`wavelength_m,level_db`, longest wavelength first), numbers
-/// written so that they read back exactly.
+/// A roughness spectrum as CSV (`wavelength_m,level_db_re_1um`, longest wavelength first),
+/// numbers written so that they read back exactly.
 pub fn roughness_spectrum_to_csv(spectrum: &RoughnessSpectrum) -> String {
-    let mut s = String::from("wavelength_m,level_db\n");
+    let mut s = String::from("wavelength_m,level_db_re_1um\n");
     for (w, l) in spectrum.wavelengths_m().iter().zip(spectrum.levels_db()) {
         let _ = writeln!(s, "{w:e},{l:e}");
     }
@@ -217,24 +222,63 @@ pub fn profile_from_csv(text: &str) -> Result<(Vec<f64>, Vec<f64>)> {
     Ok((x, r.into_iter().map(|v| v * scale).collect()))
 }
 
-/// A band spectrum as CSV: `centre_hz,nominal_hz,level_db,mean_square` per band (levels in dB
-/// re the spectrum's reference; an empty band has an empty level and mean square 0, so that
-/// the file holds no infinity).
+/// The suffixes of a level's and a mean square's column names for a reference: `re_1n` and
+/// `n2` for a force, `re_1um` and `m2` for a displacement, `re_1nm_per_s` and `m2_per_s2` for a
+/// velocity, `re_1pw` and `w` for a sound power.
+pub fn reference_suffixes(reference: Reference) -> (&'static str, &'static str) {
+    match reference {
+        Reference::Force => ("re_1n", "n2"),
+        Reference::Displacement => ("re_1um", "m2"),
+        Reference::Velocity => ("re_1nm_per_s", "m2_per_s2"),
+        Reference::SoundPower => ("re_1pw", "w"),
+    }
+}
+
+/// A band spectrum as CSV: `centre_hz,nominal_hz,level_db_re_…,mean_square_…` per band, the
+/// column names carrying the reference and the unit ([`reference_suffixes`]: a force spectrum
+/// is `level_db_re_1n,mean_square_n2`; an empty band has an empty level and mean square 0, so
+/// that the file holds no infinity).
 pub fn band_spectrum_to_csv(spectrum: &BandSpectrum) -> String {
-    let mut s = String::from("centre_hz,nominal_hz,level_db,mean_square\n");
-    for ((b, l), ms) in spectrum
+    band_table(spectrum, None)
+}
+
+/// A band spectrum with the interval of each band's true level as CSV:
+/// `centre_hz,nominal_hz,level_db_re_…,low_db_re_…,high_db_re_…,mean_square_…` (the
+/// confidence is the intervals'; an empty band has empty levels).
+///
+/// # Errors
+/// Intervals of other bands or another reference than the spectrum's.
+pub fn band_intervals_to_csv(spectrum: &BandSpectrum, intervals: &BandIntervals) -> Result<String> {
+    if intervals.bands() != spectrum.bands() || intervals.reference() != spectrum.reference() {
+        return Err(Error::input(
+            "intervals",
+            "are of other bands or another reference than the spectrum",
+        ));
+    }
+    Ok(band_table(spectrum, Some(intervals)))
+}
+
+fn band_table(spectrum: &BandSpectrum, intervals: Option<&BandIntervals>) -> String {
+    let (re, unit) = reference_suffixes(spectrum.reference());
+    let mut s = match intervals {
+        None => format!("centre_hz,nominal_hz,level_db_{re},mean_square_{unit}\n"),
+        Some(_) => format!(
+            "centre_hz,nominal_hz,level_db_{re},low_db_{re},high_db_{re},mean_square_{unit}\n"
+        ),
+    };
+    let (low, high) = intervals.map_or((Vec::new(), Vec::new()), |i| (i.low_db(), i.high_db()));
+    for (i, ((b, l), ms)) in spectrum
         .bands()
         .bands()
         .zip(spectrum.levels_db())
         .zip(spectrum.mean_squares())
+        .enumerate()
     {
-        let _ = writeln!(
-            s,
-            "{:e},{},{},{ms:e}",
-            b.center_hz(),
-            b.nominal_hz(),
-            level(l)
-        );
+        let _ = write!(s, "{:e},{},{}", b.center_hz(), b.nominal_hz(), level(l));
+        if intervals.is_some() {
+            let _ = write!(s, ",{},{}", level(low[i]), level(high[i]));
+        }
+        let _ = writeln!(s, ",{ms:e}");
     }
     s
 }
@@ -249,12 +293,13 @@ fn level(l: f64) -> String {
     }
 }
 
-/// A sound power as CSV: `centre_hz,nominal_hz,rail_db,wheel_db,sleeper_db,total_db,total_dba`
+/// A sound power as CSV:
+/// `centre_hz,nominal_hz,rail_db_re_1pw,wheel_db_re_1pw,sleeper_db_re_1pw,total_db_re_1pw,total_dba_re_1pw`
 /// per band, dB re 1 pW (an empty field for a silent component, e.g. the sleepers when not
 /// asked for; `total_dba` is the A-weighted total).
 pub fn sound_power_to_csv(sound: &crate::radiation::SoundPower) -> String {
     let mut s =
-        String::from("centre_hz,nominal_hz,rail_db,wheel_db,sleeper_db,total_db,total_dba\n");
+        String::from("centre_hz,nominal_hz,rail_db_re_1pw,wheel_db_re_1pw,sleeper_db_re_1pw,total_db_re_1pw,total_dba_re_1pw\n");
     let (rail, wheel, sleeper, total) = (
         sound.rail().levels_db(),
         sound.wheel().levels_db(),

@@ -51,6 +51,11 @@ enum Command {
         /// every 1024 samples and every few milliseconds of integration work.
         #[arg(long, value_name = "SECONDS")]
         time_limit_s: Option<f64>,
+        /// Run an ensemble of N realisations of the roughness (seeds s, s+1, …; as the
+        /// scenario's `"ensemble": {"seeds": N}`, which this overrides), in parallel; writes
+        /// the band statistics over the seeds instead of one run's files.
+        #[arg(long, value_name = "N")]
+        seeds: Option<usize>,
     },
     /// Run a sweep file (a scenario over speeds × loads × seeds), all points or one shard;
     /// writes `sweep.csv`, or `sweep-K-of-N.csv` for a shard.
@@ -253,6 +258,19 @@ impl RunBar {
     }
 }
 
+impl RunBar {
+    /// `Break` once the time limit has passed (and the stop remembered).
+    fn over_limit(&mut self) -> ControlFlow<()> {
+        match self.limit {
+            Some((start, t)) if start.elapsed().as_secs_f64() > t => {
+                self.stopped = true;
+                ControlFlow::Break(())
+            }
+            _ => ControlFlow::Continue(()),
+        }
+    }
+}
+
 impl Observer for RunBar {
     fn observe(&mut self, p: &Progress<'_>) -> ControlFlow<()> {
         self.bar.set_length(p.total());
@@ -265,6 +283,23 @@ impl Observer for RunBar {
             }
             _ => ControlFlow::Continue(()),
         }
+    }
+}
+
+/// The realisations of an ensemble on a run's bar, from any thread, stopped at its time limit.
+struct EnsembleBar<'a>(std::sync::Mutex<&'a mut RunBar>);
+
+impl SweepObserver for EnsembleBar<'_> {
+    fn point_done(&self, _index: usize, done: usize, _total: usize) -> ControlFlow<()> {
+        let mut bar = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        bar.bar.set_position(done as u64);
+        bar.over_limit()
+    }
+    fn poll(&self) -> ControlFlow<()> {
+        self.0
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .over_limit()
     }
 }
 
@@ -284,7 +319,8 @@ fn run(command: Command) -> Result<(), Failure> {
             scenario,
             out,
             time_limit_s,
-        } => run_scenario(&scenario, &out, time_limit_s),
+            seeds,
+        } => run_scenario(&scenario, &out, time_limit_s, seeds),
         Command::Sweep { sweep, out, shard } => run_sweep(&sweep, &out, shard.as_deref()),
         Command::Merge { dirs, out } => merge(&dirs, &out),
         Command::Roughness {
@@ -312,13 +348,37 @@ fn run(command: Command) -> Result<(), Failure> {
 
 /// `wheelrail run`: one scenario, whatever its configuration (one wheel, several, lateral
 /// coupling): the files of `ScenarioRun::files`, the warnings, and `ScenarioRun::report`.
-fn run_scenario(scenario: &Path, out: &Path, time_limit_s: Option<f64>) -> Result<(), Failure> {
+fn run_scenario(
+    scenario: &Path,
+    out: &Path,
+    time_limit_s: Option<f64>,
+    seeds: Option<usize>,
+) -> Result<(), Failure> {
     let mut progress = RunBar::new(time_limit_s)?;
     let s = Scenario::from_file(scenario).map_err(|e| file_error(scenario, "invalid", e))?;
+    let s = match seeds {
+        Some(n) => s
+            .with_ensemble(n)
+            .map_err(|e| Failure(2, format!("--seeds {n}: {e}")))?,
+        None => s,
+    };
     // an output folder that cannot be made or written is found before the computation
     writable_folder(out)?;
-    let o = s.run_any_observed(&mut progress);
-    let o = progress.finish(o)?;
+    let o = match s.spec().ensemble {
+        // the realisations on the thread pool, each polling the time limit
+        Some(e) => {
+            progress.bar.set_length(e.seeds as u64);
+            progress.bar.set_message("ensemble");
+            let pool = EnsembleBar(std::sync::Mutex::new(&mut progress));
+            let r = s.run_ensemble_observed(&pool).map(|o| s.ensemble_run(o));
+            drop(pool);
+            progress.finish(r)?
+        }
+        None => {
+            let o = s.run_any_observed(&mut progress);
+            progress.finish(o)?
+        }
+    };
     for (name, text) in o.files().map_err(computation)? {
         write(&out.join(name), &text)?;
     }

@@ -265,6 +265,7 @@ impl Scenario {
                 case,
                 seed,
                 fixed_at_speed_m_per_s,
+                ..
             } => match fixed_at_speed_m_per_s {
                 Some(v0) => self.synthesised(case.fixed_at(*v0)?, *seed, Vec::new()),
                 None => self.synthesised(
@@ -277,10 +278,10 @@ impl Scenario {
                     }],
                 ),
             },
-            ExcitationConfig::Roughness { spectrum, seed } => {
+            ExcitationConfig::Roughness { spectrum, seed, .. } => {
                 self.synthesised(spectrum.clone(), *seed, Vec::new())
             }
-            ExcitationConfig::RoughnessCsv { path, seed } => {
+            ExcitationConfig::RoughnessCsv { path, seed, .. } => {
                 let spectrum = self.read_csv(
                     "excitation.roughness_csv.path",
                     path,
@@ -351,6 +352,7 @@ impl Scenario {
                 "synthesised samples",
             )?)
             .seed(seed)
+            .amplitudes(self.s.excitation.amplitudes())
             .build()
             .map_err(|e| e.renamed("samples", "settings.duration_s"))?;
         diagnostics.extend(diagnostics::band_coverage(&spec, v, self.s.bands)?);

@@ -139,6 +139,39 @@ fn check_outputs(s: &ScenarioSpec) -> Result<()> {
         "recorded samples, which the scenario's spectra transform whole",
     )?;
     let o = &s.outputs;
+    if !(o.confidence > 0.0 && o.confidence < 1.0) {
+        return Err(Error::param(
+            "outputs.confidence",
+            o.confidence,
+            "must lie strictly between 0 and 1 (e.g. 0.9 for 90 %)",
+        ));
+    }
+    // the widest interval asked for must have an upper end for the fewest degrees of freedom
+    // a band may have (one line: ν = 1 at the Nyquist line, 2 otherwise)
+    crate::spectrum::chi_squared_offsets_db(1.0, o.confidence)
+        .map_err(|e| e.renamed("confidence", "outputs.confidence"))?;
+    if let Some(e) = &s.ensemble {
+        let name = "ensemble.seeds";
+        if !(2..=MAX_ENSEMBLE_SEEDS).contains(&e.seeds) {
+            return Err(Error::param(
+                name,
+                e.seeds as f64,
+                format!("must lie between 2 and {MAX_ENSEMBLE_SEEDS}"),
+            ));
+        }
+        if !s.excitation.is_spectrum() {
+            return Err(Error::input(
+                "ensemble",
+                "needs a synthesised roughness excitation (paper_roughness, roughness, roughness_csv): only those have seeds",
+            ));
+        }
+        if s.wheels.is_some() || s.lateral.is_some() {
+            return Err(Error::input(
+                "ensemble",
+                "runs one wheel without lateral coupling (leave out wheels and lateral)",
+            ));
+        }
+    }
     if o.advice && !s.excitation.is_spectrum() {
         return Err(Error::input(
             "outputs.advice",

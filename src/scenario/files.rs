@@ -14,6 +14,8 @@ pub enum AnyOutput {
     WheelSet(WheelSetOutput),
     /// One wheel with lateral coupling ([`Scenario::run_lateral`]).
     Lateral(LateralOutput),
+    /// One wheel over several roughness seeds ([`Scenario::run_ensemble`]).
+    Ensemble(EnsembleOutput),
 }
 
 /// A finished run of a scenario ([`Scenario::run_any`]): its output, with what the scenario
@@ -24,6 +26,18 @@ pub struct ScenarioRun {
     output: AnyOutput,
     preload_n: f64,
     time_history: bool,
+}
+
+impl Scenario {
+    /// The [`ScenarioRun`] of an ensemble this scenario ran ([`Scenario::run_ensemble`] on a
+    /// pool: what [`Scenario::run_any`] gives one seed after another).
+    pub fn ensemble_run(&self, output: EnsembleOutput) -> ScenarioRun {
+        ScenarioRun {
+            output: AnyOutput::Ensemble(output),
+            preload_n: self.s.settings.preload_n(),
+            time_history: self.s.outputs.time_history,
+        }
+    }
 }
 
 impl ScenarioRun {
@@ -50,7 +64,118 @@ impl AnyOutput {
             AnyOutput::Single(o) => o.diagnostics().to_vec(),
             AnyOutput::WheelSet(o) => o.diagnostics(),
             AnyOutput::Lateral(o) => o.diagnostics().to_vec(),
+            AnyOutput::Ensemble(o) => o.diagnostics().to_vec(),
         }
+    }
+}
+
+/// An ensemble's band statistics as CSV: `centre_hz,nominal_hz,mean_level_db_re_…,
+/// level_std_db,low_db_re_…,high_db_re_…` (the interval of the expected level), and with eq. 3
+/// `eq3_db_re_1n,versus_eq3_db,significant`.
+fn ensemble_bands(
+    e: &EnsembleBands,
+    eq3: Option<(&BandSpectrum, Vec<Option<BandDifference>>)>,
+) -> String {
+    use std::fmt::Write as _;
+    let (re, _) = crate::csv::reference_suffixes(e.mean().reference());
+    let mut s =
+        format!("centre_hz,nominal_hz,mean_level_db_{re},level_std_db,low_db_{re},high_db_{re}");
+    if eq3.is_some() {
+        s.push_str(",eq3_db_re_1n,versus_eq3_db,significant");
+    }
+    s.push('\n');
+    let opt = |x: Option<f64>| {
+        x.filter(|v| v.is_finite())
+            .map_or(String::new(), |v| format!("{v:e}"))
+    };
+    let iv = e.intervals();
+    let (lo, hi) = (iv.low_db(), iv.high_db());
+    for (i, b) in e.mean().bands().bands().enumerate() {
+        let _ = write!(
+            s,
+            "{:e},{},{},{},{},{}",
+            b.center_hz(),
+            b.nominal_hz(),
+            opt(Some(iv.level_db()[i])),
+            opt(e.level_std_db()[i]),
+            opt(Some(lo[i])),
+            opt(Some(hi[i]))
+        );
+        if let Some((sp, d)) = &eq3 {
+            let l = sp.levels_db()[i];
+            let _ = write!(
+                s,
+                ",{},{},{}",
+                opt(Some(l)),
+                opt(d[i].map(|d| d.difference_db)),
+                d[i].map_or(String::new(), |d| d.significant.to_string())
+            );
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// An ensemble's force band statistics, with eq. 3 when it was computed.
+fn ensemble_force_bands(o: &EnsembleOutput) -> String {
+    let eq3 = o.eq3_force_spectrum().zip(o.versus_eq3());
+    ensemble_bands(o.force(), eq3)
+}
+
+/// One row per realisation of an ensemble:
+/// `seed,peak_force_n,min_force_n,contact_loss_fraction,lwa_db,warnings`.
+fn ensemble_runs(o: &EnsembleOutput) -> String {
+    use std::fmt::Write as _;
+    let mut s =
+        String::from("seed,peak_force_n,min_force_n,contact_loss_fraction,lwa_db,warnings\n");
+    for (seed, m) in o.seeds().iter().zip(o.summaries()) {
+        let _ = writeln!(
+            s,
+            "{seed},{:e},{:e},{:e},{},{}",
+            m.peak_force_n(),
+            m.min_force_n(),
+            m.contact_loss_fraction(),
+            m.lwa_db().map_or(String::new(), |l| format!("{l:e}")),
+            m.diagnostics().len()
+        );
+    }
+    s
+}
+
+/// The report line of an ensemble: the peaks over the seeds, the mean sound power, the bands
+/// where the mean differs from eq. 3 beyond its interval.
+fn ensemble_report(o: &EnsembleOutput, w: f64) -> String {
+    let peaks: Vec<f64> = o.summaries().iter().map(Summary::peak_force_n).collect();
+    let (lo, hi) = peaks
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(*p), b.max(*p))
+        });
+    let mean = peaks.iter().sum::<f64>() / peaks.len() as f64;
+    let lwa = o.mean_lwa_db().map_or(String::new(), |l| {
+        format!(", mean sound power {l:.1} dB(A)")
+    });
+    let significant = o.versus_eq3().map_or(String::new(), |d| {
+        let n = d.iter().flatten().filter(|d| d.significant).count();
+        format!(
+            ", ensemble mean differs from eq. 3 beyond its {:.0} % interval in {n} of {} bands",
+            100.0 * o.force().intervals().confidence(),
+            d.len()
+        )
+    });
+    format!(
+            "{} seeds: peak force {mean:.1} N on average ({lo:.1} … {hi:.1} N, {:.3} … {:.3} W){lwa}{significant}",
+            o.seeds().len(),
+            lo / w,
+            hi / w
+        )
+}
+
+/// A summary's force bands as CSV, with their intervals for a random record.
+fn force_bands(summary: &Summary) -> Result<String> {
+    match summary.force_interval() {
+        Some(i) => crate::csv::band_intervals_to_csv(summary.force_spectrum(), i),
+        None => Ok(crate::csv::band_spectrum_to_csv(summary.force_spectrum())),
     }
 }
 
@@ -61,7 +186,8 @@ fn json<T: Serialize>(what: &str, value: &T) -> Result<String> {
 
 impl Scenario {
     /// Runs the scenario whatever its configuration: [`Scenario::run`] for one wheel,
-    /// [`Scenario::run_wheel_set`] with `wheels`, [`Scenario::run_lateral`] with `lateral`.
+    /// [`Scenario::run_wheel_set`] with `wheels`, [`Scenario::run_lateral`] with `lateral`,
+    /// [`Scenario::run_ensemble`] (one seed after another) with `ensemble`.
     ///
     /// ```
     /// use wheelrail::scenario::{AnyOutput, Scenario};
@@ -85,7 +211,9 @@ impl Scenario {
     /// # Errors
     /// As [`Scenario::run_any`]; [`Error::Cancelled`].
     pub fn run_any_observed<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<ScenarioRun> {
-        let output = if self.s.wheels.is_some() {
+        let output = if self.s.ensemble.is_some() {
+            AnyOutput::Ensemble(self.run_ensemble_serial(observer)?)
+        } else if self.s.wheels.is_some() {
             AnyOutput::WheelSet(self.run_wheel_set_observed(observer)?)
         } else if self.s.lateral.is_some() {
             AnyOutput::Lateral(self.run_lateral_observed(observer)?)
@@ -104,7 +232,8 @@ impl ScenarioRun {
     /// The files of a run of this scenario, `(name, contents)` in the order `wheelrail run`
     /// writes them: `time_history.csv` (unless `outputs.time_history` is false), `summary.json`,
     /// and the band spectra and results the configuration and the outputs give (one wheel:
-    /// `force_bands.csv`, `linear_force_bands.csv`, `equivalent_roughness.csv`, `advice.json`,
+    /// `force_bands.csv` (with the intervals of a random record), `linear_force_bands.csv`,
+    /// `linearised_force_bands.csv`, `linear_comparison.csv`, `equivalent_roughness.csv`, `advice.json`,
     /// `fit_report.json`, `sound_power.csv`; a wheel set: `force_bands_wheel_I.csv` per wheel;
     /// lateral: `force_bands.csv`, `lateral_force_bands.csv`, `fit_report.json`). The formats
     /// are in docs/scenario.md.
@@ -125,9 +254,15 @@ impl ScenarioRun {
                     );
                 }
                 add("summary.json", json("summary", o.summary())?);
-                add("force_bands.csv", bands(o.summary().force_spectrum()));
+                add("force_bands.csv", force_bands(o.summary())?);
                 if let Some(b) = o.linear_force_spectrum() {
                     add("linear_force_bands.csv", bands(b));
+                }
+                if let Some(b) = o.linearised_force_spectrum() {
+                    add("linearised_force_bands.csv", bands(b));
+                }
+                if let Some(c) = o.comparison() {
+                    add("linear_comparison.csv", c.to_csv());
                 }
                 if let Some(b) = o.equivalent_roughness() {
                     add("equivalent_roughness.csv", bands(b));
@@ -148,10 +283,15 @@ impl ScenarioRun {
                 }
                 add("summary.json", json("summary", o.summary())?);
                 for (i, w) in o.summaries().iter().enumerate() {
-                    add(
-                        &format!("force_bands_wheel_{i}.csv"),
-                        bands(w.force_spectrum()),
-                    );
+                    add(&format!("force_bands_wheel_{i}.csv"), force_bands(w)?);
+                }
+            }
+            AnyOutput::Ensemble(o) => {
+                add("summary.json", json("summary", o)?);
+                add("ensemble_force_bands.csv", ensemble_force_bands(o));
+                add("ensemble_runs.csv", ensemble_runs(o));
+                if let Some(p) = o.sound_power() {
+                    add("ensemble_sound_power.csv", ensemble_bands(p, None));
                 }
             }
             AnyOutput::Lateral(o) => {
@@ -219,6 +359,7 @@ impl ScenarioRun {
                     )
                 })
                 .collect(),
+            AnyOutput::Ensemble(o) => vec![ensemble_report(o, w)],
             AnyOutput::Lateral(o) => {
                 let sm = o.summary();
                 vec![format!(

@@ -51,11 +51,13 @@ use crate::limits::MAX_SYNTHESIS_SAMPLES;
 use crate::linear::{Advice, Advisor, LinearCoupling};
 use crate::observe::{Observer, PollSweep, Quiet, SweepObserver};
 use crate::radiation::{NoiseModel, Radiation, SleeperRadiation, SoundPower};
-use crate::roughness::{PaperRoughness, RoughnessSpectrum, Synthesis};
+use crate::roughness::{Amplitudes, PaperRoughness, RoughnessSpectrum, Synthesis};
 use crate::solver::{
     FullRecorder, InteractionSolver, Run, RunSettings, Simulation, WheelSetSolver,
 };
-use crate::spectrum::{BandSet, BandSpectrum, Reference};
+use crate::spectrum::{
+    BandDifference, BandEstimate, BandIntervals, BandSet, BandSpectrum, EnsembleBands, Reference,
+};
 use crate::track::{
     DiscreteTrack, EulerBernoulliTrack, MovingLoadRail, MovingLoadRailBuilder, PinJointedTrack,
     RationalTrack, TimoshenkoTrack, TrackModel,
@@ -66,6 +68,7 @@ use std::path::{Path, PathBuf};
 
 mod build;
 mod checks;
+mod ensemble;
 mod files;
 mod output;
 mod run;
@@ -74,6 +77,7 @@ mod sweep;
 
 use build::*;
 use checks::*;
+pub use ensemble::*;
 pub use files::*;
 pub use output::*;
 pub use spec::*;

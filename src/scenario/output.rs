@@ -9,6 +9,8 @@ pub struct Summary {
     pub(super) min_force_n: f64,
     pub(super) contact_loss_fraction: f64,
     pub(super) force_spectrum: BandSpectrum,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) force_interval: Option<BandIntervals>,
     pub(super) lwa_db: Option<f64>,
     pub(super) sound_energy_a_db: Option<f64>,
     pub(super) record_s: f64,
@@ -31,6 +33,18 @@ impl Summary {
     /// One-third-octave spectrum of `F − W`, dB re 1 N.
     pub fn force_spectrum(&self) -> &BandSpectrum {
         &self.force_spectrum
+    }
+    /// The interval of each band's true level of [`Summary::force_spectrum`], at the
+    /// scenario's `outputs.confidence`, for a synthesised roughness (a random record; `None`
+    /// for a defect or a sinusoid, whose record is not a random sample): the χ² interval of
+    /// one record with `2M` degrees of freedom for the `M` lines of each band
+    /// ([`BandEstimate`](crate::spectrum::BandEstimate)). It is exact for a Gaussian roughness
+    /// ([`Amplitudes::Gaussian`](crate::roughness::Amplitudes::Gaussian)) whose transfer is
+    /// flat across each band, covers a little less where the transfer varies across a band
+    /// (0.87–0.91 for a 90 % interval over 1 000 seeds of a linear run), and is conservative
+    /// for the paper's deterministic amplitudes (the default), whose band levels scatter less.
+    pub fn force_interval(&self) -> Option<&BandIntervals> {
+        self.force_interval.as_ref()
     }
     /// The A-weighted sound power level, dB(A) re 1 pW, when sound was asked for (and is not
     /// silence).
@@ -61,6 +75,8 @@ pub struct ScenarioOutput {
     pub(super) simulation: Simulation,
     pub(super) summary: Summary,
     pub(super) linear_force_spectrum: Option<BandSpectrum>,
+    pub(super) linearised_force_spectrum: Option<BandSpectrum>,
+    pub(super) comparison: Option<LinearComparison>,
     pub(super) equivalent_roughness: Option<BandSpectrum>,
     pub(super) advice: Option<Advice>,
     pub(super) fit_report: Option<FitReport>,
@@ -84,6 +100,17 @@ impl ScenarioOutput {
     pub fn linear_force_spectrum(&self) -> Option<&BandSpectrum> {
         self.linear_force_spectrum.as_ref()
     }
+    /// The force spectrum of the time-domain run with the contact linearised at the preload on
+    /// the same excitation (with `outputs.linear` and `outputs.linearised_run`; the run itself
+    /// when the scenario linearises its contact).
+    pub fn linearised_force_spectrum(&self) -> Option<&BandSpectrum> {
+        self.linearised_force_spectrum.as_ref()
+    }
+    /// The comparison of the non-linear force spectrum with the linearised run and with eq. 3,
+    /// with `outputs.linear` (`linear_comparison.csv` of `wheelrail run`).
+    pub fn comparison(&self) -> Option<&LinearComparison> {
+        self.comparison.as_ref()
+    }
     /// The equivalent roughness of the non-linear force spectrum, when asked for.
     pub fn equivalent_roughness(&self) -> Option<&BandSpectrum> {
         self.equivalent_roughness.as_ref()
@@ -100,6 +127,83 @@ impl ScenarioOutput {
     pub fn sound(&self) -> Option<&SoundPower> {
         self.sound.as_ref()
     }
+}
+
+/// The non-linear force spectrum of a run beside its linear references, band by band: the
+/// time-domain run with the linearised contact on the same excitation (their difference is the
+/// exact effect of the non-linearity: no scatter, the same record) and eq. 3 (the expectation;
+/// for a random record, the difference carries the record's interval and says whether it
+/// exceeds it). "Is this difference real?": a `nonlinearity_db` is real whatever its size; a
+/// difference to eq. 3 is real only where `versus_eq3.significant`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinearComparison {
+    pub(super) confidence: f64,
+    pub(super) bands: Vec<ComparisonBand>,
+}
+
+impl LinearComparison {
+    /// The confidence of the intervals.
+    pub fn confidence(&self) -> f64 {
+        self.confidence
+    }
+    /// The bands.
+    pub fn bands(&self) -> &[ComparisonBand] {
+        &self.bands
+    }
+
+    /// The comparison of a run's force spectrum with the linearised run and eq. 3 as CSV:
+    /// `centre_hz,nominal_hz,nonlinear_db_re_1n,linearised_run_db_re_1n,eq3_db_re_1n,
+    /// nonlinearity_db,versus_eq3_db,versus_eq3_low_db,versus_eq3_high_db,significant` (empty
+    /// fields where a level or an interval is not defined; `significant` is `true`/`false`, empty
+    /// without an interval).
+    pub fn to_csv(&self) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::from(
+            "centre_hz,nominal_hz,nonlinear_db_re_1n,linearised_run_db_re_1n,eq3_db_re_1n,nonlinearity_db,versus_eq3_db,versus_eq3_low_db,versus_eq3_high_db,significant\n",
+        );
+        let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:e}"));
+        for b in self.bands() {
+            let iv = b.versus_eq3;
+            let _ = writeln!(
+                s,
+                "{:e},{},{},{},{},{},{},{},{},{}",
+                b.center_hz,
+                b.nominal_hz,
+                opt(b.nonlinear_db_re_1n),
+                opt(b.linearised_run_db_re_1n),
+                opt(b.eq3_db_re_1n),
+                opt(b.nonlinearity_db),
+                opt(b.versus_eq3_db),
+                opt(iv.map(|d| d.low_db)),
+                opt(iv.map(|d| d.high_db)),
+                iv.map_or(String::new(), |d| d.significant.to_string()),
+            );
+        }
+        s
+    }
+}
+
+/// One band of a [`LinearComparison`]; levels in dB re 1 N (`None` for a band without energy).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct ComparisonBand {
+    /// The band's exact centre frequency, Hz.
+    pub center_hz: f64,
+    /// The band's nominal frequency, Hz.
+    pub nominal_hz: f64,
+    /// The non-linear run's level.
+    pub nonlinear_db_re_1n: Option<f64>,
+    /// The linearised run's level (`None` also when it was not run).
+    pub linearised_run_db_re_1n: Option<f64>,
+    /// Eq. 3's level.
+    pub eq3_db_re_1n: Option<f64>,
+    /// Non-linear minus linearised run, dB: the effect of the non-linearity alone.
+    pub nonlinearity_db: Option<f64>,
+    /// Non-linear minus eq. 3, dB.
+    pub versus_eq3_db: Option<f64>,
+    /// For a random record: the interval of the true difference to eq. 3 and whether it
+    /// excludes 0 dB.
+    pub versus_eq3: Option<BandDifference>,
 }
 
 /// The summary of a [`Scenario::run_wheel_set`] (`summary.json` of `wheelrail run`): the

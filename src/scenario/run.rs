@@ -90,10 +90,28 @@ impl Scenario {
         let linear = self.linear_outputs(track, &contact, &built, &simulation, &lines)?;
         let sound = linear.sound;
         let record_s = simulation.len() as f64 / fs;
+        let force_interval = self.force_interval(&lines.spectrum, simulation.len())?;
+        let linearised_force_spectrum = match (&linear.force_spectrum, s.linearise_contact) {
+            (Some(_), true) => Some(lines.spectrum.clone()),
+            (Some(_), false) if s.outputs.linearised_run => {
+                Some(self.linearised_run(track, &built, observer)?)
+            }
+            _ => None,
+        };
+        let comparison = linear.force_spectrum.as_ref().map(|eq3| {
+            comparison(
+                s.outputs.confidence,
+                &lines.spectrum,
+                linearised_force_spectrum.as_ref(),
+                eq3,
+                force_interval.as_ref(),
+            )
+        });
         let summary = Summary {
             peak_force_n: simulation.peak_force_n(),
             min_force_n: simulation.min_force_n(),
             contact_loss_fraction: simulation.contact_loss_fraction(),
+            force_interval,
             force_spectrum: lines.spectrum,
             // silence (−∞) is no level: the summary and the sweep rows stay finite
             lwa_db: sound
@@ -113,11 +131,49 @@ impl Scenario {
             simulation,
             summary,
             linear_force_spectrum: linear.force_spectrum,
+            linearised_force_spectrum,
+            comparison,
             equivalent_roughness: linear.equivalent_roughness,
             advice: linear.advice,
             fit_report: if s.outputs.fit_report { report } else { None },
             sound,
         })
+    }
+
+    /// The force spectrum of the run with the contact linearised at the preload on the same
+    /// excitation: the non-linearity's effect without the record's scatter.
+    fn linearised_run<T: TrackModel, O: Observer + ?Sized>(
+        &self,
+        track: &T,
+        built: &Built,
+        observer: &mut O,
+    ) -> Result<BandSpectrum> {
+        let s = &self.s;
+        let (w, fs) = (s.settings.preload_n(), s.settings.sample_rate_hz());
+        let tangent = AnyContact::Linear(s.contact.linearised(w)?);
+        let solver = InteractionSolver::new(&s.wheel, track, &tangent, &s.integrator);
+        let run = solver.run_with(
+            &built.excitation,
+            &s.settings,
+            FullRecorder::default(),
+            observer,
+        )?;
+        Ok(crate::hybrid::ForceLines::of(run.force_n(), fs, w, s.bands)?.spectrum)
+    }
+
+    /// The interval of a force spectrum of a record of `n` samples, for a synthesised
+    /// roughness (a random record).
+    pub(super) fn force_interval(
+        &self,
+        spectrum: &BandSpectrum,
+        n: usize,
+    ) -> Result<Option<BandIntervals>> {
+        if !self.s.excitation.is_spectrum() {
+            return Ok(None);
+        }
+        let fs = self.s.settings.sample_rate_hz();
+        let e = BandEstimate::of_record(spectrum.clone(), n, fs)?;
+        e.interval(self.s.outputs.confidence).map(Some)
     }
 
     /// The contact law of the run: the scenario's, or its tangent at the preload when the
@@ -148,6 +204,7 @@ impl Scenario {
                 peak_force_n: wheel.peak_force_n(),
                 min_force_n: wheel.min_force_n(),
                 contact_loss_fraction: wheel.contact_loss_fraction(),
+                force_interval: self.force_interval(&lines.spectrum, force.len())?,
                 force_spectrum: lines.spectrum,
                 lwa_db: None,
                 sound_energy_a_db: None,
@@ -517,4 +574,54 @@ impl Scenario {
             None => run(&model),
         }
     }
+}
+
+/// The level of a band's mean square, `None` for an empty band.
+fn level(ms: f64, reference: Reference) -> Option<f64> {
+    (ms > 0.0).then(|| 10.0 * (ms / reference.reference_mean_square()).log10())
+}
+
+/// The comparison of a non-linear force spectrum with the linearised run and eq. 3.
+fn comparison(
+    confidence: f64,
+    nonlinear: &BandSpectrum,
+    linearised: Option<&BandSpectrum>,
+    eq3: &BandSpectrum,
+    interval: Option<&BandIntervals>,
+) -> LinearComparison {
+    let r = nonlinear.reference();
+    let bands = nonlinear
+        .bands()
+        .bands()
+        .enumerate()
+        .map(|(i, b)| {
+            let nl = level(nonlinear.mean_squares()[i], r);
+            let lin = linearised.and_then(|l| level(l.mean_squares()[i], r));
+            let e3 = level(eq3.mean_squares()[i], r);
+            let diff = |a: Option<f64>, b: Option<f64>| a.zip(b).map(|(a, b)| a - b);
+            let versus_eq3_db = diff(nl, e3);
+            let versus_eq3 = versus_eq3_db.zip(interval).map(|(d, iv)| {
+                let (lo, hi) = (d + iv.low_offset_db()[i], d + iv.high_offset_db()[i]);
+                BandDifference {
+                    center_hz: b.center_hz(),
+                    nominal_hz: b.nominal_hz(),
+                    difference_db: d,
+                    low_db: lo,
+                    high_db: hi,
+                    significant: lo > 0.0 || hi < 0.0,
+                }
+            });
+            ComparisonBand {
+                center_hz: b.center_hz(),
+                nominal_hz: b.nominal_hz(),
+                nonlinear_db_re_1n: nl,
+                linearised_run_db_re_1n: lin,
+                eq3_db_re_1n: e3,
+                nonlinearity_db: diff(nl, lin),
+                versus_eq3_db,
+                versus_eq3,
+            }
+        })
+        .collect();
+    LinearComparison { confidence, bands }
 }

@@ -153,6 +153,11 @@ pub enum ExcitationConfig {
         /// speed, as the paper does).
         #[serde(default)]
         fixed_at_speed_m_per_s: Option<f64>,
+        /// How the synthesis draws each line's amplitude: `"deterministic"` (the paper's, the
+        /// default) or `"gaussian"` (a Gaussian random roughness, whose band levels scatter as
+        /// the χ² interval of the summary states).
+        #[serde(default, skip_serializing_if = "is_deterministic")]
+        amplitudes: Amplitudes,
     },
     /// A roughness spectrum in wavelength bands (a physical surface: the speed only maps it to
     /// frequency), synthesised at the scenario's speed.
@@ -161,6 +166,11 @@ pub enum ExcitationConfig {
         spectrum: RoughnessSpectrum,
         /// Seed of the random phases.
         seed: u64,
+        /// How the synthesis draws each line's amplitude: `"deterministic"` (the paper's, the
+        /// default) or `"gaussian"` (a Gaussian random roughness, whose band levels scatter as
+        /// the χ² interval of the summary states).
+        #[serde(default, skip_serializing_if = "is_deterministic")]
+        amplitudes: Amplitudes,
     },
     /// As `roughness`, the spectrum read from a CSV file (`wavelength_m,level_db`).
     RoughnessCsv {
@@ -168,6 +178,11 @@ pub enum ExcitationConfig {
         path: PathBuf,
         /// Seed of the random phases.
         seed: u64,
+        /// How the synthesis draws each line's amplitude: `"deterministic"` (the paper's, the
+        /// default) or `"gaussian"` (a Gaussian random roughness, whose band levels scatter as
+        /// the χ² interval of the summary states).
+        #[serde(default, skip_serializing_if = "is_deterministic")]
+        amplitudes: Amplitudes,
     },
     /// A measured rail (or wheel) profile, CSV `distance_m` with `displacement_m` or
     /// `displacement_um` (positive for an indentation), rolled over at the scenario's speed
@@ -233,6 +248,17 @@ impl ExcitationConfig {
             | ExcitationConfig::Roughness { seed, .. }
             | ExcitationConfig::RoughnessCsv { seed, .. } => Some(seed),
             _ => None,
+        }
+    }
+
+    /// The amplitudes of a synthesised roughness (the paper's deterministic ones for any other
+    /// excitation).
+    pub(super) fn amplitudes(&self) -> Amplitudes {
+        match self {
+            ExcitationConfig::PaperRoughness { amplitudes, .. }
+            | ExcitationConfig::Roughness { amplitudes, .. }
+            | ExcitationConfig::RoughnessCsv { amplitudes, .. } => *amplitudes,
+            _ => Amplitudes::Deterministic,
         }
     }
 
@@ -335,6 +361,14 @@ pub(super) fn yes() -> bool {
     true
 }
 
+fn is_deterministic(a: &Amplitudes) -> bool {
+    *a == Amplitudes::Deterministic
+}
+
+fn default_confidence() -> f64 {
+    crate::spectrum::DEFAULT_CONFIDENCE
+}
+
 /// What a scenario computes besides the time history and its force band spectrum.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -361,6 +395,15 @@ pub struct OutputSpec {
     /// Sound power (default: not computed).
     #[serde(default)]
     pub sound: Option<SoundSpec>,
+    /// With `linear`, also run the time-domain model with the contact linearised at the
+    /// preload on the same excitation (default true): the non-linear minus this run is the
+    /// exact effect of the non-linearity, free of the record's scatter, beside eq. 3 (the
+    /// expectation) with the interval of the record.
+    #[serde(default = "yes")]
+    pub linearised_run: bool,
+    /// The confidence of the intervals of the band levels of random records (default 0.9).
+    #[serde(default = "default_confidence")]
+    pub confidence: f64,
 }
 
 impl Default for OutputSpec {
@@ -372,6 +415,8 @@ impl Default for OutputSpec {
             advice: false,
             fit_report: false,
             sound: None,
+            linearised_run: true,
+            confidence: crate::spectrum::DEFAULT_CONFIDENCE,
         }
     }
 }
@@ -554,4 +599,20 @@ pub struct ScenarioSpec {
     /// out: the vertical model alone.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lateral: Option<LateralConfig>,
+    /// Run the scenario for several seeds of its roughness (run by
+    /// [`Scenario::run_ensemble`]; one wheel, a synthesised roughness): `{"seeds": 16}`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ensemble: Option<EnsembleConfig>,
 }
+
+/// An ensemble of runs of one scenario over independent roughness realisations: seeds
+/// `s, s + 1, …, s + seeds − 1` (`s` the excitation's seed, wrapping at `u64::MAX`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnsembleConfig {
+    /// The number of realisations (2 to [`MAX_ENSEMBLE_SEEDS`]).
+    pub seeds: usize,
+}
+
+/// The most realisations of an ensemble.
+pub const MAX_ENSEMBLE_SEEDS: usize = 100_000;

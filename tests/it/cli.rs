@@ -452,8 +452,14 @@ fn run_writes_every_output_and_the_warnings() {
         "{stderr}"
     );
     let lib = Scenario::from_file(&file).unwrap().run().unwrap();
+    // a random record's bands carry their intervals
+    let text = std::fs::read_to_string(out_dir.join("force_bands.csv")).unwrap();
+    let iv = lib.summary().force_interval().unwrap();
+    assert_eq!(
+        text,
+        wheelrail::csv::band_intervals_to_csv(lib.summary().force_spectrum(), iv).unwrap()
+    );
     for (name, expected) in [
-        ("force_bands.csv", Some(lib.summary().force_spectrum())),
         ("linear_force_bands.csv", lib.linear_force_spectrum()),
         ("equivalent_roughness.csv", lib.equivalent_roughness()),
     ] {

@@ -262,3 +262,115 @@ fn an_ensemble_interval_covers_the_true_level_from_the_spread_alone() {
     eprintln!("ensemble coverage {c:.4} over {total} band intervals");
     assert!((c - 0.9).abs() < 0.03, "{c}");
 }
+
+/// A small roughness scenario (rigid wheel, fitted track) with `extra` fields.
+fn roughness_scenario(extra: &str) -> String {
+    format!(
+        r#"{{
+  "wheel": {{ "rigid": {{ "mass_kg": 600.0 }} }},
+  "track": "standard_fit",
+  "contact": {{ "hertz": {{ "hertz_constant_n_per_m1_5": 9.41e10 }} }},
+  "excitation": {{ "paper_roughness": {{ "case": "moderate", "seed": 3, "amplitudes": "gaussian" }} }},
+  "settings": {{ "preload_n": 100000.0, "sample_rate_hz": 16384.0, "duration_s": 0.25, "settle_s": 0.1 }},
+  "speed_m_per_s": 27.8,
+  "bands": {{ "low_hz": 63.0, "high_hz": 2000.0 }}{extra}
+}}"#
+    )
+}
+
+#[test]
+fn a_scenario_compares_like_with_like_and_states_the_scatter() {
+    use wheelrail::scenario::Scenario;
+    let s = Scenario::from_json(&roughness_scenario(r#", "outputs": { "linear": true }"#)).unwrap();
+    let o = s.run().unwrap();
+    let iv = o
+        .summary()
+        .force_interval()
+        .expect("a random record has an interval");
+    assert_eq!(iv.confidence(), 0.9);
+    let c = o.comparison().unwrap();
+    // the same run with the linearised contact is the comparison's linearised run, bit for bit
+    let lin = Scenario::from_json(&roughness_scenario(
+        r#", "linearise_contact": true, "outputs": { "linear": true }"#,
+    ))
+    .unwrap()
+    .run()
+    .unwrap();
+    assert_eq!(
+        o.linearised_force_spectrum().unwrap(),
+        lin.summary().force_spectrum()
+    );
+    for b in c.bands() {
+        let d = b.versus_eq3.unwrap();
+        // the difference to eq. 3 is the level difference, its interval the record's
+        assert!(d.low_db < d.difference_db && d.difference_db < d.high_db);
+        assert_eq!(d.significant, d.low_db > 0.0 || d.high_db < 0.0);
+        // at r/d0 of a moderate roughness the contact is nearly linear: the exact effect of
+        // the non-linearity is far smaller than the record's scatter
+        assert!(b.nonlinearity_db.unwrap().abs() < 0.5, "{b:?}");
+    }
+    // the files carry the intervals and the references
+    let run = s.run_any().unwrap();
+    let files = run.files().unwrap();
+    let find = |n: &str| &files.iter().find(|(name, _)| name == n).unwrap().1;
+    assert!(find("force_bands.csv").starts_with(
+        "centre_hz,nominal_hz,level_db_re_1n,low_db_re_1n,high_db_re_1n,mean_square_n2\n"
+    ));
+    assert!(find("linear_comparison.csv").starts_with("centre_hz,nominal_hz,nonlinear_db_re_1n,"));
+    assert!(find("summary.json").contains("\"force_interval\""));
+}
+
+#[test]
+fn an_ensemble_is_the_same_in_parallel_and_serially_and_its_runs_are_the_lone_seeds() {
+    use wheelrail::scenario::{AnyOutput, Scenario};
+    let s = Scenario::from_json(&roughness_scenario(
+        r#", "outputs": { "linear": true, "linearised_run": false }, "ensemble": { "seeds": 6 }"#,
+    ))
+    .unwrap();
+    let pooled = s.run_ensemble().unwrap();
+    let AnyOutput::Ensemble(serial) = s.run_any().unwrap().into_output() else {
+        panic!("an ensemble scenario runs as an ensemble");
+    };
+    assert_eq!(pooled, serial);
+    assert_eq!(pooled.seeds(), &[3, 4, 5, 6, 7, 8]);
+    // realisation k is the scenario run alone at seed 3 + k
+    let lone = Scenario::from_json(
+        &roughness_scenario(r#", "outputs": { "linear": true, "linearised_run": false }"#)
+            .replace("\"seed\": 3", "\"seed\": 7"),
+    )
+    .unwrap()
+    .run()
+    .unwrap();
+    assert_eq!(&pooled.summaries()[4], lone.summary());
+    // the ensemble's mean level is the mean of the realisations' mean squares
+    let b = 7;
+    let mean = pooled
+        .summaries()
+        .iter()
+        .map(|s| s.force_spectrum().mean_squares()[b])
+        .sum::<f64>()
+        / 6.0;
+    assert!((pooled.force().mean().mean_squares()[b] / mean - 1.0).abs() < 1e-12);
+    assert!(pooled.versus_eq3().unwrap().iter().all(Option::is_some));
+    // refusals, named
+    for (extra, field) in [
+        (r#", "ensemble": { "seeds": 1 }"#, "ensemble.seeds"),
+        (
+            r#", "outputs": { "confidence": 1.0 }"#,
+            "outputs.confidence",
+        ),
+        (
+            r#", "outputs": { "confidence": 0.0 }"#,
+            "outputs.confidence",
+        ),
+    ] {
+        let e = Scenario::from_json(&roughness_scenario(extra)).unwrap_err();
+        assert!(e.to_string().contains(field), "{e}");
+    }
+    let smooth = roughness_scenario(r#", "ensemble": { "seeds": 4 }"#).replace(
+        r#"{ "paper_roughness": { "case": "moderate", "seed": 3, "amplitudes": "gaussian" } }"#,
+        r#""smooth""#,
+    );
+    let e = Scenario::from_json(&smooth).unwrap_err();
+    assert!(e.to_string().contains("ensemble"), "{e}");
+}

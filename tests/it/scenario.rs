@@ -1039,7 +1039,11 @@ fn one_path_for_every_configuration() {
     );
     assert_eq!(
         files[2].1,
-        band_spectrum_to_csv(one.summary().force_spectrum())
+        wheelrail::csv::band_intervals_to_csv(
+            one.summary().force_spectrum(),
+            one.summary().force_interval().unwrap()
+        )
+        .unwrap()
     );
     assert_eq!(
         files[0].1,
