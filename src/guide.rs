@@ -8,6 +8,7 @@
 //! 4. [A measured record → roughness levels and the ISO 3095 check](#4-a-measured-record--one-third-octave-roughness-levels-and-the-iso-3095-check)
 //! 5. [A sweep in parallel, with progress](#5-a-sweep-in-parallel-with-progress)
 //! 6. [A scenario from the command line](#6-a-scenario-from-the-command-line-or-from-rust)
+//! 7. [Is this difference real?](#7-is-this-difference-real)
 //!
 //! # 1. My roughness → force spectra (non-linear and eq. 3) and the equivalent roughness
 //!
@@ -256,6 +257,49 @@
 //! for warning in out.diagnostics() {
 //!     eprintln!("warning: {warning}"); // the library returns them; the caller decides
 //! }
+//! # }
+//! # Ok::<(), wheelrail::Error>(())
+//! ```
+//!
+//! # 7. Is this difference real?
+//!
+//! A non-linear force spectrum from one synthesised roughness differs from eq. 3 by two things:
+//! the non-linearity, and the scatter of one finite random record about its expectation. The
+//! linearised run on the same r(t) isolates the first exactly; the record's interval bounds the
+//! second; an ensemble of seeds pins the expectation down.
+//!
+//! ```
+//! # #[cfg(feature = "serde")] {
+//! use wheelrail::scenario::Scenario;
+//! let json = r#"{
+//!   "wheel": { "rigid": { "mass_kg": 600.0 } },
+//!   "track": "standard_fit",
+//!   "contact": { "hertz": { "hertz_constant_n_per_m1_5": 9.41e10 } },
+//!   "excitation": { "paper_roughness": { "case": "moderate", "seed": 1, "amplitudes": "gaussian" } },
+//!   "settings": { "preload_n": 100000.0, "sample_rate_hz": 16384.0, "duration_s": 0.25, "settle_s": 0.1 },
+//!   "speed_m_per_s": 27.8,
+//!   "bands": { "low_hz": 63.0, "high_hz": 2000.0 },
+//!   "outputs": { "linear": true }
+//! }"#;
+//! let out = Scenario::from_json(json)?.run()?;
+//! for b in out.comparison().expect("outputs.linear").bands() {
+//!     let d = b.versus_eq3.expect("a random record has an interval");
+//!     // the non-linearity's own effect is exact; a difference to eq. 3 inside the record's
+//!     // interval is scatter, not physics
+//!     println!(
+//!         "{:>5} Hz: non-linearity {:+.2} dB, versus eq. 3 {:+.2} dB in [{:+.2}, {:+.2}]{}",
+//!         b.nominal_hz,
+//!         b.nonlinearity_db.unwrap(),
+//!         d.difference_db,
+//!         d.low_db,
+//!         d.high_db,
+//!         if d.significant { " (significant)" } else { "" }
+//!     );
+//! }
+//! // sixteen seeds: the expected level within a fraction of one record's scatter
+//! let ensemble = Scenario::from_json(json)?.with_ensemble(16)?.run_ensemble()?;
+//! let iv = ensemble.force().intervals();
+//! assert!(iv.high_db()[0] - iv.low_db()[0] < ensemble.force().level_std_db()[0].unwrap() * 2.0);
 //! # }
 //! # Ok::<(), wheelrail::Error>(())
 //! ```

@@ -369,9 +369,9 @@ fn run_scenario(
         Some(e) => {
             progress.bar.set_length(e.seeds as u64);
             progress.bar.set_message("ensemble");
-            let pool = EnsembleBar(std::sync::Mutex::new(&mut progress));
-            let r = s.run_ensemble_observed(&pool).map(|o| s.ensemble_run(o));
-            drop(pool);
+            let r = s
+                .run_ensemble_observed(&EnsembleBar(std::sync::Mutex::new(&mut progress)))
+                .map(|o| s.ensemble_run(o));
             progress.finish(r)?
         }
         None => {

@@ -767,3 +767,49 @@ fn failing_commands_write_nothing_and_check_their_output_first() {
         );
     }
 }
+
+#[test]
+fn run_with_seeds_writes_the_ensemble_the_library_computes() {
+    let dir = scratch("cli_seeds");
+    let scenario = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scenario.json");
+    let out = bin()
+        .args(["run", scenario, "--seeds", "3", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.starts_with("3 seeds: peak force"), "{stdout}");
+    let lib = Scenario::from_json(&std::fs::read_to_string(scenario).unwrap())
+        .unwrap()
+        .with_ensemble(3)
+        .unwrap()
+        .run_ensemble()
+        .unwrap();
+    let runs = std::fs::read_to_string(dir.join("ensemble_runs.csv")).unwrap();
+    let peaks: Vec<f64> = runs
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    let expected: Vec<f64> = lib.summaries().iter().map(|s| s.peak_force_n()).collect();
+    assert_eq!(peaks, expected);
+    let bands = std::fs::read_to_string(dir.join("ensemble_force_bands.csv")).unwrap();
+    assert!(bands.starts_with(
+        "centre_hz,nominal_hz,mean_level_db_re_1n,level_std_db,low_db_re_1n,high_db_re_1n\n"
+    ));
+    // one seed has no spread: a bad argument, exit 2, nothing written
+    let bad = scratch("cli_seeds_bad");
+    let out = bin()
+        .args(["run", scenario, "--seeds", "1", "--out"])
+        .arg(bad.join("o"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("ensemble.seeds"));
+    assert!(!bad.join("o").exists());
+}
