@@ -22,7 +22,7 @@ pub struct EnsembleOutput {
     #[serde(skip_serializing_if = "Option::is_none")]
     sound_power: Option<EnsembleBands>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    mean_lwa_db: Option<f64>,
+    lwa: Option<LevelInterval>,
     diagnostics: Vec<Diagnostic>,
 }
 
@@ -79,7 +79,13 @@ impl EnsembleOutput {
     /// The A-weighted level of the ensemble's mean sound power, dB(A) re 1 pW, with
     /// `outputs.sound` (and not silence).
     pub fn mean_lwa_db(&self) -> Option<f64> {
-        self.mean_lwa_db
+        self.lwa.map(|l| l.level_db)
+    }
+    /// The level of the mean A-weighted sound power over the seeds (each seed's L_WA as a
+    /// power) with the Student-t interval of its expectation from their spread, with
+    /// `outputs.sound` (`None` when a seed is silent).
+    pub fn lwa(&self) -> Option<&LevelInterval> {
+        self.lwa.as_ref()
     }
     /// The warnings of the first realisation (those of the scenario; every realisation's own
     /// are in its summary).
@@ -158,11 +164,21 @@ impl Scenario {
         &self,
         observer: &mut O,
     ) -> Result<EnsembleOutput> {
-        let seeds = self.ensemble_seeds()?;
         let shared = self.shared_track(observer);
+        self.run_ensemble_on(observer, shared.as_ref())
+    }
+
+    /// The ensemble one seed after another on `shared`, a track built for this scenario (or
+    /// none, for a moving-load rail): a sweep's point.
+    pub(super) fn run_ensemble_on<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+        shared: Option<&Result<(AnyTrack, Option<FitReport>)>>,
+    ) -> Result<EnsembleOutput> {
+        let seeds = self.ensemble_seeds()?;
         let runs = seeds
             .iter()
-            .map(|&seed| self.realisation(seed, observer, shared.as_ref()))
+            .map(|&seed| self.realisation(seed, observer, shared))
             .collect::<Result<Vec<_>>>()?;
         self.ensemble_output(seeds, runs)
     }
@@ -234,10 +250,13 @@ impl Scenario {
         let force = EnsembleBands::new(&forces, c)?;
         let sounds: Option<Vec<BandSpectrum>> = runs.iter().map(|r| r.1.clone()).collect();
         let sound_power = sounds.map(|p| EnsembleBands::new(&p, c)).transpose()?;
-        let mean_lwa_db = sound_power
-            .as_ref()
-            .map(|p| p.mean().a_weighted_db())
-            .filter(|l| l.is_finite());
+        let lwa_powers: Option<Vec<f64>> = runs
+            .iter()
+            .map(|r| r.0.lwa_db.map(|l| 10f64.powf(l / 10.0)))
+            .collect();
+        let lwa = lwa_powers
+            .map(|p| LevelInterval::of_mean(&p, 1.0, c))
+            .transpose()?;
         // eq. 3 comes from the roughness table, the same for every seed
         let eq3_force_spectrum = runs.first().and_then(|r| r.2.clone());
         let diagnostics = runs
@@ -250,7 +269,7 @@ impl Scenario {
             force,
             eq3_force_spectrum,
             sound_power,
-            mean_lwa_db,
+            lwa,
             diagnostics,
         })
     }

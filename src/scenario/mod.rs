@@ -56,7 +56,8 @@ use crate::solver::{
     FullRecorder, InteractionSolver, Run, RunSettings, Simulation, WheelSetSolver,
 };
 use crate::spectrum::{
-    BandDifference, BandEstimate, BandIntervals, BandSet, BandSpectrum, EnsembleBands, Reference,
+    BandDifference, BandEstimate, BandIntervals, BandSet, BandSpectrum, EnsembleBands,
+    LevelInterval, Reference,
 };
 use crate::track::{
     DiscreteTrack, EulerBernoulliTrack, MovingLoadRail, MovingLoadRailBuilder, PinJointedTrack,

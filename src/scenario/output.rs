@@ -13,6 +13,8 @@ pub struct Summary {
     pub(super) force_interval: Option<BandIntervals>,
     pub(super) lwa_db: Option<f64>,
     pub(super) sound_energy_a_db: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) lwa_interval: Option<LevelInterval>,
     pub(super) record_s: f64,
     pub(super) diagnostics: Vec<Diagnostic>,
 }
@@ -57,6 +59,12 @@ impl Summary {
     /// not depend on the record's length, while [`Summary::lwa_db`] (its mean power) does.
     pub fn sound_energy_a_db(&self) -> Option<f64> {
         self.sound_energy_a_db
+    }
+    /// The interval of the true L_WA (dB(A) re 1 pW) of a random record, when sound was asked
+    /// for: the χ² interval of the A-weighted total with the Satterthwaite degrees of freedom
+    /// of its bands ([`BandEstimate::a_weighted_interval`]), at `outputs.confidence`.
+    pub fn lwa_interval(&self) -> Option<&LevelInterval> {
+        self.lwa_interval.as_ref()
     }
     /// The length of the record the levels are taken over, s (the scenario's
     /// `settings.duration_s` as sampled).

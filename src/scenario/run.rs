@@ -124,6 +124,7 @@ impl Scenario {
                 .filter(|p| p.lwa_db().is_finite())
                 .map(|p| p.energy_level_a_db(record_s))
                 .transpose()?,
+            lwa_interval: self.lwa_interval(sound.as_ref(), simulation.len())?,
             record_s,
             diagnostics,
         };
@@ -176,6 +177,17 @@ impl Scenario {
         e.interval(self.s.outputs.confidence).map(Some)
     }
 
+    /// The interval of the L_WA of a random record of `n` samples: the sound power's bands
+    /// carry the force bands' degrees of freedom.
+    fn lwa_interval(&self, sound: Option<&SoundPower>, n: usize) -> Result<Option<LevelInterval>> {
+        let Some(p) = sound.filter(|_| self.s.excitation.is_spectrum()) else {
+            return Ok(None);
+        };
+        let fs = self.s.settings.sample_rate_hz();
+        let dof = crate::spectrum::band_degrees_of_freedom(n, fs, p.total().bands())?;
+        BandEstimate::new(p.total().clone(), dof)?.a_weighted_interval(self.s.outputs.confidence)
+    }
+
     /// The contact law of the run: the scenario's, or its tangent at the preload when the
     /// scenario asks for the linearised contact.
     fn contact_law(&self) -> Result<AnyContact> {
@@ -208,6 +220,7 @@ impl Scenario {
                 force_spectrum: lines.spectrum,
                 lwa_db: None,
                 sound_energy_a_db: None,
+                lwa_interval: None,
                 record_s: wheel.len() as f64 / fs,
                 diagnostics,
             });

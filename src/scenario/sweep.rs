@@ -131,8 +131,19 @@ pub struct SweepRow {
     pub min_force_n: f64,
     /// Fraction of the record without contact.
     pub contact_loss_fraction: f64,
-    /// A-weighted sound power level, dB(A) re 1 pW (`None`: sound not asked for).
+    /// A-weighted sound power level, dB(A) re 1 pW (`None`: sound not asked for); for an
+    /// ensemble point, the level of the mean power over its seeds.
     pub lwa_db: Option<f64>,
+    /// The lower end of the interval of the true L_WA, dB(A) (`outputs.confidence`; the χ²
+    /// interval of one random record, the Student-t interval of an ensemble's mean; `None`:
+    /// no sound, not a random record, or no lower end).
+    pub lwa_low_db: Option<f64>,
+    /// The upper end of that interval, dB(A).
+    pub lwa_high_db: Option<f64>,
+    /// The number of roughness realisations the row stands for (1, or the scenario's
+    /// `ensemble.seeds`: then the peak is the largest over the seeds, the minimum the smallest,
+    /// the contact-loss fraction the mean, the warnings the first seed's).
+    pub realisations: usize,
     /// Peak lateral contact force, N (`None`: not a lateral scenario).
     pub peak_lateral_force_n: Option<f64>,
     /// The largest `|F_y| / F_z` in contact (`None`: not a lateral scenario).
@@ -145,13 +156,13 @@ pub struct SweepRow {
 impl SweepRow {
     /// The CSV header of [`SweepRow::to_csv_line`].
     pub const CSV_HEADER: &'static str =
-        "index,speed_m_per_s,load_n,seed,peak_force_n,min_force_n,contact_loss_fraction,lwa_db,peak_lateral_force_n,max_lateral_to_normal_ratio,warnings";
+        "index,speed_m_per_s,load_n,seed,peak_force_n,min_force_n,contact_loss_fraction,lwa_db,lwa_low_db,lwa_high_db,realisations,peak_lateral_force_n,max_lateral_to_normal_ratio,warnings";
 
     /// The row as a CSV line (numbers that read back exactly; an empty field for `None`).
     pub fn to_csv_line(&self) -> String {
         let optional = |v: Option<f64>| v.map(|l| format!("{l:e}")).unwrap_or_default();
         format!(
-            "{},{:e},{:e},{},{:e},{:e},{:e},{},{},{},{}",
+            "{},{:e},{:e},{},{:e},{:e},{:e},{},{},{},{},{},{},{}",
             self.index,
             self.speed_m_per_s,
             self.load_n,
@@ -160,6 +171,9 @@ impl SweepRow {
             self.min_force_n,
             self.contact_loss_fraction,
             optional(self.lwa_db),
+            optional(self.lwa_low_db.filter(|l| l.is_finite())),
+            optional(self.lwa_high_db),
+            self.realisations,
             optional(self.peak_lateral_force_n),
             optional(self.max_lateral_to_normal_ratio),
             self.warnings
@@ -169,12 +183,12 @@ impl SweepRow {
     /// A row from a line written by [`SweepRow::to_csv_line`].
     ///
     /// # Errors
-    /// A line that does not hold eleven fields of the right types.
+    /// A line that does not hold fourteen fields of the right types.
     pub fn from_csv_line(line: &str) -> Result<Self> {
         let c: Vec<&str> = line.trim().split(',').collect();
         let shown: String = line.chars().take(80).collect();
         let bad = || Error::input("sweep row", format!("`{shown}` is not a sweep row"));
-        if c.len() != 11 {
+        if c.len() != 14 {
             return Err(bad());
         }
         let f = |s: &str| {
@@ -203,9 +217,12 @@ impl SweepRow {
             min_force_n: f(c[5])?,
             contact_loss_fraction: f(c[6])?,
             lwa_db: optional(c[7])?,
-            peak_lateral_force_n: optional(c[8])?,
-            max_lateral_to_normal_ratio: optional(c[9])?,
-            warnings: c[10].parse().map_err(|_| bad())?,
+            lwa_low_db: optional(c[8])?,
+            lwa_high_db: optional(c[9])?,
+            realisations: c[10].parse().map_err(|_| bad())?,
+            peak_lateral_force_n: optional(c[11])?,
+            max_lateral_to_normal_ratio: optional(c[12])?,
+            warnings: c[13].parse().map_err(|_| bad())?,
         })
     }
 }
@@ -322,6 +339,9 @@ impl Sweep {
             min_force_n: 0.0,
             contact_loss_fraction: 0.0,
             lwa_db: None,
+            lwa_low_db: None,
+            lwa_high_db: None,
+            realisations: 1,
             peak_lateral_force_n: None,
             max_lateral_to_normal_ratio: None,
             warnings: 0,
@@ -355,6 +375,8 @@ impl Sweep {
             row.peak_lateral_force_n = Some(sm.peak_lateral_force_n());
             row.max_lateral_to_normal_ratio = Some(sm.max_lateral_to_normal_ratio());
             row.warnings = o.diagnostics().len();
+        } else if sc.s.ensemble.is_some() {
+            ensemble_row(&sc, observer, shared, &mut row).map_err(point)?;
         } else {
             let o = match (shared, &sc.s.track) {
                 // the points differ in speed, load and seed, never in their track
@@ -370,6 +392,11 @@ impl Sweep {
             row.min_force_n = sm.min_force_n();
             row.contact_loss_fraction = sm.contact_loss_fraction();
             row.lwa_db = sm.lwa_db();
+            row.lwa_low_db = sm
+                .lwa_interval()
+                .map(|l| l.low_db)
+                .filter(|l| l.is_finite());
+            row.lwa_high_db = sm.lwa_interval().map(|l| l.high_db);
             row.warnings = o.diagnostics().len();
         }
         Ok(row)
@@ -430,4 +457,36 @@ impl Sweep {
             .with_base_dir(path.parent().map(Path::to_path_buf));
         Ok(sweep)
     }
+}
+
+/// A sweep row for an ensemble point: the largest peak over the seeds, the smallest minimum, the
+/// mean contact loss, the mean sound power with its interval.
+fn ensemble_row<O: Observer + ?Sized>(
+    sc: &Scenario,
+    observer: &mut O,
+    shared: &Shared,
+    row: &mut SweepRow,
+) -> Result<()> {
+    let track = match (shared, &sc.s.track) {
+        (Shared::Track(built), t) if !matches!(t, TrackConfig::MovingLoadRail(_)) => Some(built),
+        _ => None,
+    };
+    let o = sc.run_ensemble_on(observer, track)?;
+    let runs = o.summaries();
+    row.peak_force_n = runs
+        .iter()
+        .map(Summary::peak_force_n)
+        .fold(f64::MIN, f64::max);
+    row.min_force_n = runs
+        .iter()
+        .map(Summary::min_force_n)
+        .fold(f64::MAX, f64::min);
+    row.contact_loss_fraction =
+        runs.iter().map(Summary::contact_loss_fraction).sum::<f64>() / runs.len() as f64;
+    row.lwa_db = o.lwa().map(|l| l.level_db);
+    row.lwa_low_db = o.lwa().map(|l| l.low_db).filter(|l| l.is_finite());
+    row.lwa_high_db = o.lwa().map(|l| l.high_db);
+    row.realisations = runs.len();
+    row.warnings = o.diagnostics().len();
+    Ok(())
 }

@@ -255,7 +255,16 @@ pub fn student_t_quantile(probability: f64, degrees_of_freedom: f64) -> Result<f
     while upper(high) < p && high < 1e300 {
         high *= 2.0;
     }
-    Ok(sign * invert(upper, p, 0.0, high))
+    let t = invert(upper, p, 0.0, high);
+    // beyond t² / ν ≈ 1e300 the distribution function is 1 in f64: no quantile is resolved
+    if upper(high) < p || !(t * t / nu < 1e290) {
+        return Err(Error::param(
+            "degrees_of_freedom",
+            nu,
+            format!("is so few that the {probability} quantile lies beyond the range of f64"),
+        ));
+    }
+    Ok(sign * t)
 }
 
 /// The check of a confidence level.
@@ -528,6 +537,117 @@ impl BandEstimate {
                 significant: d + lo > 0.0 || d + hi < 0.0,
             })
             .collect())
+    }
+}
+
+impl BandEstimate {
+    /// The A-weighted overall level of the estimate (dB(A) re the reference) with the interval of
+    /// confidence `confidence` of its true value: χ² with the Satterthwaite count
+    /// `ν = (Σ w_b)² / Σ (w_b² / ν_b)` of the bands' A-weighted mean squares `w_b` (estimated,
+    /// so itself approximate), which lies between the smallest band's `ν_b` and their sum.
+    /// `None` for a spectrum without energy. For a sound power computed from a force record
+    /// band by band, give it the force bands' degrees of freedom: each band's power is that
+    /// band's force through a fixed transfer.
+    ///
+    /// # Errors
+    /// As [`BandEstimate::interval`].
+    pub fn a_weighted_interval(&self, confidence: f64) -> Result<Option<LevelInterval>> {
+        let r = self.spectrum.reference().reference_mean_square();
+        let weights: Vec<f64> = self
+            .spectrum
+            .bands()
+            .bands()
+            .zip(self.spectrum.mean_squares())
+            .map(|(b, ms)| ms / r * 10f64.powf(super::a_weighting_db(b.center_hz()) / 10.0))
+            .collect();
+        let scale = weights.iter().fold(0.0f64, |a, b| a.max(*b));
+        if scale <= 0.0 {
+            return Ok(None);
+        }
+        let sum: f64 = weights.iter().map(|w| w / scale).sum();
+        let sq: f64 = weights
+            .iter()
+            .zip(&self.degrees_of_freedom)
+            .map(|(w, nu)| (w / scale).powi(2) / nu)
+            .sum();
+        let nu = (sum * sum / sq).min(1e12);
+        let (lo, hi) = chi_squared_offsets_db(nu, confidence)?;
+        let level = 10.0 * (sum * scale).log10();
+        Ok(Some(LevelInterval {
+            level_db: level,
+            low_db: level + lo,
+            high_db: level + hi,
+            confidence,
+        }))
+    }
+}
+
+/// A level with the interval of confidence of its true (expected) value, dB.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct LevelInterval {
+    /// The estimated level, dB.
+    pub level_db: f64,
+    /// The lower end of the interval, dB (−∞ where an ensemble's spread reaches zero).
+    pub low_db: f64,
+    /// The upper end of the interval, dB.
+    pub high_db: f64,
+    /// The confidence of the interval.
+    pub confidence: f64,
+}
+
+impl LevelInterval {
+    /// The level of the mean of `powers` (mean squares or powers of independent realisations,
+    /// at least two, each ≥ 0 and finite) re `reference`, with the Student-t interval of the
+    /// expected power from their spread: `m ± t_{N−1,(1+c)/2} s/√N`.
+    ///
+    /// ```
+    /// use wheelrail::spectrum::LevelInterval;
+    /// let l = LevelInterval::of_mean(&[1.0, 1.2, 0.8, 1.1, 0.9], 1.0, 0.9)?;
+    /// assert!(l.level_db.abs() < 1e-12 && l.low_db < 0.0 && l.high_db > 0.0);
+    /// # Ok::<(), wheelrail::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// Fewer than two powers, a negative or non-finite one, a mean of zero (no level); a
+    /// reference not positive; a confidence outside `(0, 1)`.
+    pub fn of_mean(powers: &[f64], reference: f64, confidence: f64) -> Result<Self> {
+        let c = check_confidence(confidence)?;
+        validate::positive("reference", reference)?;
+        validate::finite_slice("powers", powers)?;
+        if powers.len() < 2 {
+            return Err(Error::input(
+                "powers",
+                format!("must hold at least two realisations, not {}", powers.len()),
+            ));
+        }
+        if let Some((i, p)) = powers.iter().enumerate().find(|(_, p)| **p < 0.0) {
+            return Err(Error::param(
+                &format!("powers[{i}]"),
+                *p,
+                "must not be negative",
+            ));
+        }
+        let scale = powers.iter().fold(0.0f64, |a, b| a.max(*b));
+        if scale <= 0.0 {
+            return Err(Error::input("powers", "are all zero: silence has no level"));
+        }
+        let n = powers.len() as f64;
+        let m = powers.iter().map(|p| p / scale).sum::<f64>() / n;
+        let v = powers.iter().map(|p| (p / scale - m).powi(2)).sum::<f64>() / (n - 1.0);
+        let half = student_t_quantile(0.5 * (1.0 + c), n - 1.0)? * v.sqrt() / n.sqrt();
+        let level = 10.0 * (m * scale / reference).log10();
+        let low = if m > half {
+            level + 10.0 * ((m - half) / m).log10()
+        } else {
+            f64::NEG_INFINITY
+        };
+        Ok(Self {
+            level_db: level,
+            low_db: low,
+            high_db: level + 10.0 * ((m + half) / m).log10(),
+            confidence: c,
+        })
     }
 }
 
@@ -863,6 +983,8 @@ mod tests {
         assert!(chi_squared_quantile(0.5, 0.0).is_err());
         assert!(chi_squared_quantile(0.5, f64::INFINITY).is_err());
         assert!(student_t_quantile(0.5, -1.0).is_err());
+        // ν = 1e-3: the 95 % point is about 10^1300, beyond any f64
+        assert!(student_t_quantile(0.95, 1e-3).is_err());
         assert!(chi_squared_offsets_db(10.0, 1.0).is_err());
         assert!(chi_squared_offsets_db(10.0, 0.0).is_err());
     }

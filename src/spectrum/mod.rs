@@ -19,7 +19,7 @@ pub(crate) use bands::band_index_of;
 pub use bands::{BandSet, BandSetSpec, ThirdOctaveBand};
 pub use confidence::{
     band_degrees_of_freedom, chi_squared_offsets_db, chi_squared_quantile, student_t_quantile,
-    BandDifference, BandEstimate, BandEstimateSpec, BandIntervals, EnsembleBands,
+    BandDifference, BandEstimate, BandEstimateSpec, BandIntervals, EnsembleBands, LevelInterval,
     DEFAULT_CONFIDENCE,
 };
 pub use weighting::a_weighting_db;

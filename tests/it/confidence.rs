@@ -374,3 +374,81 @@ fn an_ensemble_is_the_same_in_parallel_and_serially_and_its_runs_are_the_lone_se
     let e = Scenario::from_json(&smooth).unwrap_err();
     assert!(e.to_string().contains("ensemble"), "{e}");
 }
+
+#[test]
+fn the_a_weighted_interval_of_one_record_covers_the_true_level() {
+    // white noise through the A-weighting of its bands: the true A-weighted level is known
+    // exactly; the Satterthwaite count is estimated from the record's own bands
+    let (fs, n, trials) = (4096.0, 4096, 1000);
+    let bands = BandSet::new(50.0, 1600.0).unwrap();
+    let lines = lines_per_band(n, fs, bands).unwrap();
+    let truth = 10.0
+        * bands
+            .bands()
+            .zip(&lines)
+            .map(|(b, &m)| {
+                2.0 * m as f64 / n as f64
+                    * 10f64.powf(wheelrail::spectrum::a_weighting_db(b.center_hz()) / 10.0)
+            })
+            .sum::<f64>()
+            .log10();
+    let mut hits = 0;
+    for seed in 0..trials as u64 {
+        let e =
+            BandEstimate::from_signal(&white_noise(50_000 + seed, n), fs, bands, Reference::Force)
+                .unwrap();
+        let i = e.a_weighted_interval(0.9).unwrap().unwrap();
+        assert!((i.level_db - e.spectrum().a_weighted_db()).abs() < 1e-9);
+        hits += usize::from(i.low_db <= truth && truth <= i.high_db);
+    }
+    let c = hits as f64 / trials as f64;
+    eprintln!("A-weighted coverage {c:.3} over {trials} seeds");
+    assert!((c - 0.9).abs() <= 0.03, "{c}");
+}
+
+#[test]
+fn a_sweep_of_ensembles_gives_each_point_its_ensemble() {
+    use wheelrail::scenario::{Scenario, Sweep};
+    let scenario =
+        roughness_scenario(r#", "outputs": { "sound": {} }, "ensemble": { "seeds": 4 }"#);
+    let sweep: Sweep = wheelrail::scenario::from_json_str(&format!(
+        r#"{{ "scenario": {scenario}, "speeds_m_per_s": [20.0, 27.8] }}"#
+    ))
+    .unwrap();
+    let rows = sweep
+        .run_observed(&[0, 1], &wheelrail::observe::Quiet)
+        .unwrap();
+    let alone = Scenario::from_json(&scenario.replace("27.8", "20.0"))
+        .unwrap()
+        .run_ensemble()
+        .unwrap();
+    let r = rows[0];
+    assert_eq!(r.realisations, 4);
+    let lwa = alone.lwa().unwrap();
+    assert_eq!(
+        (r.lwa_db, r.lwa_low_db, r.lwa_high_db),
+        (
+            Some(lwa.level_db),
+            Some(lwa.low_db).filter(|l| l.is_finite()),
+            Some(lwa.high_db)
+        )
+    );
+    let peak = alone
+        .summaries()
+        .iter()
+        .map(|s| s.peak_force_n())
+        .fold(f64::MIN, f64::max);
+    assert_eq!(r.peak_force_n, peak);
+    // the CSV line reads back
+    let back = wheelrail::scenario::SweepRow::from_csv_line(&r.to_csv_line()).unwrap();
+    assert_eq!(back, r);
+    // one record's interval, without the ensemble, in a row of its own
+    let one = Scenario::from_json(&roughness_scenario(r#", "outputs": { "sound": {} }"#))
+        .unwrap()
+        .run()
+        .unwrap();
+    let i = one.summary().lwa_interval().unwrap();
+    assert!(
+        i.low_db < one.summary().lwa_db().unwrap() && one.summary().lwa_db().unwrap() < i.high_db
+    );
+}
