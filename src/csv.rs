@@ -12,7 +12,7 @@
 //! | band spectrum with intervals (out) | `centre_hz,nominal_hz,level_db_re_1n,low_db_re_1n,high_db_re_1n,mean_square_n2` | Hz, Hz, dB re 1 N, N² |
 //! | linear comparison (out) | [`LinearComparison::to_csv`](crate::scenario::LinearComparison::to_csv) | Hz, dB |
 //! | sound power (out) | `centre_hz,nominal_hz,rail_db_re_1pw,wheel_db_re_1pw,sleeper_db_re_1pw,total_db_re_1pw,total_dba_re_1pw` | Hz, Hz, dB re 1 pW (the last A-weighted) |
-//! | time history (out) | `time_s,force_n,compression_m,wheel_displacement_m,rail_displacement_m,excitation_m` | s, N, m, m, m, m |
+//! | time history (out) | `time_s,force_n,compression_m,wheel_displacement_m,rail_displacement_m,excitation_m,run_time_s` | s (from the record's start), N, m, m, m, m, s (from the run's start) |
 //!
 //! ```
 //! use wheelrail::csv;
@@ -323,21 +323,24 @@ pub fn sound_power_to_csv(sound: &crate::radiation::SoundPower) -> String {
 }
 
 /// A recorded run as CSV: `time_s,force_n,compression_m,wheel_displacement_m,
-/// rail_displacement_m,excitation_m`, one row per sample (numbers that read back exactly).
+/// rail_displacement_m,excitation_m,run_time_s`, one row per sample (numbers that read back
+/// exactly): `time_s` from the start of the record, `run_time_s` from the start of the run
+/// (settling included, the clock of an excitation's `arrival_s`).
 pub fn time_history_to_csv(simulation: &crate::solver::Simulation) -> String {
     let mut s = String::from(
-        "time_s,force_n,compression_m,wheel_displacement_m,rail_displacement_m,excitation_m\n",
+        "time_s,force_n,compression_m,wheel_displacement_m,rail_displacement_m,excitation_m,run_time_s\n",
     );
     for i in 0..simulation.len() {
         let _ = writeln!(
             s,
-            "{:e},{:e},{:e},{:e},{:e},{:e}",
-            simulation.time_s(i),
+            "{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+            simulation.record_time_s(i),
             simulation.force_n()[i],
             simulation.compression_m()[i],
             simulation.wheel_displacement_m()[i],
             simulation.rail_displacement_m()[i],
-            simulation.excitation_m()[i]
+            simulation.excitation_m()[i],
+            simulation.time_s(i)
         );
     }
     s

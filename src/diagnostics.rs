@@ -113,6 +113,21 @@ pub enum Diagnostic {
         /// The largest `|F − W|` over the record, N.
         peak_fluctuation_n: f64,
     },
+    /// Sound from a random roughness without a contact filter: wavelengths shorter than the
+    /// contact patch (about 10–15 mm long) excite the wheel and rail less than a point contact
+    /// says, so the sound above `V / 10 mm` is overestimated, increasingly with speed (the
+    /// paper's §6; its own roughness cases are filtered already and give no warning).
+    #[non_exhaustive]
+    NoContactFilter {
+        /// The speed, m/s.
+        speed_m_per_s: f64,
+        /// `V / 10 mm`, Hz: above it the filter matters.
+        from_hz: f64,
+    },
+    /// A frequency-domain contact filter on an impact (a flat, a joint, a measured profile):
+    /// during an impact the patch length varies, so a filter for the static patch is only an
+    /// approximation (the paper's §6 asks for a time-domain, mattress contact there).
+    FrequencyFilterOnImpact,
 }
 
 impl fmt::Display for Diagnostic {
@@ -163,6 +178,17 @@ impl fmt::Display for Diagnostic {
                 f,
                 "the record ends before the impact's response has decayed (|F − W| reaches {end_fluctuation_n:.3e} N in its last {} ms, against {peak_fluctuation_n:.3e} N at most): its spectra, sound power and sound energy include the cut; lengthen the record after the impact",
                 1e3 * UNDECAYED_WINDOW_S
+            ),
+            Diagnostic::NoContactFilter {
+                speed_m_per_s,
+                from_hz,
+            } => write!(
+                f,
+                "sound from a random roughness without a contact filter: above about {from_hz:.0} Hz (wavelengths below 10 mm at {speed_m_per_s:.4e} m/s) it is overestimated; set outputs.sound.filter (e.g. cnossos)"
+            ),
+            Diagnostic::FrequencyFilterOnImpact => write!(
+                f,
+                "a frequency-domain contact filter on an impact is an approximation: the contact patch varies during the impact"
             ),
         }
     }

@@ -110,6 +110,48 @@ impl RoughnessSpectrum {
         })
     }
 
+    /// A roughness given on frequency bands at `speed_m_per_s` (e.g. an equivalent roughness,
+    /// dB re 1 µm) as a spectrum on wavelength bands: the band at centre `f` is the wavelength
+    /// band at `λ = V / f` with the same level (constant-percentage bands map onto
+    /// constant-percentage bands). Bands without energy (or below −300 dB) are left out. Written by
+    /// [`csv::roughness_spectrum_to_csv`](crate::csv::roughness_spectrum_to_csv), it reads back
+    /// as a scenario's `roughness_csv`.
+    ///
+    /// ```
+    /// use wheelrail::roughness::RoughnessSpectrum;
+    /// use wheelrail::spectrum::{BandSet, BandSpectrum, Reference};
+    /// let f = BandSpectrum::from_levels_db(BandSet::new(100.0, 1000.0)?, vec![3.0; 11], Reference::Displacement)?;
+    /// let r = RoughnessSpectrum::from_frequency_bands(&f, 20.0)?;
+    /// assert!((r.wavelengths_m()[0] - 0.2).abs() < 1e-12); // 20 m/s at 100 Hz
+    /// assert!((r.level_at_wavelength_db(0.02).unwrap() - 3.0).abs() < 1e-9);
+    /// # Ok::<(), wheelrail::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// A spectrum that is not a displacement (dB re 1 µm) or has no energy; a speed outside
+    /// [`SPEED_M_PER_S`](crate::limits::SPEED_M_PER_S); a level or wavelength out of range.
+    pub fn from_frequency_bands(spectrum: &BandSpectrum, speed_m_per_s: f64) -> Result<Self> {
+        validate::in_limits(
+            "speed_m_per_s",
+            speed_m_per_s,
+            &crate::limits::SPEED_M_PER_S,
+        )?;
+        if spectrum.reference() != Reference::Displacement {
+            return Err(Error::input("spectrum", "must be a roughness (dB re 1 µm)"));
+        }
+        let (w, l): (Vec<f64>, Vec<f64>) = spectrum
+            .bands()
+            .bands()
+            .zip(spectrum.levels_db())
+            .filter(|(_, l)| l.is_finite() && *l >= LEVEL_RANGE_DB.0)
+            .map(|(b, l)| (speed_m_per_s / b.center_hz(), l))
+            .unzip();
+        if w.is_empty() {
+            return Err(Error::input("spectrum", "has no energy in any band"));
+        }
+        Self::new(w, l)
+    }
+
     /// From levels on the standard one-third-octave wavelength bands given by their nominal
     /// wavelengths in millimetres (2000, 1600, …, 1.0, 0.8 mm); the exact base-10 centre
     /// `10^(−x/10)` m nearest each nominal value is used.

@@ -5,6 +5,8 @@
 use super::*;
 
 /// The outcome of [`Scenario::run_any`]: the run of the scenario's configuration.
+// one per run, returned once: the size of its largest variant does not matter
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum AnyOutput {
@@ -171,6 +173,88 @@ fn ensemble_report(o: &EnsembleOutput, w: f64) -> String {
         )
 }
 
+/// The files of a single-wheel run (see [`ScenarioRun::files`]).
+fn single_files(
+    o: &ScenarioOutput,
+    history: bool,
+    add: &mut impl FnMut(&str, String),
+) -> Result<()> {
+    use crate::csv::band_spectrum_to_csv as bands;
+    if history {
+        add(
+            "time_history.csv",
+            crate::csv::time_history_to_csv(o.simulation()),
+        );
+    }
+    add("summary.json", json("summary", o.summary())?);
+    add("force_bands.csv", force_bands(o.summary())?);
+    let episodes = o.simulation().loss_episodes();
+    if !episodes.is_empty() {
+        add(
+            "loss_episodes.csv",
+            loss_episodes(&episodes, o.simulation().start_time_s()),
+        );
+    }
+    if let Some(b) = o.linear_force_spectrum() {
+        add("linear_force_bands.csv", bands(b));
+    }
+    if let Some(b) = o.linearised_force_spectrum() {
+        add("linearised_force_bands.csv", bands(b));
+    }
+    if let Some(c) = o.comparison() {
+        add("linear_comparison.csv", c.to_csv());
+    }
+    if let Some(b) = o.equivalent_roughness() {
+        add("equivalent_roughness.csv", bands(b));
+    }
+    if let Some(r) = o.equivalent_roughness_by_wavelength() {
+        add(
+            "equivalent_roughness_wavelength.csv",
+            crate::csv::roughness_spectrum_to_csv(r),
+        );
+    }
+    if let Some(a) = o.advice() {
+        add("advice.json", json("advice", a)?);
+    }
+    if let Some(r) = o.fit_report() {
+        add("fit_report.json", json("fit report", r)?);
+    }
+    if let Some(p) = o.sound() {
+        let filter = o.summary().contact_filter().unwrap_or_default();
+        add(
+            "sound_power.csv",
+            format!(
+                "# contact filter: {}\n{}",
+                serde_json::to_string(&filter).unwrap_or_default(),
+                crate::csv::sound_power_to_csv(p)
+            ),
+        );
+    }
+    Ok(())
+}
+
+/// The losses of contact of a run as CSV, one row each:
+/// `start_s,duration_s,impact_time_s,impact_force_n,start_run_s` (times from the start of the
+/// record, `start_run_s` from the start of the run; empty impact fields when the record ends
+/// without contact).
+fn loss_episodes(episodes: &[crate::solver::LossEpisode], start_time_s: f64) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from("start_s,duration_s,impact_time_s,impact_force_n,start_run_s\n");
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:e}"));
+    for e in episodes {
+        let _ = writeln!(
+            s,
+            "{:e},{:e},{},{},{:e}",
+            e.start_s - start_time_s,
+            e.duration_s,
+            opt(e.impact_time_s.map(|t| t - start_time_s)),
+            opt(e.impact_force_n),
+            e.start_s
+        );
+    }
+    s
+}
+
 /// A summary's force bands as CSV, with their intervals for a random record.
 fn force_bands(summary: &Summary) -> Result<String> {
     match summary.force_interval() {
@@ -232,8 +316,10 @@ impl ScenarioRun {
     /// The files of a run of this scenario, `(name, contents)` in the order `wheelrail run`
     /// writes them: `time_history.csv` (unless `outputs.time_history` is false), `summary.json`,
     /// and the band spectra and results the configuration and the outputs give (one wheel:
-    /// `force_bands.csv` (with the intervals of a random record), `linear_force_bands.csv`,
-    /// `linearised_force_bands.csv`, `linear_comparison.csv`, `equivalent_roughness.csv`, `advice.json`,
+    /// `force_bands.csv` (with the intervals of a random record), `loss_episodes.csv` (when
+    /// contact was lost), `linear_force_bands.csv`,
+    /// `linearised_force_bands.csv`, `linear_comparison.csv`, `equivalent_roughness.csv`,
+    /// `equivalent_roughness_wavelength.csv`, `advice.json`,
     /// `fit_report.json`, `sound_power.csv`; a wheel set: `force_bands_wheel_I.csv` per wheel;
     /// lateral: `force_bands.csv`, `lateral_force_bands.csv`, `fit_report.json`). The formats
     /// are in docs/scenario.md.
@@ -246,37 +332,7 @@ impl ScenarioRun {
         let mut add = |name: &str, text: String| files.push((name.to_string(), text));
         let history = self.time_history;
         match &self.output {
-            AnyOutput::Single(o) => {
-                if history {
-                    add(
-                        "time_history.csv",
-                        crate::csv::time_history_to_csv(o.simulation()),
-                    );
-                }
-                add("summary.json", json("summary", o.summary())?);
-                add("force_bands.csv", force_bands(o.summary())?);
-                if let Some(b) = o.linear_force_spectrum() {
-                    add("linear_force_bands.csv", bands(b));
-                }
-                if let Some(b) = o.linearised_force_spectrum() {
-                    add("linearised_force_bands.csv", bands(b));
-                }
-                if let Some(c) = o.comparison() {
-                    add("linear_comparison.csv", c.to_csv());
-                }
-                if let Some(b) = o.equivalent_roughness() {
-                    add("equivalent_roughness.csv", bands(b));
-                }
-                if let Some(a) = o.advice() {
-                    add("advice.json", json("advice", a)?);
-                }
-                if let Some(r) = o.fit_report() {
-                    add("fit_report.json", json("fit report", r)?);
-                }
-                if let Some(p) = o.sound() {
-                    add("sound_power.csv", crate::csv::sound_power_to_csv(p));
-                }
-            }
+            AnyOutput::Single(o) => single_files(o, history, &mut add)?,
             AnyOutput::WheelSet(o) => {
                 if history {
                     add("time_history.csv", o.time_history_csv());

@@ -15,6 +15,8 @@ pub struct Summary {
     pub(super) sound_energy_a_db: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) lwa_interval: Option<LevelInterval>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) contact_filter: Option<FilterConfig>,
     pub(super) record_s: f64,
     pub(super) diagnostics: Vec<Diagnostic>,
 }
@@ -66,6 +68,14 @@ impl Summary {
     pub fn lwa_interval(&self) -> Option<&LevelInterval> {
         self.lwa_interval.as_ref()
     }
+    /// The contact filter the sound chain applied (to the equivalent roughness of the force,
+    /// at `λ = V/f`), when sound was asked for: the choice, reported with every sound output
+    /// (`"none"` is the default; the paper's roughness cases are filtered already, a user's
+    /// spectrum or profile without one gets [`Diagnostic::NoContactFilter`], a flat or a joint
+    /// with one [`Diagnostic::FrequencyFilterOnImpact`]).
+    pub fn contact_filter(&self) -> Option<FilterConfig> {
+        self.contact_filter
+    }
     /// The length of the record the levels are taken over, s (the scenario's
     /// `settings.duration_s` as sampled).
     pub fn record_s(&self) -> f64 {
@@ -86,6 +96,7 @@ pub struct ScenarioOutput {
     pub(super) linearised_force_spectrum: Option<BandSpectrum>,
     pub(super) comparison: Option<LinearComparison>,
     pub(super) equivalent_roughness: Option<BandSpectrum>,
+    pub(super) equivalent_roughness_wavelength: Option<RoughnessSpectrum>,
     pub(super) advice: Option<Advice>,
     pub(super) fit_report: Option<FitReport>,
     pub(super) sound: Option<SoundPower>,
@@ -122,6 +133,12 @@ impl ScenarioOutput {
     /// The equivalent roughness of the non-linear force spectrum, when asked for.
     pub fn equivalent_roughness(&self) -> Option<&BandSpectrum> {
         self.equivalent_roughness.as_ref()
+    }
+    /// The equivalent roughness on wavelength bands (`λ = V/f`, the same levels), when asked
+    /// for and not silent: as engineers read roughness, and as a scenario's `roughness_csv`
+    /// reads it back ([`RoughnessSpectrum::from_frequency_bands`]).
+    pub fn equivalent_roughness_by_wavelength(&self) -> Option<&RoughnessSpectrum> {
+        self.equivalent_roughness_wavelength.as_ref()
     }
     /// The advisor's verdict, when asked for.
     pub fn advice(&self) -> Option<&Advice> {
@@ -272,8 +289,10 @@ impl WheelSetOutput {
         }
         all
     }
-    /// The time history as CSV: `time_s` and each wheel's contact force,
-    /// `wheel_0_force_n,wheel_1_force_n,…` (numbers that read back exactly).
+    /// The time history as CSV: `time_s` (from the start of the record) and each wheel's
+    /// contact force, `wheel_0_force_n,wheel_1_force_n,…`, then `run_time_s` (from the start
+    /// of the run, settling included: the time of the excitation's `arrival_s`); numbers that
+    /// read back exactly.
     pub fn time_history_csv(&self) -> String {
         use std::fmt::Write;
         let r = &self.run;
@@ -281,13 +300,14 @@ impl WheelSetOutput {
         for i in 0..r.contact_count() {
             let _ = write!(s, ",wheel_{i}_force_n");
         }
-        s.push('\n');
+        s.push_str(",run_time_s\n");
         for k in 0..r.recorded_samples() as usize {
-            let _ = write!(s, "{:e}", r.start_time_s() + k as f64 / r.sample_rate_hz());
+            let t = k as f64 / r.sample_rate_hz();
+            let _ = write!(s, "{t:e}");
             for wheel in r {
                 let _ = write!(s, ",{:e}", wheel.force_n()[k]);
             }
-            s.push('\n');
+            let _ = writeln!(s, ",{:e}", r.start_time_s() + t);
         }
         s
     }
@@ -390,7 +410,7 @@ impl LateralOutput {
         use std::fmt::Write;
         let r = &self.run;
         let mut s = String::from(
-            "time_s,vertical_force_n,lateral_force_n,compression_m,wheel_lateral_m,rail_lateral_m\n",
+            "time_s,vertical_force_n,lateral_force_n,compression_m,wheel_lateral_m,rail_lateral_m,run_time_s\n",
         );
         let (fy, wy, ry) = (
             r.lateral_force_n().unwrap_or_default(),
@@ -400,13 +420,14 @@ impl LateralOutput {
         for k in 0..r.len().min(fy.len()) {
             let _ = writeln!(
                 s,
-                "{:e},{:e},{:e},{:e},{:e},{:e}",
-                r.start_time_s() + k as f64 / r.sample_rate_hz(),
+                "{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+                k as f64 / r.sample_rate_hz(),
                 r.force_n()[k],
                 fy[k],
                 r.compression_m()[k],
                 wy[k],
-                ry[k]
+                ry[k],
+                r.time_s(k)
             );
         }
         s

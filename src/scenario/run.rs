@@ -89,7 +89,9 @@ impl Scenario {
         }
         let linear = self.linear_outputs(track, &contact, &built, &simulation, &lines)?;
         let sound = linear.sound;
-        let record_s = simulation.len() as f64 / fs;
+        if let Some(spec) = &s.outputs.sound {
+            diagnostics.extend(self.filter_diagnostic(spec.filter));
+        }
         let force_interval = self.force_interval(&lines.spectrum, simulation.len())?;
         let linearised_force_spectrum = match (&linear.force_spectrum, s.linearise_contact) {
             (Some(_), true) => Some(lines.spectrum.clone()),
@@ -107,37 +109,60 @@ impl Scenario {
                 force_interval.as_ref(),
             )
         });
-        let summary = Summary {
-            peak_force_n: simulation.peak_force_n(),
-            min_force_n: simulation.min_force_n(),
-            contact_loss_fraction: simulation.contact_loss_fraction(),
+        let summary = self.summary(
+            &simulation,
+            lines.spectrum,
             force_interval,
-            force_spectrum: lines.spectrum,
-            // silence (−∞) is no level: the summary and the sweep rows stay finite
-            lwa_db: sound
-                .as_ref()
-                .map(SoundPower::lwa_db)
-                .filter(|l| l.is_finite()),
-            // silence has no energy level, as it has no L_WA
-            sound_energy_a_db: sound
-                .as_ref()
-                .filter(|p| p.lwa_db().is_finite())
-                .map(|p| p.energy_level_a_db(record_s))
-                .transpose()?,
-            lwa_interval: self.lwa_interval(sound.as_ref(), simulation.len())?,
-            record_s,
+            sound.as_ref(),
             diagnostics,
-        };
+        )?;
         Ok(ScenarioOutput {
             simulation,
             summary,
             linear_force_spectrum: linear.force_spectrum,
             linearised_force_spectrum,
             comparison,
+            equivalent_roughness_wavelength: match &linear.equivalent_roughness {
+                Some(r) if r.mean_squares().iter().any(|m| *m > 0.0) => Some(
+                    RoughnessSpectrum::from_frequency_bands(r, s.speed_m_per_s)
+                        .map_err(|e| e.within("outputs.equivalent_roughness"))?,
+                ),
+                _ => None,
+            },
             equivalent_roughness: linear.equivalent_roughness,
             advice: linear.advice,
             fit_report: if s.outputs.fit_report { report } else { None },
             sound,
+        })
+    }
+
+    /// The summary of a single-wheel run.
+    fn summary(
+        &self,
+        simulation: &Simulation,
+        force_spectrum: BandSpectrum,
+        force_interval: Option<BandIntervals>,
+        sound: Option<&SoundPower>,
+        diagnostics: Vec<Diagnostic>,
+    ) -> Result<Summary> {
+        let record_s = simulation.len() as f64 / self.s.settings.sample_rate_hz();
+        Ok(Summary {
+            peak_force_n: simulation.peak_force_n(),
+            min_force_n: simulation.min_force_n(),
+            contact_loss_fraction: simulation.contact_loss_fraction(),
+            force_interval,
+            force_spectrum,
+            // silence (−∞) is no level: the summary and the sweep rows stay finite
+            lwa_db: sound.map(SoundPower::lwa_db).filter(|l| l.is_finite()),
+            // silence has no energy level, as it has no L_WA
+            sound_energy_a_db: sound
+                .filter(|p| p.lwa_db().is_finite())
+                .map(|p| p.energy_level_a_db(record_s))
+                .transpose()?,
+            lwa_interval: self.lwa_interval(sound, simulation.len())?,
+            contact_filter: self.s.outputs.sound.as_ref().map(|p| p.filter),
+            record_s,
+            diagnostics,
         })
     }
 
@@ -188,6 +213,34 @@ impl Scenario {
         BandEstimate::new(p.total().clone(), dof)?.a_weighted_interval(self.s.outputs.confidence)
     }
 
+    /// The warning the scenario's contact filter calls for: none on a user's random roughness
+    /// or measured profile (the paper's cases are filtered already), a frequency-domain one on
+    /// a flat or a joint.
+    fn filter_diagnostic(&self, filter: FilterConfig) -> Option<Diagnostic> {
+        let none = matches!(filter, FilterConfig::None);
+        match &self.s.excitation {
+            ExcitationConfig::Roughness { .. }
+            | ExcitationConfig::RoughnessCsv { .. }
+            | ExcitationConfig::MeasuredProfile { .. }
+                if none =>
+            {
+                let v = self.s.speed_m_per_s;
+                Some(Diagnostic::NoContactFilter {
+                    speed_m_per_s: v,
+                    from_hz: v / 0.01,
+                })
+            }
+            ExcitationConfig::Flat { .. }
+            | ExcitationConfig::MeasuredFlat { .. }
+            | ExcitationConfig::Joint { .. }
+                if !none =>
+            {
+                Some(Diagnostic::FrequencyFilterOnImpact)
+            }
+            _ => None,
+        }
+    }
+
     /// The contact law of the run: the scenario's, or its tangent at the preload when the
     /// scenario asks for the linearised contact.
     fn contact_law(&self) -> Result<AnyContact> {
@@ -221,6 +274,7 @@ impl Scenario {
                 lwa_db: None,
                 sound_energy_a_db: None,
                 lwa_interval: None,
+                contact_filter: None,
                 record_s: wheel.len() as f64 / fs,
                 diagnostics,
             });

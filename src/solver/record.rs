@@ -446,6 +446,11 @@ impl Simulation {
     pub fn time_s(&self, i: usize) -> f64 {
         self.start_time_s + i as f64 / self.summary.sample_rate_hz
     }
+    /// The time of sample `i` from the start of the record, s (`i / f_s`; [`Simulation::time_s`]
+    /// counts from the start of the run, settling included).
+    pub fn record_time_s(&self, i: usize) -> f64 {
+        i as f64 / self.summary.sample_rate_hz
+    }
     /// The sample times, s.
     pub fn times_s(&self) -> impl ExactSizeIterator<Item = f64> + '_ {
         (0..self.len()).map(|i| self.time_s(i))

@@ -81,7 +81,10 @@ fn run_writes_every_wheel_of_a_bogie() {
         .unwrap();
     let history = std::fs::read_to_string(dir.join("time_history.csv")).unwrap();
     let mut lines = history.lines();
-    assert_eq!(lines.next(), Some("time_s,wheel_0_force_n,wheel_1_force_n"));
+    assert_eq!(
+        lines.next(),
+        Some("time_s,wheel_0_force_n,wheel_1_force_n,run_time_s")
+    );
     assert_eq!(lines.count(), lib.run().recorded_samples() as usize);
     let row: Vec<f64> = history
         .lines()
@@ -90,8 +93,10 @@ fn run_writes_every_wheel_of_a_bogie() {
         .split(',')
         .map(|c| c.parse().unwrap())
         .collect();
+    assert_eq!(row[0], 899.0 / lib.run().sample_rate_hz());
     assert_eq!(row[1], lib.run()[0].force_n()[899]);
     assert_eq!(row[2], lib.run()[1].force_n()[899]);
+    assert_eq!(row[3], lib.run()[0].time_s(899));
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     for i in 0..2 {
@@ -471,9 +476,14 @@ fn run_writes_every_output_and_the_warnings() {
         );
     }
     let sound = std::fs::read_to_string(out_dir.join("sound_power.csv")).unwrap();
+    // the contact filter applied is stated first
     assert_eq!(
         sound,
-        wheelrail::csv::sound_power_to_csv(lib.sound().unwrap())
+        format!(
+            "# contact filter: {}\n{}",
+            serde_json::to_string(&lib.summary().contact_filter().unwrap()).unwrap(),
+            wheelrail::csv::sound_power_to_csv(lib.sound().unwrap())
+        )
     );
     assert!(!out_dir.join("time_history.csv").exists());
     let advice: serde_json::Value =

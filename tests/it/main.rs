@@ -23,6 +23,7 @@ mod mattress;
 mod measured_roughness;
 mod multiple_wheels;
 mod one_solver;
+mod outputs;
 mod properties;
 mod scenario;
 mod scenario_studies;

@@ -473,15 +473,16 @@ fn one_wheel_set_is_the_single_wheel_run() {
     // the time history's rows are the samples
     let csv = set.time_history_csv();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("time_s,wheel_0_force_n"));
+    assert_eq!(lines.next(), Some("time_s,wheel_0_force_n,run_time_s"));
     let row: Vec<f64> = lines
         .nth(7)
         .unwrap()
         .split(',')
         .map(|c| c.parse().unwrap())
         .collect();
-    assert_eq!(row[0], single.simulation().time_s(7));
+    assert_eq!(row[0], single.simulation().record_time_s(7));
     assert_eq!(row[1], single.simulation().force_n()[7]);
+    assert_eq!(row[2], single.simulation().time_s(7));
 }
 
 /// On a smooth rail the only excitation is the wheel passing the sleepers: the force spectrum's
@@ -921,7 +922,7 @@ fn coupled_offset_contact_has_a_creep_force_that_vanishes_without_contact() {
     assert_eq!(
         lines.next(),
         Some(
-            "time_s,vertical_force_n,lateral_force_n,compression_m,wheel_lateral_m,rail_lateral_m"
+            "time_s,vertical_force_n,lateral_force_n,compression_m,wheel_lateral_m,rail_lateral_m,run_time_s"
         )
     );
     let row: Vec<f64> = lines
@@ -930,7 +931,9 @@ fn coupled_offset_contact_has_a_creep_force_that_vanishes_without_contact() {
         .split(',')
         .map(|c| c.parse().unwrap())
         .collect();
-    assert_eq!(row[0], r.start_time_s() + 2000.0 / r.sample_rate_hz());
+    // from the start of the record; the run's clock last
+    assert_eq!(row[0], 2000.0 / r.sample_rate_hz());
+    assert_eq!(row[6], r.start_time_s() + 2000.0 / r.sample_rate_hz());
     assert_eq!(row[1], fz[2000]);
     assert_eq!(row[2], fy[2000]);
     assert_eq!(row[3], r.compression_m()[2000]);
@@ -1031,7 +1034,12 @@ fn one_path_for_every_configuration() {
     let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(
         names,
-        ["time_history.csv", "summary.json", "force_bands.csv"]
+        [
+            "time_history.csv",
+            "summary.json",
+            "force_bands.csv",
+            "loss_episodes.csv"
+        ]
     );
     assert_eq!(
         files[1].1,
