@@ -370,4 +370,10 @@ impl Excitation for AnyExcitation {
             AnyExcitation::Profile(e) => e.displacement_m(t_s),
         }
     }
+    fn end_time_s(&self) -> Option<f64> {
+        match self {
+            AnyExcitation::Profile(e) => Excitation::end_time_s(e),
+            _ => None,
+        }
+    }
 }

@@ -250,6 +250,36 @@ pub fn profile_excitation(
     out
 }
 
+/// Checks any excitation against a run: [`Diagnostic::ExcitationShorterThanRun`] when its
+/// record ([`Excitation::end_time_s`](crate::excitation::Excitation::end_time_s)) ends before
+/// the run does.
+///
+/// ```
+/// use wheelrail::defect::{Passage, WheelFlat};
+/// use wheelrail::diagnostics::{excitation_end, Diagnostic};
+/// use wheelrail::solver::RunSettings;
+/// let pass = Passage::builder().speed_m_per_s(20.0).build()?; // 0.1 s of input
+/// let flat = WheelFlat::builder().depth_m(1e-3).wheel_radius_m(0.46).build()?.excitation(&pass)?;
+/// let run = RunSettings::builder().preload_n(1e5).sample_rate_hz(20_000.0).duration_s(0.5).build()?;
+/// assert!(matches!(excitation_end(&flat, &run)[..], [Diagnostic::ExcitationShorterThanRun { .. }]));
+/// # Ok::<(), wheelrail::Error>(())
+/// ```
+pub fn excitation_end<E: crate::excitation::Excitation + ?Sized>(
+    excitation: &E,
+    settings: &RunSettings,
+) -> Vec<Diagnostic> {
+    let run_end_s = settings.settle_s() + settings.duration_s();
+    match excitation.end_time_s() {
+        Some(end) if end < run_end_s * (1.0 - 1e-12) => {
+            vec![Diagnostic::ExcitationShorterThanRun {
+                excitation_end_s: end,
+                run_end_s,
+            }]
+        }
+        _ => Vec::new(),
+    }
+}
+
 /// Checks a periodic history against a run: it repeats if shorter.
 pub fn history_excitation(history: &RoughnessHistory, settings: &RunSettings) -> Vec<Diagnostic> {
     let run_end_s = settings.settle_s() + settings.duration_s();

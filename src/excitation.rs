@@ -14,17 +14,31 @@ use crate::roughness::RoughnessHistory;
 pub trait Excitation: Send + Sync {
     /// `r(t)` at time `t_s`, m.
     fn displacement_m(&self, t_s: f64) -> f64;
+
+    /// When the excitation's own record ends, s from the start of the run, if it has one: a
+    /// profile keeps its last value beyond it (a flat's [`Passage`](crate::defect::Passage)
+    /// shorter than the run gives fewer impacts than the run's revolutions). Provided: `None`
+    /// (defined for all time). Checked by [`diagnostics::excitation_end`](crate::diagnostics::excitation_end).
+    fn end_time_s(&self) -> Option<f64> {
+        None
+    }
 }
 
 impl<E: Excitation + ?Sized> Excitation for &E {
     fn displacement_m(&self, t_s: f64) -> f64 {
         (**self).displacement_m(t_s)
     }
+    fn end_time_s(&self) -> Option<f64> {
+        (**self).end_time_s()
+    }
 }
 
 impl<E: Excitation + ?Sized> Excitation for Box<E> {
     fn displacement_m(&self, t_s: f64) -> f64 {
         (**self).displacement_m(t_s)
+    }
+    fn end_time_s(&self) -> Option<f64> {
+        (**self).end_time_s()
     }
 }
 
@@ -314,6 +328,9 @@ impl Excitation for ProfileAtSpeed {
     fn displacement_m(&self, t_s: f64) -> f64 {
         self.profile
             .value_at(self.position_at_zero_m + self.speed_m_per_s * t_s)
+    }
+    fn end_time_s(&self) -> Option<f64> {
+        Some(ProfileAtSpeed::end_time_s(self))
     }
 }
 

@@ -311,13 +311,11 @@ where
         bands,
     )?;
     let force = lines.spectrum;
-    let diagnostics = [
-        crate::diagnostics::sampled_peak(history.force_n(), fs, w),
-        crate::diagnostics::undecayed_end(history.force_n(), fs, w),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
+    let diagnostics = crate::diagnostics::excitation_end(excitation, settings)
+        .into_iter()
+        .chain(crate::diagnostics::sampled_peak(history.force_n(), fs, w))
+        .chain(crate::diagnostics::undecayed_end(history.force_n(), fs, w))
+        .collect();
     Ok(ImpactNoise {
         summary: *history.summary(),
         force,

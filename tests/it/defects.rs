@@ -542,3 +542,56 @@ fn an_impact_cut_by_the_record_end_is_reported() -> wheelrail::Result<()> {
     assert!(noise(0.002)?.sound_energy_a_db()? > e0 + 2.0);
     Ok(())
 }
+
+/// Issue 25 item 5: a passage shorter than the run is said, by the library's impact chain as
+/// by the scenarios: the joint's input here ends 40 ms before the run does.
+#[test]
+fn an_impact_whose_input_ends_before_the_run_is_warned() -> wheelrail::Result<()> {
+    use wheelrail::diagnostics::Diagnostic;
+    use wheelrail::radiation::{NoiseModel, Radiation};
+    let v = 50.0 / 3.6;
+    let joint = RailJoint::builder().gap_m(7e-3).step_up_m(1e-3).build()?;
+    let simple = InteractionSolver::new(
+        MassSpringWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+    );
+    let (modal, track) = (
+        presets::modal_wheel(),
+        wheelrail::track::TimoshenkoTrack::standard(),
+    );
+    let model = NoiseModel::new(&modal, &track, &presets::hertz(), W, Radiation::reference())?;
+    let run = |input_s: f64| -> wheelrail::Result<Vec<Diagnostic>> {
+        let pass = Passage::builder()
+            .speed_m_per_s(v)
+            .arrival_s(0.03)
+            .duration_s(input_s)
+            .spacing_m(5e-5)
+            .build()?;
+        let exc = joint.excitation(&pass, presets::WHEEL_RADIUS_M)?;
+        Ok(wheelrail::hybrid::impact_noise(
+            &simple,
+            &exc,
+            &settled(W, 40_960.0, 0.1, 0.02),
+            &model,
+            v,
+            wheelrail::spectrum::BandSet::rolling_noise(),
+            &mut wheelrail::observe::Quiet,
+        )?
+        .diagnostics()
+        .to_vec())
+    };
+    let short = run(0.08)?;
+    assert!(
+        short
+            .iter()
+            .any(|d| matches!(d, Diagnostic::ExcitationShorterThanRun { .. })),
+        "{short:?}"
+    );
+    let whole = run(0.13)?;
+    assert!(!whole
+        .iter()
+        .any(|d| matches!(d, Diagnostic::ExcitationShorterThanRun { .. })));
+    Ok(())
+}
