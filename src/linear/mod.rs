@@ -229,6 +229,104 @@ impl<'a> LinearCoupling<'a> {
         self.band_response(roughness, Reference::Force, |t| t.force_n_per_m)
     }
 
+    /// Eq. 3 for a record of a synthesis: the expected force band spectrum (dB re 1 N) of a
+    /// record of `record_samples` (taken from a steady response) of a roughness synthesised as
+    /// the crate does ([`Synthesis`](crate::roughness::Synthesis), `synthesis_samples` at
+    /// `sample_rate_hz`: each band's mean square shared equally among its lines strictly below
+    /// the Nyquist frequency). Each synthesis line `k` carries `|1/S(f_k)|² r²_i / M_i`; a
+    /// record shorter than the synthesis spreads it over its own lines `m` by the Fejér kernel
+    /// `(|D_N(f_k/f_s − m/N)|² + |D_N(f_k/f_s + m/N)|²) / N²` (rectangular window, random
+    /// phases), the leakage that moves energy across band edges. This, not the band average of
+    /// [`LinearCoupling::force_spectrum`], is what a linear time-domain run on that synthesis
+    /// gives on average: in bands of few lines, near a resonance, the two differ by a few
+    /// tenths of a dB. Bands whose record holds more than 64 lines take the band average of
+    /// the synthesis' lines (64 points uniform in frequency beyond 64 lines), their leakage a
+    /// fraction `~1/M` of their energy; the leakage into a band of fewer lines comes from the
+    /// synthesis' lines up to three bands either side.
+    ///
+    /// # Errors
+    /// As [`LinearCoupling::force_spectrum`]; fewer than 2 samples, a record longer than the
+    /// synthesis, or a non-positive sample rate.
+    pub fn force_spectrum_of_record(
+        &self,
+        roughness: &BandSpectrum,
+        synthesis_samples: usize,
+        record_samples: usize,
+        sample_rate_hz: f64,
+    ) -> Result<BandSpectrum> {
+        check_record_args(roughness, synthesis_samples, record_samples, sample_rate_hz)?;
+        let (ns, nr) = (synthesis_samples as f64, record_samples as f64);
+        let (dfs, dfr) = (sample_rate_hz / ns, sample_rate_hz / nr);
+        let bands = roughness.bands();
+        // the lines of a synthesis (k ≥ 1, below Nyquist) or of the record in band `index`
+        let lines_in = |index: i32, df: f64, k_end: u64| -> Vec<u64> {
+            let b = crate::spectrum::ThirdOctaveBand::at(index);
+            let first = ((b.lower_hz() / df).floor() as u64)
+                .saturating_sub(1)
+                .max(1);
+            let last = (b.upper_hz() / df).ceil() as u64 + 1;
+            (first..=last.min(k_end.saturating_sub(1)))
+                .filter(|&k| crate::spectrum::band_index_of(k as f64 * df) == index)
+                .collect()
+        };
+        let ks_end = synthesis_samples.div_ceil(2) as u64;
+        let kr_end = record_samples.div_ceil(2) as u64;
+        // each synthesis band's mean square per line (0 outside the roughness' bands)
+        let share = |index: i32| -> f64 {
+            bands
+                .position(crate::spectrum::ThirdOctaveBand::at(index))
+                .map_or(0.0, |p| {
+                    let m = lines_in(index, dfs, ks_end).len();
+                    if m == 0 {
+                        0.0
+                    } else {
+                        roughness.mean_squares()[p] / m as f64
+                    }
+                })
+        };
+        let g2 = |f: f64| -> Result<f64> {
+            Ok(self
+                .transfer(2.0 * std::f64::consts::PI * f)?
+                .force_n_per_m
+                .norm_sqr())
+        };
+        let mut ms = Vec::with_capacity(bands.len());
+        for (b, r2) in bands.bands().zip(roughness.mean_squares()) {
+            let record_lines = lines_in(b.index(), dfr, kr_end);
+            let own = lines_in(b.index(), dfs, ks_end);
+            if record_lines.len() > 64 || own.len() > 64 || synthesis_samples == record_samples {
+                // leakage negligible (or none): the band's own lines, as the synthesis shares them
+                let g = if own.is_empty() || *r2 == 0.0 {
+                    0.0
+                } else if own.len() > 64 {
+                    self.band_average(b, |t| t.force_n_per_m)?
+                } else {
+                    let mut sum = 0.0;
+                    for &k in &own {
+                        sum += g2(k as f64 * dfs)?;
+                    }
+                    sum / own.len() as f64
+                };
+                ms.push(r2 * g);
+                continue;
+            }
+            // the record's lines of this band receive every nearby synthesis line's energy
+            let mut total = 0.0;
+            for index in b.index() - 3..=b.index() + 3 {
+                let p = share(index);
+                if p == 0.0 {
+                    continue;
+                }
+                for k in lines_in(index, dfs, ks_end) {
+                    let fk = k as f64 * dfs;
+                    total += p * g2(fk)? * leakage(fk / sample_rate_hz, &record_lines, nr);
+                }
+            }
+            ms.push(total);
+        }
+        BandSpectrum::from_mean_squares(bands, ms, Reference::Force)
+    }
+
     /// One-third-octave spectrum of the wheel displacement (dB re 1 µm) for a roughness band
     /// spectrum.
     ///
@@ -294,6 +392,60 @@ pub(crate) fn check_displacement(s: &BandSpectrum) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// The checks of [`LinearCoupling::force_spectrum_of_record`]'s arguments.
+fn check_record_args(
+    roughness: &BandSpectrum,
+    synthesis_samples: usize,
+    record_samples: usize,
+    sample_rate_hz: f64,
+) -> Result<()> {
+    validate::positive("sample_rate_hz", sample_rate_hz)?;
+    for (name, n) in [
+        ("synthesis_samples", synthesis_samples),
+        ("record_samples", record_samples),
+    ] {
+        if n < 2 {
+            return Err(Error::param(name, n as f64, "must be at least 2"));
+        }
+    }
+    if record_samples > synthesis_samples {
+        return Err(Error::param(
+            "record_samples",
+            record_samples as f64,
+            format!("must not exceed synthesis_samples ({synthesis_samples})"),
+        ));
+    }
+    if roughness.reference() != Reference::Displacement {
+        return Err(Error::input(
+            "roughness",
+            "must be a displacement spectrum (dB re 1 µm)",
+        ));
+    }
+    Ok(())
+}
+
+/// The share of a line at `x = f/f_s` (unit mean square, random phase) that a record of `n`
+/// samples puts on its lines `record_lines`: Σ_m (|D_N(x − m/N)|² + |D_N(x + m/N)|²) / N².
+fn leakage(x: f64, record_lines: &[u64], n: f64) -> f64 {
+    record_lines
+        .iter()
+        .map(|&m| {
+            let y = m as f64 / n;
+            fejer(x - y, n) + fejer(x + y, n)
+        })
+        .sum()
+}
+
+/// The Fejér kernel `|D_N(x)|² / N² = sin²(π N x) / (N² sin²(π x))`, 1 at integer `x`.
+fn fejer(x: f64, n: f64) -> f64 {
+    let s = (std::f64::consts::PI * x).sin();
+    if s.abs() < 1e-12 {
+        1.0
+    } else {
+        ((std::f64::consts::PI * n * x).sin() / (n * s)).powi(2)
+    }
 }
 
 /// `(1/Δf) ∫_band h(f) df` by the midpoint rule on 64 points.

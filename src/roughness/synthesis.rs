@@ -386,7 +386,16 @@ impl RoughnessSpectrum {
         fft_scratch.resize(ifft.get_scratch_len(), Complex64::default());
         ifft.process_with_scratch(spectrum, &mut out, fft_scratch)
             .map_err(|e| Error::input("synthesis", e.to_string()))?;
-        RoughnessHistory::new(s.sample_rate_hz(), out)
+        // a history beyond ±1 m comes from the spectrum's levels, not from the samples asked for
+        RoughnessHistory::new(s.sample_rate_hz(), out).map_err(|e| match e.parameter() {
+            Some("samples") => Error::input(
+                "spectrum",
+                format!(
+                    "gives a roughness history the crate refuses ({e}): its levels are too high"
+                ),
+            ),
+            _ => e,
+        })
     }
 
     /// Synthesises a roughness *profile* r(x) along the running surface at spacing `dx_m` (m),

@@ -139,11 +139,12 @@ fn check_outputs(s: &ScenarioSpec) -> Result<()> {
         "recorded samples, which the scenario's spectra transform whole",
     )?;
     let o = &s.outputs;
-    if !(o.confidence > 0.0 && o.confidence < 1.0) {
+    // below one half an interval says little, and below 0.37 it may miss the estimate itself
+    if !(o.confidence >= 0.5 && o.confidence < 1.0) {
         return Err(Error::param(
             "outputs.confidence",
             o.confidence,
-            "must lie strictly between 0 and 1 (e.g. 0.9 for 90 %)",
+            "must lie in [0.5, 1) (e.g. 0.9 for 90 %)",
         ));
     }
     // the widest interval asked for must have an upper end for the fewest degrees of freedom

@@ -3,9 +3,14 @@
 
 use super::*;
 
-/// What one realisation of an ensemble keeps: its summary, its total sound power spectrum and
-/// eq. 3's force spectrum.
-type Realisation = (Summary, Option<BandSpectrum>, Option<BandSpectrum>);
+/// What one realisation of an ensemble keeps: its summary, its total sound power spectrum,
+/// eq. 3's force spectrum in band form and on the synthesis' lines.
+type Realisation = (
+    Summary,
+    Option<BandSpectrum>,
+    Option<BandSpectrum>,
+    Option<BandSpectrum>,
+);
 
 /// The outcome of [`Scenario::run_ensemble`]: one [`Summary`] per seed, and the statistics of
 /// the force (and sound power) band levels over the seeds ([`EnsembleBands`]: the mean
@@ -19,6 +24,8 @@ pub struct EnsembleOutput {
     force: EnsembleBands,
     #[serde(skip_serializing_if = "Option::is_none")]
     eq3_force_spectrum: Option<BandSpectrum>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    expected_force_spectrum: Option<BandSpectrum>,
     #[serde(skip_serializing_if = "Option::is_none")]
     sound_power: Option<EnsembleBands>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -44,10 +51,17 @@ impl EnsembleOutput {
     pub fn eq3_force_spectrum(&self) -> Option<&BandSpectrum> {
         self.eq3_force_spectrum.as_ref()
     }
-    /// Ensemble mean minus eq. 3 per band, with the ensemble's interval of the true difference
-    /// and whether it excludes 0 dB (with `outputs.linear`; `None` for a band empty in either).
+    /// Eq. 3 on the lines of the roughness synthesis: the expectation of every realisation's
+    /// record ([`ScenarioOutput::expected_force_spectrum`]), with `outputs.linear`.
+    pub fn expected_force_spectrum(&self) -> Option<&BandSpectrum> {
+        self.expected_force_spectrum.as_ref()
+    }
+    /// Ensemble mean minus its expectation (eq. 3 on the synthesis' lines) per band, with the
+    /// ensemble's interval of the true difference and whether it excludes 0 dB (with
+    /// `outputs.linear`; `None` for a band empty in either). A significant difference is the
+    /// non-linearity (or the time-domain model's discretisation), not scatter.
     pub fn versus_eq3(&self) -> Option<Vec<Option<BandDifference>>> {
-        let eq3 = self.eq3_force_spectrum.as_ref()?;
+        let eq3 = self.expected_force_spectrum.as_ref()?;
         let iv = self.force.intervals();
         let mean = self.force.mean();
         Some(
@@ -238,9 +252,15 @@ impl Scenario {
         let ScenarioOutput {
             summary,
             linear_force_spectrum,
+            expected_force_spectrum,
             ..
         } = o;
-        Ok((summary, sound, linear_force_spectrum))
+        Ok((
+            summary,
+            sound,
+            linear_force_spectrum,
+            expected_force_spectrum,
+        ))
     }
 
     /// The statistics of the realisations.
@@ -259,6 +279,7 @@ impl Scenario {
             .transpose()?;
         // eq. 3 comes from the roughness table, the same for every seed
         let eq3_force_spectrum = runs.first().and_then(|r| r.2.clone());
+        let expected_force_spectrum = runs.first().and_then(|r| r.3.clone());
         let diagnostics = runs
             .first()
             .map(|r| r.0.diagnostics.clone())
@@ -268,6 +289,7 @@ impl Scenario {
             summaries: runs.into_iter().map(|r| r.0).collect(),
             force,
             eq3_force_spectrum,
+            expected_force_spectrum,
             sound_power,
             lwa,
             diagnostics,

@@ -83,7 +83,7 @@ fn ensemble_bands(
     let mut s =
         format!("centre_hz,nominal_hz,mean_level_db_{re},level_std_db,low_db_{re},high_db_{re}");
     if eq3.is_some() {
-        s.push_str(",eq3_db_re_1n,versus_eq3_db,significant");
+        s.push_str(",eq3_lines_db_re_1n,versus_eq3_db,significant");
     }
     s.push('\n');
     let opt = |x: Option<f64>| {
@@ -120,7 +120,7 @@ fn ensemble_bands(
 
 /// An ensemble's force band statistics, with eq. 3 when it was computed.
 fn ensemble_force_bands(o: &EnsembleOutput) -> String {
-    let eq3 = o.eq3_force_spectrum().zip(o.versus_eq3());
+    let eq3 = o.expected_force_spectrum().zip(o.versus_eq3());
     ensemble_bands(o.force(), eq3)
 }
 

@@ -93,6 +93,7 @@ pub struct ScenarioOutput {
     pub(super) simulation: Simulation,
     pub(super) summary: Summary,
     pub(super) linear_force_spectrum: Option<BandSpectrum>,
+    pub(super) expected_force_spectrum: Option<BandSpectrum>,
     pub(super) linearised_force_spectrum: Option<BandSpectrum>,
     pub(super) comparison: Option<LinearComparison>,
     pub(super) equivalent_roughness: Option<BandSpectrum>,
@@ -118,6 +119,14 @@ impl ScenarioOutput {
     /// The linear prediction of the force spectrum (paper eq. 3), when asked for.
     pub fn linear_force_spectrum(&self) -> Option<&BandSpectrum> {
         self.linear_force_spectrum.as_ref()
+    }
+    /// Eq. 3 on the lines of the scenario's roughness synthesis
+    /// ([`LinearCoupling::force_spectrum_of_record`](crate::linear::LinearCoupling::force_spectrum_of_record)):
+    /// the expected force spectrum of the record, with `outputs.linear` and a synthesised
+    /// roughness. The band form ([`ScenarioOutput::linear_force_spectrum`]) differs from it by
+    /// up to a few tenths of a dB in bands of few lines.
+    pub fn expected_force_spectrum(&self) -> Option<&BandSpectrum> {
+        self.expected_force_spectrum.as_ref()
     }
     /// The force spectrum of the time-domain run with the contact linearised at the preload on
     /// the same excitation (with `outputs.linear` and `outputs.linearised_run`; the run itself
@@ -177,26 +186,27 @@ impl LinearComparison {
     }
 
     /// The comparison of a run's force spectrum with the linearised run and eq. 3 as CSV:
-    /// `centre_hz,nominal_hz,nonlinear_db_re_1n,linearised_run_db_re_1n,eq3_db_re_1n,
+    /// `centre_hz,nominal_hz,nonlinear_db_re_1n,linearised_run_db_re_1n,eq3_db_re_1n,eq3_lines_db_re_1n,
     /// nonlinearity_db,versus_eq3_db,versus_eq3_low_db,versus_eq3_high_db,significant` (empty
     /// fields where a level or an interval is not defined; `significant` is `true`/`false`, empty
     /// without an interval).
     pub fn to_csv(&self) -> String {
         use std::fmt::Write as _;
         let mut s = String::from(
-            "centre_hz,nominal_hz,nonlinear_db_re_1n,linearised_run_db_re_1n,eq3_db_re_1n,nonlinearity_db,versus_eq3_db,versus_eq3_low_db,versus_eq3_high_db,significant\n",
+            "centre_hz,nominal_hz,nonlinear_db_re_1n,linearised_run_db_re_1n,eq3_db_re_1n,eq3_lines_db_re_1n,nonlinearity_db,versus_eq3_db,versus_eq3_low_db,versus_eq3_high_db,significant\n",
         );
         let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:e}"));
         for b in self.bands() {
             let iv = b.versus_eq3;
             let _ = writeln!(
                 s,
-                "{:e},{},{},{},{},{},{},{},{},{}",
+                "{:e},{},{},{},{},{},{},{},{},{},{}",
                 b.center_hz,
                 b.nominal_hz,
                 opt(b.nonlinear_db_re_1n),
                 opt(b.linearised_run_db_re_1n),
                 opt(b.eq3_db_re_1n),
+                opt(b.eq3_lines_db_re_1n),
                 opt(b.nonlinearity_db),
                 opt(b.versus_eq3_db),
                 opt(iv.map(|d| d.low_db)),
@@ -220,14 +230,18 @@ pub struct ComparisonBand {
     pub nonlinear_db_re_1n: Option<f64>,
     /// The linearised run's level (`None` also when it was not run).
     pub linearised_run_db_re_1n: Option<f64>,
-    /// Eq. 3's level.
+    /// Eq. 3's level in band form (the band average of its transfer).
     pub eq3_db_re_1n: Option<f64>,
+    /// For a synthesised roughness, eq. 3 on the synthesis' lines: the record's expected level
+    /// ([`ScenarioOutput::expected_force_spectrum`]).
+    pub eq3_lines_db_re_1n: Option<f64>,
     /// Non-linear minus linearised run, dB: the effect of the non-linearity alone.
     pub nonlinearity_db: Option<f64>,
-    /// Non-linear minus eq. 3, dB.
+    /// Non-linear minus eq. 3, dB: minus `eq3_lines_db_re_1n` for a synthesised roughness
+    /// (its expectation), minus `eq3_db_re_1n` otherwise.
     pub versus_eq3_db: Option<f64>,
-    /// For a random record: the interval of the true difference to eq. 3 and whether it
-    /// excludes 0 dB.
+    /// For a random record: the interval of the true difference to its expectation and whether
+    /// it excludes 0 dB.
     pub versus_eq3: Option<BandDifference>,
 }
 

@@ -5,6 +5,8 @@ use super::*;
 /// What a single-wheel run's linear model gives, those outputs asked for.
 struct LinearOutputs {
     force_spectrum: Option<BandSpectrum>,
+    /// Eq. 3 on the synthesis' lines (a synthesised roughness): the record's expectation.
+    expected_force_spectrum: Option<BandSpectrum>,
     equivalent_roughness: Option<BandSpectrum>,
     advice: Option<Advice>,
     sound: Option<SoundPower>,
@@ -106,6 +108,7 @@ impl Scenario {
                 &lines.spectrum,
                 linearised_force_spectrum.as_ref(),
                 eq3,
+                linear.expected_force_spectrum.as_ref(),
                 force_interval.as_ref(),
             )
         });
@@ -120,6 +123,7 @@ impl Scenario {
             simulation,
             summary,
             linear_force_spectrum: linear.force_spectrum,
+            expected_force_spectrum: linear.expected_force_spectrum,
             linearised_force_spectrum,
             comparison,
             equivalent_roughness_wavelength: match &linear.equivalent_roughness {
@@ -185,6 +189,43 @@ impl Scenario {
             observer,
         )?;
         Ok(crate::hybrid::ForceLines::of(run.force_n(), fs, w, s.bands)?.spectrum)
+    }
+
+    /// Eq. 3 for the recorded window of the scenario's roughness synthesis `h` (`n` samples):
+    /// the record's expected force spectrum on the scenario's bands, the leakage into them
+    /// taken from three bands either side, which the synthesis holds too (from its first line
+    /// up to below the Nyquist frequency).
+    fn expected_force(
+        &self,
+        c: &LinearCoupling,
+        spectrum: &RoughnessSpectrum,
+        h: &crate::roughness::RoughnessHistory,
+        n: usize,
+    ) -> Result<BandSpectrum> {
+        let (fs, v, bands) = (
+            self.s.settings.sample_rate_hz(),
+            self.s.speed_m_per_s,
+            self.s.bands,
+        );
+        let ns = h.samples().len();
+        let lowest = crate::spectrum::band_index_of(fs / ns as f64);
+        let highest = crate::spectrum::band_index_of(0.5 * fs) - 1;
+        let wide = BandSet::from_indices(
+            (bands.first_index() - 3)
+                .max(lowest)
+                .min(bands.first_index()),
+            (bands.last_index() + 3)
+                .min(highest)
+                .max(bands.last_index()),
+        )?;
+        let r_wide = spectrum.to_frequency_bands(v, wide)?;
+        let expected = c.force_spectrum_of_record(&r_wide, ns, n.min(ns), fs)?;
+        let skip = (bands.first_index() - wide.first_index()) as usize;
+        BandSpectrum::from_mean_squares(
+            bands,
+            expected.mean_squares()[skip..skip + bands.len()].to_vec(),
+            Reference::Force,
+        )
     }
 
     /// The interval of a force spectrum of a record of `n` samples, for a synthesised
@@ -305,20 +346,24 @@ impl Scenario {
         } else {
             None
         };
-        let force_spectrum = match (&coupling, o.linear) {
-            (Some(c), true) => {
-                let r = match &built.spectrum {
-                    Some(sp) => sp.to_frequency_bands(v, bands)?,
-                    None => BandSpectrum::from_signal(
+        let (force_spectrum, expected_force_spectrum) = match (&coupling, o.linear) {
+            (Some(c), true) => match (&built.spectrum, &built.excitation) {
+                (Some(sp), AnyExcitation::History(h)) => {
+                    let r = sp.to_frequency_bands(v, bands)?;
+                    let expected = self.expected_force(c, sp, h, simulation.len())?;
+                    (Some(c.force_spectrum(&r)?), Some(expected))
+                }
+                _ => {
+                    let r = BandSpectrum::from_signal(
                         simulation.excitation_m(),
                         fs,
                         bands,
                         Reference::Displacement,
-                    )?,
-                };
-                Some(c.force_spectrum(&r)?)
-            }
-            _ => None,
+                    )?;
+                    (Some(c.force_spectrum(&r)?), None)
+                }
+            },
+            _ => (None, None),
         };
         let equivalent_roughness = match (&coupling, o.equivalent_roughness) {
             (Some(c), true) => Some(crate::hybrid::equivalent_roughness(&lines.spectrum, c)?),
@@ -338,6 +383,7 @@ impl Scenario {
         };
         Ok(LinearOutputs {
             force_spectrum,
+            expected_force_spectrum,
             equivalent_roughness,
             advice,
             sound,
@@ -648,12 +694,14 @@ fn level(ms: f64, reference: Reference) -> Option<f64> {
     (ms > 0.0).then(|| 10.0 * (ms / reference.reference_mean_square()).log10())
 }
 
-/// The comparison of a non-linear force spectrum with the linearised run and eq. 3.
+/// The comparison of a non-linear force spectrum with the linearised run and eq. 3 (in band
+/// form, and on the synthesis' lines: the expectation a random record is compared with).
 fn comparison(
     confidence: f64,
     nonlinear: &BandSpectrum,
     linearised: Option<&BandSpectrum>,
     eq3: &BandSpectrum,
+    expected: Option<&BandSpectrum>,
     interval: Option<&BandIntervals>,
 ) -> LinearComparison {
     let r = nonlinear.reference();
@@ -665,8 +713,10 @@ fn comparison(
             let nl = level(nonlinear.mean_squares()[i], r);
             let lin = linearised.and_then(|l| level(l.mean_squares()[i], r));
             let e3 = level(eq3.mean_squares()[i], r);
+            let lines = expected.and_then(|e| level(e.mean_squares()[i], r));
             let diff = |a: Option<f64>, b: Option<f64>| a.zip(b).map(|(a, b)| a - b);
-            let versus_eq3_db = diff(nl, e3);
+            // a random record against its expectation; any other against eq. 3
+            let versus_eq3_db = diff(nl, if expected.is_some() { lines } else { e3 });
             let versus_eq3 = versus_eq3_db.zip(interval).map(|(d, iv)| {
                 let (lo, hi) = (d + iv.low_offset_db()[i], d + iv.high_offset_db()[i]);
                 BandDifference {
@@ -684,6 +734,7 @@ fn comparison(
                 nonlinear_db_re_1n: nl,
                 linearised_run_db_re_1n: lin,
                 eq3_db_re_1n: e3,
+                eq3_lines_db_re_1n: lines,
                 nonlinearity_db: diff(nl, lin),
                 versus_eq3_db,
                 versus_eq3,

@@ -92,6 +92,24 @@ impl TryFrom<SweepSpec> for Sweep {
                 "the scenario's excitation has no seed (only a synthesised roughness has)",
             ));
         }
+        // an ensemble point at seed s runs s … s + N − 1: the points' seeds must not overlap,
+        // or their rows are not independent
+        if let Some(e) = s.scenario.s.ensemble {
+            let mut sorted = s.seeds.clone();
+            sorted.sort_unstable();
+            if let Some(w) = sorted
+                .windows(2)
+                .find(|w| w[1].wrapping_sub(w[0]) < e.seeds as u64)
+            {
+                return Err(Error::input(
+                    "seeds",
+                    format!(
+                        "seeds {} and {} are closer than the ensemble's {} seeds: the points would share realisations; space them by {} or more",
+                        w[0], w[1], e.seeds, e.seeds
+                    ),
+                ));
+            }
+        }
         let n = [s.speeds_m_per_s.len(), s.loads_n.len(), s.seeds.len()]
             .iter()
             .try_fold(1usize, |acc, k| acc.checked_mul((*k).max(1)))

@@ -54,24 +54,28 @@ fn ln_gamma(x: f64) -> f64 {
     0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
 }
 
-/// The regularised lower incomplete gamma function `P(a, x)`, `a > 0`, `x ≥ 0`.
-fn gamma_p(a: f64, x: f64) -> f64 {
+/// The regularised incomplete gamma functions `(P(a, x), Q(a, x))`, `a > 0`, `x ≥ 0`, each
+/// to full relative precision where it is the smaller (the series gives `P` below `x = a + 1`,
+/// the continued fraction `Q` above; the other is one minus it).
+fn gamma_pq(a: f64, x: f64) -> (f64, f64) {
     if x <= 0.0 {
-        return 0.0;
+        return (0.0, 1.0);
     }
     let log_prefactor = -x + a * x.ln() - ln_gamma(a);
     if x < a + 1.0 {
-        // series Σ xⁿ / (a (a+1) … (a+n))
+        // series Σ xⁿ / (a (a+1) … (a+n)): its terms fall once n exceeds x − a, within
+        // ~10 √a terms of it
         let (mut term, mut sum, mut ap) = (1.0 / a, 1.0 / a, a);
-        for _ in 0..100_000 {
+        for _ in 0..10_000_000 {
             ap += 1.0;
             term *= x / ap;
             sum += term;
-            if term.abs() < sum.abs() * 1e-16 {
+            if term.abs() < sum.abs() * 1e-17 {
                 break;
             }
         }
-        (sum.ln() + log_prefactor).exp().min(1.0)
+        let p = (sum.ln() + log_prefactor).exp().min(1.0);
+        (p, 1.0 - p)
     } else {
         // continued fraction for Q(a, x) (modified Lentz)
         let tiny = 1e-300;
@@ -97,7 +101,8 @@ fn gamma_p(a: f64, x: f64) -> f64 {
                 break;
             }
         }
-        (1.0 - (h.ln() + log_prefactor).exp()).max(0.0)
+        let q = (h.ln() + log_prefactor).exp().min(1.0);
+        (1.0 - q, q)
     }
 }
 
@@ -165,7 +170,7 @@ fn beta_fraction(a: f64, b: f64, x: f64) -> f64 {
 /// The root of the increasing function `cdf(x) = p` in `[low, high]` by bisection (to the
 /// resolution of `f64`).
 fn invert(cdf: impl Fn(f64) -> f64, p: f64, mut low: f64, mut high: f64) -> f64 {
-    for _ in 0..2000 {
+    for _ in 0..2200 {
         let mid = 0.5 * (low + high);
         if mid <= low || mid >= high {
             break;
@@ -199,8 +204,57 @@ fn check_quantile_args(probability: f64, degrees_of_freedom: f64) -> Result<()> 
     Ok(())
 }
 
+/// A quantile too far in a tail for `f64`.
+fn beyond(probability: f64, nu: f64) -> Error {
+    Error::param(
+        "probability",
+        probability,
+        format!("puts the quantile for {nu:e} degrees of freedom beyond the range of f64"),
+    )
+}
+
+/// The standard normal quantile of the upper-tail probability `q` (`0 < q ≤ 0.5`):
+/// `z ≥ 0` with `P(Z > z) = q`, from `χ²₁` (`P(χ²₁ > z²) = 2q`).
+fn normal_upper(q: f64) -> f64 {
+    chi_squared_tail(2.0 * q, 1.0, true).sqrt()
+}
+
+/// The χ² quantile of a lower (`upper == false`) or upper tail probability `q`, `0 < q < 1`
+/// checked by the caller; `0` when below the smallest positive `f64`.
+fn chi_squared_tail(q: f64, nu: f64, upper: bool) -> f64 {
+    let a = 0.5 * nu;
+    if nu > 1e6 {
+        // the series would need ~10 √(ν/2) terms at each step; Wilson–Hilferty about the
+        // normal quantile is exact to ~1e-10 relative from here on
+        let z = if q >= 0.5 {
+            -normal_upper(1.0 - q)
+        } else {
+            normal_upper(q)
+        };
+        let z = if upper { z } else { -z };
+        let k = 2.0 / (9.0 * nu);
+        return nu * (1.0 - k + z * k.sqrt()).powi(3);
+    }
+    if upper {
+        // Q(a, x/2) falls from 1: bracket by doubling
+        let mut high = nu + 10.0;
+        while gamma_pq(a, 0.5 * high).1 > q && high < 1e300 {
+            high *= 2.0;
+        }
+        // −Q rises: invert it on −q, each value to full relative precision
+        invert(|x| -gamma_pq(a, 0.5 * x).1, -q, 0.0, high)
+    } else {
+        let mut high = nu + 10.0;
+        while gamma_pq(a, 0.5 * high).0 < q && high < 1e300 {
+            high *= 2.0;
+        }
+        invert(|x| gamma_pq(a, 0.5 * x).0, q, 0.0, high)
+    }
+}
+
 /// The quantile `x` of the χ² distribution with `degrees_of_freedom` (`ν > 0`, not necessarily
-/// an integer): `P(χ²_ν ≤ x) = probability`.
+/// an integer): `P(χ²_ν ≤ x) = probability`. Each tail is inverted on its own probability, so
+/// that `1 − probability` loses nothing near 1.
 ///
 /// ```
 /// use wheelrail::spectrum::chi_squared_quantile;
@@ -211,60 +265,107 @@ fn check_quantile_args(probability: f64, degrees_of_freedom: f64) -> Result<()> 
 /// ```
 ///
 /// # Errors
-/// A probability outside `(0, 1)`; degrees of freedom not positive, not finite or above 1e12.
+/// A probability outside `(0, 1)`; degrees of freedom not positive, not finite or above 1e12;
+/// a quantile below the smallest positive `f64` (a tiny probability at a tiny `ν`).
 pub fn chi_squared_quantile(probability: f64, degrees_of_freedom: f64) -> Result<f64> {
     check_quantile_args(probability, degrees_of_freedom)?;
-    let (a, nu) = (0.5 * degrees_of_freedom, degrees_of_freedom);
-    // the quantile lies within ~40 standard deviations of the mean for any p representable
-    // away from 0 and 1 by more than 1e-300
-    let high = nu + 40.0 * (2.0 * nu).sqrt() + 800.0;
-    Ok(invert(|x| gamma_p(a, 0.5 * x), probability, 0.0, high))
+    let nu = degrees_of_freedom;
+    let x = if probability > 0.5 {
+        chi_squared_tail(1.0 - probability, nu, true)
+    } else {
+        chi_squared_tail(probability, nu, false)
+    };
+    // the smallest positive f64 still holds more than `probability` below it
+    if probability <= 0.5
+        && nu <= 1e6
+        && (x <= 0.0 || gamma_pq(0.5 * nu, 0.5 * x).0 > probability * (1.0 + 1e-9))
+    {
+        return Err(beyond(probability, nu));
+    }
+    if !x.is_finite() {
+        return Err(beyond(probability, nu));
+    }
+    Ok(x)
 }
 
 /// The quantile `t` of Student's t distribution with `degrees_of_freedom` (`ν > 0`):
-/// `P(T_ν ≤ t) = probability`.
+/// `P(T_ν ≤ t) = probability`. The centre (`|p − ½| < ¼`) is inverted on `P(|T| < t)`, the
+/// tails on their own probability, so that neither loses digits.
 ///
 /// ```
 /// use wheelrail::spectrum::student_t_quantile;
 /// assert!((student_t_quantile(0.95, 1.0)? - 6.3138).abs() < 1e-4);
 /// assert!((student_t_quantile(0.95, 9.0)? - 1.8331).abs() < 1e-4);
 /// assert!((student_t_quantile(0.05, 9.0)? + 1.8331).abs() < 1e-4);
+/// assert_eq!(student_t_quantile(0.5, 1e6)?, 0.0);
 /// # Ok::<(), wheelrail::Error>(())
 /// ```
 ///
 /// # Errors
-/// As [`chi_squared_quantile`].
+/// As [`chi_squared_quantile`]; a quantile beyond the range of `f64` (a tiny tail probability
+/// at a small `ν`).
 pub fn student_t_quantile(probability: f64, degrees_of_freedom: f64) -> Result<f64> {
     check_quantile_args(probability, degrees_of_freedom)?;
-    let nu = degrees_of_freedom;
-    let p = probability.max(1.0 - probability);
     let sign = if probability < 0.5 { -1.0 } else { 1.0 };
-    if nu > 1e5 {
+    // the tail beyond |t| and the distance from the median, both exact in f64
+    let q = if probability < 0.5 {
+        probability
+    } else {
+        1.0 - probability
+    };
+    let centre = (probability - 0.5).abs();
+    student_t_upper(q, centre, degrees_of_freedom)
+        .map(|t| sign * t)
+        .map_err(|_| beyond(probability, degrees_of_freedom))
+}
+
+/// `t ≥ 0` with `P(T_ν > t) = q` (`0 < q ≤ ½`, `centre = ½ − q` given exactly by the caller).
+fn student_t_upper(q: f64, centre: f64, nu: f64) -> Result<f64> {
+    if centre == 0.0 {
+        return Ok(0.0);
+    }
+    let t = if nu > 1e5 {
         // the incomplete beta function loses digits at such ν; the Cornish–Fisher expansion
-        // about the normal quantile z (from χ²₁) is exact to O(ν⁻³) there
-        let z = chi_squared_quantile(2.0 * p - 1.0, 1.0)?.sqrt();
-        let t = z
-            + (z.powi(3) + z) / (4.0 * nu)
-            + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * nu * nu);
-        return Ok(sign * t);
+        // about the normal quantile z is exact to O(ν⁻³) there
+        // near the median from P(|Z| < z) = 2 (p − ½) = P(χ²₁ < z²), which keeps its digits
+        let z = if centre < 0.25 {
+            chi_squared_tail(2.0 * centre, 1.0, false).sqrt()
+        } else {
+            normal_upper(q)
+        };
+        z + (z.powi(3) + z) / (4.0 * nu)
+            + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * nu * nu)
+    } else if centre < 0.25 {
+        // P(|T| < t) = I_y(1/2, ν/2), y = t² / (ν + t²)
+        let y = invert(|y| beta_i(0.5, 0.5 * nu, y), 2.0 * centre, 0.0, 1.0);
+        (nu * y / (1.0 - y)).sqrt()
+    } else {
+        // P(T > t) = I_x(ν/2, 1/2) / 2, x = ν / (ν + t²), increasing in x
+        let x = invert(|x| 0.5 * beta_i(0.5 * nu, 0.5, x), q, 0.0, 1.0);
+        if x <= 0.0 || 0.5 * beta_i(0.5 * nu, 0.5, x) > q * (1.0 + 1e-9) {
+            return Err(beyond(q, nu));
+        }
+        (nu * (1.0 - x) / x).sqrt()
+    };
+    if t.is_finite() {
+        Ok(t)
+    } else {
+        Err(beyond(q, nu))
     }
-    // P(T ≤ t) for t ≥ 0
-    let upper = |t: f64| 1.0 - 0.5 * beta_i(0.5 * nu, 0.5, nu / (nu + t * t));
-    // t grows as p^(−1/ν) near 1: bracket by doubling
-    let mut high = 1.0;
-    while upper(high) < p && high < 1e300 {
-        high *= 2.0;
-    }
-    let t = invert(upper, p, 0.0, high);
-    // beyond t² / ν ≈ 1e300 the distribution function is 1 in f64: no quantile is resolved
-    if upper(high) < p || !(t * t / nu < 1e290) {
-        return Err(Error::param(
-            "degrees_of_freedom",
-            nu,
-            format!("is so few that the {probability} quantile lies beyond the range of f64"),
-        ));
-    }
-    Ok(sign * t)
+}
+
+/// The Student-t half-width factor of a two-sided interval of confidence `c` with `ν` degrees
+/// of freedom, `t_{ν,(1+c)/2}`, without forming `(1 + c)/2` (which rounds to 1 near `c = 1`).
+fn student_t_two_sided(confidence: f64, nu: f64) -> Result<f64> {
+    let q = 0.5 * (1.0 - confidence);
+    check_quantile_args(q, nu)?;
+    student_t_upper(q, 0.5 * confidence, nu).map_err(|_| {
+        Error::param(
+            "confidence",
+            confidence,
+            format!("is too close to 1 for {nu:e} degrees of freedom: the interval is beyond f64"),
+        )
+    })
 }
 
 /// The check of a confidence level.
@@ -296,8 +397,11 @@ fn check_confidence(confidence: f64) -> Result<f64> {
 pub fn chi_squared_offsets_db(degrees_of_freedom: f64, confidence: f64) -> Result<(f64, f64)> {
     let c = check_confidence(confidence)?;
     let nu = degrees_of_freedom;
-    let hi = chi_squared_quantile(0.5 * (1.0 + c), nu)?;
-    let lo = chi_squared_quantile(0.5 * (1.0 - c), nu)?;
+    // both ends from the tail probability (1 − c)/2: (1 + c)/2 would round to 1 near c = 1
+    let q = 0.5 * (1.0 - c);
+    check_quantile_args(q, nu)?;
+    let hi = chi_squared_tail(q, nu, true);
+    let lo = chi_squared_tail(q, nu, false);
     // a very high confidence at ν ≤ 1 puts the lower quantile below the smallest normal number
     if lo <= 0.0 || !lo.is_normal() {
         return Err(Error::param(
@@ -635,7 +739,7 @@ impl LevelInterval {
         let n = powers.len() as f64;
         let m = powers.iter().map(|p| p / scale).sum::<f64>() / n;
         let v = powers.iter().map(|p| (p / scale - m).powi(2)).sum::<f64>() / (n - 1.0);
-        let half = student_t_quantile(0.5 * (1.0 + c), n - 1.0)? * v.sqrt() / n.sqrt();
+        let half = student_t_two_sided(c, n - 1.0)? * v.sqrt() / n.sqrt();
         let level = 10.0 * (m * scale / reference).log10();
         let low = if m > half {
             level + 10.0 * ((m - half) / m).log10()
@@ -852,7 +956,7 @@ impl EnsembleBands {
         }
         let bands = first.bands().len();
         let nf = n as f64;
-        let t = student_t_quantile(0.5 * (1.0 + c), nf - 1.0)?;
+        let t = student_t_two_sided(c, nf - 1.0)?;
         let mut mean_ms = Vec::with_capacity(bands);
         let mut std_db = Vec::with_capacity(bands);
         let mut low = Vec::with_capacity(bands);
@@ -933,7 +1037,7 @@ mod tests {
         assert!((ln_gamma(171.0) - (1..171).map(|k| (k as f64).ln()).sum::<f64>()).abs() < 1e-9);
         // P(1, x) = 1 − e^{−x}
         for x in [0.01, 0.5, 1.0, 3.0, 20.0] {
-            assert!((gamma_p(1.0, x) - (1.0 - (-x).exp())).abs() < 1e-14);
+            assert!((gamma_pq(1.0, x).0 - (1.0 - (-x).exp())).abs() < 1e-14);
         }
         // I_x(1, 1) = x; I_x(a, 1) = x^a
         for x in [0.1, 0.5, 0.9] {
@@ -973,6 +1077,38 @@ mod tests {
         let nu = 1e8;
         let q = chi_squared_quantile(0.95, nu).unwrap();
         assert!(((q - nu) / (2.0 * nu).sqrt() - 1.644_853_6).abs() < 1e-3);
+    }
+
+    #[test]
+    fn quantiles_hold_in_the_tails_and_at_the_centre() {
+        // references from mpmath at 50 digits (regularised incomplete beta, bisection)
+        for (p, nu, t) in [
+            (1e-17, 10.0, -128.495_091_458_892_74),
+            (1e-300, 1000.0, -54.291_388_553_051_743),
+            (0.500_000_1, 1e4, 2.506_690_941_121_116e-7),
+            (0.500_000_1, 1000.0, 2.507_255_009_933_877_4e-7),
+            (0.75, 7.5, 0.708_599_580_444_259_5),
+            (0.500_000_1, 1e6, 2.506_628_901_288_173_7e-7),
+            (1.0 - f64::EPSILON / 2.0, 1.0, 2_867_080_569_611_329.3),
+        ] {
+            let q = student_t_quantile(p, nu).unwrap();
+            assert!(((q - t) / t).abs() < 1e-9, "t({p}, {nu}) = {q}, not {t}");
+        }
+        // the median at any ν, and tails beyond f64 refused
+        for nu in [0.5, 1.0, 1e5, 2e5, 1e6, 1e12] {
+            assert_eq!(student_t_quantile(0.5, nu).unwrap(), 0.0);
+        }
+        assert!(student_t_quantile(1e-300, 1.0).is_err());
+        assert!(student_t_quantile(1e-300, 0.5).is_err());
+        assert!(chi_squared_quantile(0.5, 1e-300).is_err());
+        // χ² at ν = 1e12 against its Cornish–Fisher expansion ν + z√(2ν) + 2(z² − 1)/3
+        let (nu, z) = (1e12, -1.644_853_626_951_472_2);
+        let x = chi_squared_quantile(0.05, nu).unwrap();
+        let cf = nu + z * (2.0 * nu).sqrt() + 2.0 * (z * z - 1.0) / 3.0;
+        assert!((x - cf).abs() < 1.0, "{x} vs {cf}");
+        // a confidence whose (1 + c)/2 rounds to 1 still has its interval
+        let (lo, hi) = chi_squared_offsets_db(100.0, 1.0 - 1e-16).unwrap();
+        assert!(lo < 0.0 && hi > 0.0 && lo.is_finite() && hi.is_finite());
     }
 
     #[test]

@@ -452,3 +452,43 @@ fn a_sweep_of_ensembles_gives_each_point_its_ensemble() {
         i.low_db < one.summary().lwa_db().unwrap() && one.summary().lwa_db().unwrap() < i.high_db
     );
 }
+
+#[test]
+fn a_linear_ensemble_agrees_with_the_expectation_of_its_records() {
+    // The linearised model over 400 Gaussian seeds: its ensemble mean matches eq. 3 for the
+    // records (the synthesis' lines through the Fejér kernel of the record) within the time
+    // domain's discretisation (≈ 0.1 dB at 500 Hz at 16 kHz, O(1/f_s²)); the band form of
+    // eq. 3 misses by up to 0.35 dB near the track's resonance, which an ensemble would call
+    // significant.
+    use wheelrail::scenario::Scenario;
+    let json = roughness_scenario(
+        r#", "linearise_contact": true, "outputs": { "linear": true }, "ensemble": { "seeds": 400 }"#,
+    )
+    .replace("16384.0", "32768.0");
+    let o = Scenario::from_json(&json).unwrap().run_ensemble().unwrap();
+    let versus = o.versus_eq3().unwrap();
+    let band_form = o.eq3_force_spectrum().unwrap().levels_db();
+    let mut significant = 0;
+    let mut worst_band_form: f64 = 0.0;
+    for ((d, mean), eq3) in versus
+        .iter()
+        .zip(o.force().mean().levels_db())
+        .zip(&band_form)
+    {
+        let d = d.unwrap();
+        eprintln!(
+            "{:>6} Hz: ensemble − expectation {:+.3} dB [{:+.3}, {:+.3}], ensemble − band eq. 3 {:+.3} dB",
+            d.nominal_hz,
+            d.difference_db,
+            d.low_db,
+            d.high_db,
+            mean - eq3
+        );
+        assert!(d.difference_db.abs() < 0.12, "{d:?}");
+        significant += usize::from(d.significant);
+        worst_band_form = worst_band_form.max((mean - eq3).abs());
+    }
+    // a 90 % interval misses 10 % of the time: 1.6 of 16 bands on average
+    assert!(significant <= 4, "{significant} significant bands");
+    eprintln!("largest ensemble − band-form eq. 3: {worst_band_form:.3} dB");
+}
