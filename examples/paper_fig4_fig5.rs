@@ -82,6 +82,12 @@ fn main() -> Result<()> {
         row.extend(r.difference_db().iter().copied());
         rows.push(row);
     }
+    println!(
+        "advisor: LA = linear adequate (r/d0 < 1/3, contact loss improbable), M = marginal \
+         (1/3 ≤ r/d0 ≤ 1/2 or loss not improbable), NLR = non-linear required (r/d0 > 1/2); \
+         P_loss = its probability of contact loss; mean|ΔL| = mean |non-linear − linear| over \
+         the bands, spread = its scatter over the seeds"
+    );
     println!("advisor verdict (linear within 1 dB or not) agrees with the time-domain result in {agree} of {} cases", results.len());
     let mut header: Vec<String> = [
         "case_rms_um",

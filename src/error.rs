@@ -50,6 +50,22 @@ pub(crate) fn readable(x: f64) -> String {
     }
 }
 
+/// A bound of a range as a short text: [`readable`], and at most five significant digits
+/// beyond that (`2.2251e-308` for `f64::MIN_POSITIVE`, not all 17).
+pub(crate) fn bound(x: f64) -> String {
+    let s = readable(x);
+    if s.len() <= 12 {
+        return s;
+    }
+    let e = format!("{x:.4e}");
+    match e.split_once('e') {
+        Some((m, exp)) if m.contains('.') => {
+            format!("{}e{exp}", m.trim_end_matches('0').trim_end_matches('.'))
+        }
+        _ => e,
+    }
+}
+
 /// Convenient alias used throughout the crate.
 pub type Result<T> = std::result::Result<T, Error>;
 
@@ -294,7 +310,11 @@ pub mod validate {
             Err(Error::param(
                 name,
                 value,
-                format!("must lie in [{low:e}, {high:e}]"),
+                format!(
+                    "must lie in [{}, {}]",
+                    super::bound(low),
+                    super::bound(high)
+                ),
             ))
         }
     }
@@ -349,8 +369,18 @@ pub mod validate {
 
 #[cfg(test)]
 mod tests {
+    use super::bound;
     use super::validate::*;
     use super::Error;
+
+    #[test]
+    fn bounds_are_short() {
+        assert_eq!(bound(f64::MIN_POSITIVE), "2.2251e-308");
+        assert_eq!(bound(1e-6), "1e-6");
+        assert_eq!(bound(0.25), "0.25");
+        assert_eq!(bound(1e8), "1e8");
+        assert_eq!(bound(1.0 / 3.0), "3.3333e-1");
+    }
 
     #[test]
     fn validators_name_the_parameter() {
