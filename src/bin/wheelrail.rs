@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 use wheelrail::fit::FitOptions;
-use wheelrail::observe::{Observer, Progress, SweepObserver};
+use wheelrail::observe::{Observer, Progress, Stage, SweepObserver};
 use wheelrail::roughness::{ProfileAnalysis, ProfileAnalysisSpec, ISO3095_LONGEST_M};
 use wheelrail::scenario::{AnyOutput, Scenario, Sweep, SweepRow};
 use wheelrail::track::TimoshenkoTrack;
@@ -213,6 +213,10 @@ struct RunBar {
     limit: Option<(Instant, f64)>,
     /// Whether the limit stopped the run.
     stopped: bool,
+    /// The last report's stage and count, and the runs seen (a scenario may run twice: the
+    /// linearised contact after the non-linear one), so that each run's bar is named.
+    last: Option<(Stage, u64)>,
+    runs: u32,
 }
 
 impl RunBar {
@@ -234,6 +238,8 @@ impl RunBar {
             bar: bar(0, "run"),
             limit: time_limit_s.map(|t| (Instant::now(), t)),
             stopped: false,
+            last: None,
+            runs: 1,
         })
     }
 
@@ -273,9 +279,24 @@ impl RunBar {
 
 impl Observer for RunBar {
     fn observe(&mut self, p: &Progress<'_>) -> ControlFlow<()> {
+        // a count that falls within a stage, or settling after recording, starts another run:
+        // its bar is named, so that no bar seems to run backwards
+        let (stage, done) = (p.stage(), p.done());
+        if let Some((last, n)) = self.last {
+            let restart = (stage == last && done < n)
+                || (stage == Stage::Settling && last == Stage::Recording);
+            if restart {
+                self.runs += 1;
+            }
+        }
+        self.last = Some((stage, done));
         self.bar.set_length(p.total());
-        self.bar.set_position(p.done());
-        self.bar.set_message(format!("{:?}", p.stage()));
+        self.bar.set_position(done);
+        self.bar.set_message(match (self.runs, stage) {
+            (1, s) => format!("{s:?}"),
+            (2, s @ (Stage::Settling | Stage::Recording)) => format!("linearised run: {s:?}"),
+            (k, s) => format!("run {k}: {s:?}"),
+        });
         match self.limit {
             Some((start, t)) if start.elapsed().as_secs_f64() > t => {
                 self.stopped = true;
@@ -287,10 +308,14 @@ impl Observer for RunBar {
 }
 
 /// The realisations of an ensemble on a run's bar, from any thread, stopped at its time limit.
-struct EnsembleBar<'a>(std::sync::Mutex<&'a mut RunBar>);
+struct EnsembleBar<'a>(
+    std::sync::Mutex<&'a mut RunBar>,
+    std::sync::atomic::AtomicUsize,
+);
 
 impl SweepObserver for EnsembleBar<'_> {
     fn point_done(&self, _index: usize, done: usize, _total: usize) -> ControlFlow<()> {
+        self.1.fetch_max(done, std::sync::atomic::Ordering::Relaxed);
         let mut bar = self.0.lock().unwrap_or_else(|e| e.into_inner());
         bar.bar.set_position(done as u64);
         bar.over_limit()
@@ -369,10 +394,26 @@ fn run_scenario(
         Some(e) => {
             progress.bar.set_length(e.seeds as u64);
             progress.bar.set_message("ensemble");
-            let r = s
-                .run_ensemble_observed(&EnsembleBar(std::sync::Mutex::new(&mut progress)))
-                .map(|o| s.ensemble_run(o));
-            progress.finish(r)?
+            let pool = EnsembleBar(
+                std::sync::Mutex::new(&mut progress),
+                std::sync::atomic::AtomicUsize::new(0),
+            );
+            let r = s.run_ensemble_observed(&pool).map(|o| s.ensemble_run(o));
+            let finished = pool.1.into_inner();
+            match (r, time_limit_s) {
+                (Err(wheelrail::Error::Cancelled { .. }), Some(t)) if progress.stopped => {
+                    progress.bar.finish_and_clear();
+                    return Err(Failure(
+                        1,
+                        format!(
+                            "error: stopped at the time limit of {} s (--time-limit-s) with {finished} of {} realisations finished; nothing written",
+                            readable(t),
+                            e.seeds
+                        ),
+                    ));
+                }
+                (r, _) => progress.finish(r)?,
+            }
         }
         None => {
             let o = s.run_any_observed(&mut progress);

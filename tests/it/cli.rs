@@ -822,4 +822,25 @@ fn run_with_seeds_writes_the_ensemble_the_library_computes() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("ensemble.seeds"));
     assert!(!bad.join("o").exists());
+    // a time limit stops an ensemble and says how far it got
+    let out = bin()
+        .args([
+            "run",
+            scenario,
+            "--seeds",
+            "100000",
+            "--time-limit-s",
+            "0.5",
+            "--out",
+        ])
+        .arg(bad.join("o"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("of 100000 realisations finished"),
+        "{stderr}"
+    );
+    assert!(!bad.join("o").join("summary.json").exists());
 }
