@@ -72,15 +72,7 @@ impl EnsembleOutput {
                     let (m, e) = (mean.mean_squares()[i], eq3.mean_squares()[i]);
                     (m > 0.0 && e > 0.0).then(|| {
                         let d = 10.0 * (m.log10() - e.log10());
-                        let (lo, hi) = (d + iv.low_offset_db()[i], d + iv.high_offset_db()[i]);
-                        BandDifference {
-                            center_hz: b.center_hz(),
-                            nominal_hz: b.nominal_hz(),
-                            difference_db: d,
-                            low_db: lo,
-                            high_db: hi,
-                            significant: lo > 0.0 || hi < 0.0,
-                        }
+                        BandDifference::of(b, d, iv.low_offset_db()[i], iv.high_offset_db()[i])
                     })
                 })
                 .collect(),

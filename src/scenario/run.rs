@@ -718,15 +718,7 @@ fn comparison(
             // a random record against its expectation; any other against eq. 3
             let versus_eq3_db = diff(nl, if expected.is_some() { lines } else { e3 });
             let versus_eq3 = versus_eq3_db.zip(interval).map(|(d, iv)| {
-                let (lo, hi) = (d + iv.low_offset_db()[i], d + iv.high_offset_db()[i]);
-                BandDifference {
-                    center_hz: b.center_hz(),
-                    nominal_hz: b.nominal_hz(),
-                    difference_db: d,
-                    low_db: lo,
-                    high_db: hi,
-                    significant: lo > 0.0 || hi < 0.0,
-                }
+                BandDifference::of(b, d, iv.low_offset_db()[i], iv.high_offset_db()[i])
             });
             ComparisonBand {
                 center_hz: b.center_hz(),

@@ -86,16 +86,7 @@ fn gamma_pq(a: f64, x: f64) -> (f64, f64) {
         for i in 1..100_000 {
             let an = -(i as f64) * (i as f64 - a);
             b += 2.0;
-            d = an * d + b;
-            if d.abs() < tiny {
-                d = tiny;
-            }
-            c = b + an / c;
-            if c.abs() < tiny {
-                c = tiny;
-            }
-            d = 1.0 / d;
-            let delta = d * c;
+            let delta = lentz(&mut c, &mut d, an, b);
             h *= delta;
             if (delta - 1.0).abs() < 1e-16 {
                 break;
@@ -104,6 +95,22 @@ fn gamma_pq(a: f64, x: f64) -> (f64, f64) {
         let q = (h.ln() + log_prefactor).exp().min(1.0);
         (1.0 - q, q)
     }
+}
+
+/// One step of the modified Lentz algorithm for a continued fraction `b + a/(b + …)`: updates
+/// `c` and `d` and returns the factor `c d` of the convergent.
+fn lentz(c: &mut f64, d: &mut f64, a: f64, b: f64) -> f64 {
+    let tiny = 1e-300;
+    *d = b + a * *d;
+    if d.abs() < tiny {
+        *d = tiny;
+    }
+    *c = b + a / *c;
+    if c.abs() < tiny {
+        *c = tiny;
+    }
+    *d = 1.0 / *d;
+    *d * *c
 }
 
 /// The regularised incomplete beta function `I_x(a, b)`, `a, b > 0`, `0 ≤ x ≤ 1`.
@@ -138,27 +145,9 @@ fn beta_fraction(a: f64, b: f64, x: f64) -> f64 {
         let m = m as f64;
         let m2 = 2.0 * m;
         let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < tiny {
-            d = tiny;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < tiny {
-            c = tiny;
-        }
-        d = 1.0 / d;
-        h *= d * c;
+        h *= lentz(&mut c, &mut d, aa, 1.0);
         let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < tiny {
-            d = tiny;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < tiny {
-            c = tiny;
-        }
-        d = 1.0 / d;
-        let delta = d * c;
+        let delta = lentz(&mut c, &mut d, aa, 1.0);
         h *= delta;
         if (delta - 1.0).abs() < 1e-16 {
             break;
@@ -632,14 +621,7 @@ impl BandEstimate {
             .bands()
             .zip(d)
             .zip(iv.low_offset_db.iter().zip(&iv.high_offset_db))
-            .map(|((band, d), (lo, hi))| BandDifference {
-                center_hz: band.center_hz(),
-                nominal_hz: band.nominal_hz(),
-                difference_db: d,
-                low_db: d + lo,
-                high_db: d + hi,
-                significant: d + lo > 0.0 || d + hi < 0.0,
-            })
+            .map(|((band, d), (lo, hi))| BandDifference::of(band, d, *lo, *hi))
             .collect())
     }
 }
@@ -781,6 +763,26 @@ impl From<BandEstimate> for BandEstimateSpec {
     }
 }
 serde_via!(BandEstimate, BandEstimateSpec);
+
+impl BandDifference {
+    /// The difference `difference_db` in `band` with the interval offsets of the estimate.
+    pub(crate) fn of(
+        band: ThirdOctaveBand,
+        difference_db: f64,
+        low_offset: f64,
+        high_offset: f64,
+    ) -> Self {
+        let (lo, hi) = (difference_db + low_offset, difference_db + high_offset);
+        Self {
+            center_hz: band.center_hz(),
+            nominal_hz: band.nominal_hz(),
+            difference_db,
+            low_db: lo,
+            high_db: hi,
+            significant: lo > 0.0 || hi < 0.0,
+        }
+    }
+}
 
 /// One band of [`BandEstimate::compare`]: the difference estimate − expectation, dB, and the
 /// interval of the true difference.

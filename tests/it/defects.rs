@@ -384,6 +384,15 @@ fn pin_jointed_equivalent_roughness_recovers_the_joint() -> wheelrail::Result<()
 /// radiation) at 40.96 kHz: the joint reaches the contact at `arrival_s` (from the start of 20 ms
 /// of settling), the record lasts `record_s`.
 fn joint_noise(arrival_s: f64, record_s: f64) -> wheelrail::Result<wheelrail::hybrid::ImpactNoise> {
+    joint_noise_with(arrival_s, record_s, None)
+}
+
+/// [`joint_noise`] with the joint's input lasting `input_s` (default: beyond the run).
+fn joint_noise_with(
+    arrival_s: f64,
+    record_s: f64,
+    input_s: Option<f64>,
+) -> wheelrail::Result<wheelrail::hybrid::ImpactNoise> {
     use wheelrail::radiation::{NoiseModel, Radiation};
     let v = 50.0 / 3.6;
     let joint = RailJoint::builder().gap_m(7e-3).step_up_m(1e-3).build()?;
@@ -401,7 +410,7 @@ fn joint_noise(arrival_s: f64, record_s: f64) -> wheelrail::Result<wheelrail::hy
     let pass = Passage::builder()
         .speed_m_per_s(v)
         .arrival_s(arrival_s)
-        .duration_s((0.02 + record_s + 0.01).max(arrival_s + 0.05))
+        .duration_s(input_s.unwrap_or((0.02 + record_s + 0.01).max(arrival_s + 0.05)))
         .spacing_m(5e-5)
         .build()?;
     let exc = joint.excitation(&pass, presets::WHEEL_RADIUS_M)?;
@@ -548,39 +557,10 @@ fn an_impact_cut_by_the_record_end_is_reported() -> wheelrail::Result<()> {
 #[test]
 fn an_impact_whose_input_ends_before_the_run_is_warned() -> wheelrail::Result<()> {
     use wheelrail::diagnostics::Diagnostic;
-    use wheelrail::radiation::{NoiseModel, Radiation};
-    let v = 50.0 / 3.6;
-    let joint = RailJoint::builder().gap_m(7e-3).step_up_m(1e-3).build()?;
-    let simple = InteractionSolver::new(
-        MassSpringWheel::default(),
-        presets::standard_track_fit(),
-        presets::hertz(),
-        Rk4::default(),
-    );
-    let (modal, track) = (
-        presets::modal_wheel(),
-        wheelrail::track::TimoshenkoTrack::standard(),
-    );
-    let model = NoiseModel::new(&modal, &track, &presets::hertz(), W, Radiation::reference())?;
     let run = |input_s: f64| -> wheelrail::Result<Vec<Diagnostic>> {
-        let pass = Passage::builder()
-            .speed_m_per_s(v)
-            .arrival_s(0.03)
-            .duration_s(input_s)
-            .spacing_m(5e-5)
-            .build()?;
-        let exc = joint.excitation(&pass, presets::WHEEL_RADIUS_M)?;
-        Ok(wheelrail::hybrid::impact_noise(
-            &simple,
-            &exc,
-            &settled(W, 40_960.0, 0.1, 0.02),
-            &model,
-            v,
-            wheelrail::spectrum::BandSet::rolling_noise(),
-            &mut wheelrail::observe::Quiet,
-        )?
-        .diagnostics()
-        .to_vec())
+        Ok(joint_noise_with(0.03, 0.1, Some(input_s))?
+            .diagnostics()
+            .to_vec())
     };
     let short = run(0.08)?;
     assert!(
