@@ -332,6 +332,33 @@ fn largest_prime_factor_at_most(mut n: usize, p: usize) -> bool {
     n == 1
 }
 
+/// [`check`] of a count that the parameter `name` = `value` (not the count itself, e.g. a
+/// duration in seconds) leads to.
+pub(crate) fn check_count(
+    name: &str,
+    value: f64,
+    count: usize,
+    limit: usize,
+    what: &'static str,
+) -> Result<usize> {
+    check(name, count, limit, what).map_err(|e| match e {
+        Error::TooLarge {
+            name,
+            what,
+            requested,
+            limit,
+            ..
+        } => Error::TooLarge {
+            name,
+            value,
+            what,
+            requested,
+            limit,
+        },
+        e => e,
+    })
+}
+
 /// An integer size checked against its limit.
 pub(crate) fn check(name: &str, value: usize, limit: usize, what: &'static str) -> Result<usize> {
     if value > limit {

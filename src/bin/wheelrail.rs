@@ -759,8 +759,13 @@ fn fit(
     out: Option<&Path>,
 ) -> Result<(), Failure> {
     let text = read(track)?;
-    let t: TimoshenkoTrack =
-        wheelrail::scenario::from_json_str(&text).map_err(|e| file_error(track, "invalid", e))?;
+    // the parser speaks of scenarios; this file is a track
+    let t: TimoshenkoTrack = wheelrail::scenario::from_json_str(&text).map_err(|e| match e {
+        wheelrail::Error::Scenario { path, reason } => {
+            file_error(track, "invalid", format!("track: at `{path}`: {reason}"))
+        }
+        e => file_error(track, "invalid", e),
+    })?;
     let options = FitOptions::builder()
         .order(order)
         .low_hz(low_hz)

@@ -345,11 +345,12 @@ impl Scenario {
         let s = Synthesis::builder()
             .speed_m_per_s(v)
             .sample_rate_hz(st.sample_rate_hz())
-            .samples(crate::limits::check(
+            .samples(crate::limits::check_count(
                 "settings.duration_s",
+                st.duration_s(),
                 n as usize,
                 MAX_SYNTHESIS_SAMPLES,
-                "synthesised samples",
+                "synthesised samples (settling included)",
             )?)
             .seed(seed)
             .amplitudes(self.s.excitation.amplitudes())

@@ -324,6 +324,13 @@ fn errors_name_the_file_or_the_parameter() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // an invalid track file is called a track, not a scenario
+    let bad_track = dir.join("bad_track.json");
+    std::fs::write(&bad_track, r#"{"rail": 1}"#).unwrap();
+    let out = bin().arg("fit").arg(&bad_track).output().unwrap();
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{e}");
+    assert!(e.contains("track: at") && !e.contains("scenario"), "{e}");
     let record = dir.join("record.csv");
     std::fs::write(&record, "distance_m,displacement_m\n0,1e-6\n0.001,abc\n").unwrap();
     let out = bin().arg("roughness").arg(&record).output().unwrap();
