@@ -42,6 +42,7 @@ pub type Family = (&'static str, u32, fn(&mut Cx));
 
 pub const FAMILIES: &[Family] = &[
     ("spectrum", 10, spectrum),
+    ("statistics", 4, statistics),
     ("roughness", 8, roughness),
     ("contact", 8, contact),
     ("wheel", 8, wheel),
@@ -2234,4 +2235,95 @@ fn lateral(cx: &mut Cx) {
             },
         );
     }
+}
+
+// ---- the statistics of random records (issue 25) ---------------------------------------------
+
+/// The finite numbers of band intervals (offsets always; levels and ends where the band has
+/// energy: an empty band's −∞ is documented).
+fn interval_floats(i: &wheelrail::spectrum::BandIntervals) -> Vec<f64> {
+    let mut v: Vec<f64> = i.high_offset_db().to_vec();
+    for (k, l) in i.level_db().iter().enumerate() {
+        if l.is_finite() {
+            v.push(i.high_db()[k]);
+            // an ensemble's lower end may be −∞ (no lower end), a record's never
+            if i.low_offset_db()[k].is_finite() {
+                v.push(i.low_db()[k]);
+            }
+        }
+    }
+    v
+}
+
+pub fn statistics(cx: &mut Cx) {
+    use wheelrail::spectrum::{
+        chi_squared_offsets_db, chi_squared_quantile, student_t_quantile, BandEstimate,
+        EnsembleBands, LevelInterval,
+    };
+    let (p, nu, c) = (cx.range(0.0, 1.0), cx.num(20.0), cx.range(0.5, 0.999));
+    cx.call("chi_squared_quantile", || chi_squared_quantile(p, nu));
+    cx.call("student_t_quantile", || student_t_quantile(p, nu));
+    cx.call("chi_squared_offsets_db", || chi_squared_offsets_db(nu, c));
+    let Some(s) = band_spectrum(cx) else { return };
+    let n = s.bands().len();
+    let dof: Vec<f64> = (0..if cx.coin(0.9) { n } else { cx.len(n) })
+        .map(|_| cx.num(20.0))
+        .collect();
+    if let Some(e) = cx.call("BandEstimate::new", || BandEstimate::new(s.clone(), dof)) {
+        cx.call_with("BandEstimate::interval", || e.interval(c), interval_floats);
+        let other = s.clone();
+        cx.call("BandEstimate::compare", || e.compare(&other, c));
+        cx.call_with(
+            "BandEstimate::a_weighted_interval",
+            || e.a_weighted_interval(c),
+            |l| l.map_or(Vec::new(), |l| vec![l.level_db, l.low_db, l.high_db]),
+        );
+    }
+    let samples = cx.count(4096);
+    let rate = cx.num(8192.0);
+    cx.call_with(
+        "BandEstimate::of_record",
+        || BandEstimate::of_record(s.clone(), samples, rate),
+        |e| e.degrees_of_freedom().to_vec(),
+    );
+    // an ensemble of the spectrum scaled by hostile factors
+    let k = cx.int(0, 6).clamp(0, 6) as usize;
+    let spectra: Vec<BandSpectrum> = (0..k)
+        .filter_map(|_| {
+            let f = cx.num(1.0);
+            s.scaled(f).ok()
+        })
+        .collect();
+    cx.call_with(
+        "EnsembleBands::new",
+        || EnsembleBands::new(&spectra, c),
+        |e| {
+            let mut v = interval_floats(e.intervals());
+            v.extend(e.mean().mean_squares());
+            v.extend(e.level_std_db().iter().flatten());
+            v
+        },
+    );
+    let powers: Vec<f64> = (0..cx.int(0, 6).clamp(0, 6)).map(|_| cx.num(1.0)).collect();
+    let reference = cx.num(1.0);
+    cx.call_with(
+        "LevelInterval::of_mean",
+        || LevelInterval::of_mean(&powers, reference, c),
+        |l| vec![l.level_db, l.high_db],
+    );
+    // an expected line shape on a record's own lines
+    // a record's lines reaching past the bands (or hostile ones)
+    let lines = cx.len(4096);
+    let step = if cx.coin(0.7) {
+        2.5 * s.bands().upper_hz() / lines.max(1) as f64
+    } else {
+        cx.num(4.0)
+    };
+    let freqs: Vec<f64> = (0..lines).map(|k| k as f64 * step).collect();
+    let shape: Vec<f64> = freqs.iter().map(|_| cx.num(1.0)).collect();
+    cx.call_with(
+        "BandEstimate::with_expected_lines",
+        || BandEstimate::with_expected_lines(s.clone(), &freqs, &shape),
+        |e| e.degrees_of_freedom().to_vec(),
+    );
 }

@@ -176,11 +176,13 @@ fn invert(cdf: impl Fn(f64) -> f64, p: f64, mut low: f64, mut high: f64) -> f64 
 /// The checks of a quantile's arguments.
 fn check_quantile_args(probability: f64, degrees_of_freedom: f64) -> Result<()> {
     validate::positive("degrees_of_freedom", degrees_of_freedom)?;
-    if degrees_of_freedom > 1e12 {
+    // below 1e-3 the distributions put nearly all their mass at 0 or ∞ (and ν/2 of a
+    // subnormal ν is 0): no band level has so few
+    if !(1e-3..=1e12).contains(&degrees_of_freedom) {
         return Err(Error::param(
             "degrees_of_freedom",
             degrees_of_freedom,
-            "must be at most 1e12",
+            "must lie in [1e-3, 1e12]",
         ));
     }
     if !(probability > 0.0 && probability < 1.0) {
@@ -254,8 +256,8 @@ fn chi_squared_tail(q: f64, nu: f64, upper: bool) -> f64 {
 /// ```
 ///
 /// # Errors
-/// A probability outside `(0, 1)`; degrees of freedom not positive, not finite or above 1e12;
-/// a quantile below the smallest positive `f64` (a tiny probability at a tiny `ν`).
+/// A probability outside `(0, 1)`; degrees of freedom outside `[1e-3, 1e12]`; a quantile below
+/// the smallest positive `f64` (a tiny probability at a small `ν`).
 pub fn chi_squared_quantile(probability: f64, degrees_of_freedom: f64) -> Result<f64> {
     check_quantile_args(probability, degrees_of_freedom)?;
     let nu = degrees_of_freedom;
@@ -382,7 +384,7 @@ fn check_confidence(confidence: f64) -> Result<f64> {
 /// ```
 ///
 /// # Errors
-/// A confidence outside `(0, 1)`; degrees of freedom not positive, not finite or above 1e12.
+/// A confidence outside `(0, 1)`; degrees of freedom outside `[1e-3, 1e12]`.
 pub fn chi_squared_offsets_db(degrees_of_freedom: f64, confidence: f64) -> Result<(f64, f64)> {
     let c = check_confidence(confidence)?;
     let nu = degrees_of_freedom;
@@ -1102,7 +1104,9 @@ mod tests {
         }
         assert!(student_t_quantile(1e-300, 1.0).is_err());
         assert!(student_t_quantile(1e-300, 0.5).is_err());
+        assert!(student_t_quantile(0.3, 1e-4).is_err());
         assert!(chi_squared_quantile(0.5, 1e-300).is_err());
+        assert!(chi_squared_quantile(0.97, 5e-324).is_err());
         // χ² at ν = 1e12 against its Cornish–Fisher expansion ν + z√(2ν) + 2(z² − 1)/3
         let (nu, z) = (1e12, -1.644_853_626_951_472_2);
         let x = chi_squared_quantile(0.05, nu).unwrap();
