@@ -286,11 +286,14 @@ fn band_table(spectrum: &BandSpectrum, intervals: Option<&BandIntervals>) -> Str
 /// A level as a CSV field: empty for a band without energy (−∞ dB), so that no file holds an
 /// infinity.
 fn level(l: f64) -> String {
-    if l.is_finite() {
-        format!("{l:e}")
-    } else {
-        String::new()
-    }
+    field(Some(l))
+}
+
+/// An optional number as a CSV field: empty for `None` and for a non-finite value (no file
+/// holds an infinity), else in a form that reads back exactly.
+pub(crate) fn field(x: Option<f64>) -> String {
+    x.filter(|v| v.is_finite())
+        .map_or(String::new(), |v| format!("{v:e}"))
 }
 
 /// A sound power as CSV:

@@ -86,10 +86,7 @@ fn ensemble_bands(
         s.push_str(",eq3_lines_db_re_1n,versus_eq3_db,significant");
     }
     s.push('\n');
-    let opt = |x: Option<f64>| {
-        x.filter(|v| v.is_finite())
-            .map_or(String::new(), |v| format!("{v:e}"))
-    };
+    let opt = crate::csv::field;
     let iv = e.intervals();
     let (lo, hi) = (iv.low_db(), iv.high_db());
     for (i, b) in e.mean().bands().bands().enumerate() {
@@ -137,7 +134,7 @@ fn ensemble_runs(o: &EnsembleOutput) -> String {
             m.peak_force_n(),
             m.min_force_n(),
             m.contact_loss_fraction(),
-            m.lwa_db().map_or(String::new(), |l| format!("{l:e}")),
+            crate::csv::field(m.lwa_db()),
             m.diagnostics().len()
         );
     }
@@ -240,7 +237,7 @@ fn single_files(
 fn loss_episodes(episodes: &[crate::solver::LossEpisode], start_time_s: f64) -> String {
     use std::fmt::Write as _;
     let mut s = String::from("start_s,duration_s,impact_time_s,impact_force_n,start_run_s\n");
-    let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:e}"));
+    let opt = crate::csv::field;
     for e in episodes {
         let _ = writeln!(
             s,

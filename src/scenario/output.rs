@@ -195,7 +195,7 @@ impl LinearComparison {
         let mut s = String::from(
             "centre_hz,nominal_hz,nonlinear_db_re_1n,linearised_run_db_re_1n,eq3_db_re_1n,eq3_lines_db_re_1n,nonlinearity_db,versus_eq3_db,versus_eq3_low_db,versus_eq3_high_db,significant\n",
         );
-        let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:e}"));
+        let opt = crate::csv::field;
         for b in self.bands() {
             let iv = b.versus_eq3;
             let _ = writeln!(

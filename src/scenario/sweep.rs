@@ -178,7 +178,7 @@ impl SweepRow {
 
     /// The row as a CSV line (numbers that read back exactly; an empty field for `None`).
     pub fn to_csv_line(&self) -> String {
-        let optional = |v: Option<f64>| v.map(|l| format!("{l:e}")).unwrap_or_default();
+        let optional = crate::csv::field;
         format!(
             "{},{:e},{:e},{},{:e},{:e},{:e},{},{},{},{},{},{},{}",
             self.index,
@@ -189,7 +189,7 @@ impl SweepRow {
             self.min_force_n,
             self.contact_loss_fraction,
             optional(self.lwa_db),
-            optional(self.lwa_low_db.filter(|l| l.is_finite())),
+            optional(self.lwa_low_db),
             optional(self.lwa_high_db),
             self.realisations,
             optional(self.peak_lateral_force_n),

@@ -716,27 +716,48 @@ impl LevelInterval {
                 "must not be negative",
             ));
         }
-        let scale = powers.iter().fold(0.0f64, |a, b| a.max(*b));
-        if scale <= 0.0 {
+        if powers.iter().all(|p| *p == 0.0) {
             return Err(Error::input("powers", "are all zero: silence has no level"));
         }
-        let n = powers.len() as f64;
-        let m = powers.iter().map(|p| p / scale).sum::<f64>() / n;
-        let v = powers.iter().map(|p| (p / scale - m).powi(2)).sum::<f64>() / (n - 1.0);
-        let half = student_t_two_sided(c, n - 1.0)? * v.sqrt() / n.sqrt();
-        let level = 10.0 * (m * scale / reference).log10();
-        let low = if m > half {
-            level + 10.0 * ((m - half) / m).log10()
-        } else {
-            f64::NEG_INFINITY
-        };
+        let t = student_t_two_sided(c, powers.len() as f64 - 1.0)?;
+        let (mean, low, high) = mean_with_t_offsets(powers, t);
+        let level = 10.0 * (mean / reference).log10();
+        if !level.is_finite() || !(level + high).is_finite() {
+            return Err(Error::param(
+                "reference",
+                reference,
+                "puts the mean's level beyond the range of f64",
+            ));
+        }
         Ok(Self {
             level_db: level,
-            low_db: low,
-            high_db: level + 10.0 * ((m + half) / m).log10(),
+            low_db: level + low,
+            high_db: level + high,
             confidence: c,
         })
     }
+}
+
+/// The mean of `values` (each ≥ 0 and finite) and the offsets, dB, from its level to the ends of
+/// the Student-t interval `m ± t s/√N` of the expected value (`t` the two-sided factor for
+/// `N − 1` degrees of freedom): a lower offset of −∞ where the half-width reaches the mean,
+/// `(0, 0)` for a mean of zero. Computed in units of the largest value, so that the squares do
+/// not overflow.
+fn mean_with_t_offsets(values: &[f64], t: f64) -> (f64, f64, f64) {
+    let scale = values.iter().fold(0.0f64, |a, b| a.max(*b));
+    if scale <= 0.0 {
+        return (0.0, 0.0, 0.0);
+    }
+    let n = values.len() as f64;
+    let m = values.iter().map(|p| p / scale).sum::<f64>() / n;
+    let v = values.iter().map(|p| (p / scale - m).powi(2)).sum::<f64>() / (n - 1.0);
+    let half = t * v.sqrt() / n.sqrt();
+    let low = if m > half {
+        10.0 * ((m - half) / m).log10()
+    } else {
+        f64::NEG_INFINITY
+    };
+    (m * scale, low, 10.0 * ((m + half) / m).log10())
 }
 
 /// The serialised form of a [`BandEstimate`].
@@ -966,35 +987,19 @@ impl EnsembleBands {
         let mut low = Vec::with_capacity(bands);
         let mut high = Vec::with_capacity(bands);
         for b in 0..bands {
-            let ms = spectra.iter().map(|s| s.mean_squares()[b]);
-            // scaled by the largest value: no overflow of the squares
-            let scale = ms.clone().fold(0.0, f64::max);
-            let (m, s) = if scale > 0.0 {
-                let m = ms.clone().map(|x| x / scale).sum::<f64>() / nf;
-                let v = ms.clone().map(|x| (x / scale - m).powi(2)).sum::<f64>() / (nf - 1.0);
-                (m * scale, v.sqrt() * scale)
-            } else {
-                (0.0, 0.0)
-            };
+            let ms: Vec<f64> = spectra.iter().map(|s| s.mean_squares()[b]).collect();
+            let (m, lo, hi) = mean_with_t_offsets(&ms, t);
             mean_ms.push(m);
-            let levels: Vec<f64> = ms.filter(|x| *x > 0.0).map(|x| 10.0 * x.log10()).collect();
+            let levels: Vec<f64> = ms
+                .iter()
+                .filter(|x| **x > 0.0)
+                .map(|x| 10.0 * x.log10())
+                .collect();
             std_db.push((levels.len() >= 2).then(|| {
                 let k = levels.len() as f64;
                 let lm = levels.iter().sum::<f64>() / k;
                 (levels.iter().map(|l| (l - lm).powi(2)).sum::<f64>() / (k - 1.0)).sqrt()
             }));
-            // the interval of the expected mean square, as offsets from its level
-            let half = t * s / nf.sqrt();
-            let (lo, hi) = if m > 0.0 {
-                let lo = if m > half {
-                    10.0 * ((m - half) / m).log10()
-                } else {
-                    f64::NEG_INFINITY
-                };
-                (lo, 10.0 * ((m + half) / m).log10())
-            } else {
-                (0.0, 0.0)
-            };
             low.push(lo);
             high.push(hi);
         }
