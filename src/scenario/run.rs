@@ -193,8 +193,8 @@ impl Scenario {
 
     /// Eq. 3 for the recorded window of the scenario's roughness synthesis `h` (`n` samples):
     /// the record's expected force spectrum on the scenario's bands, the leakage into them
-    /// taken from three bands either side, which the synthesis holds too (from its first line
-    /// up to below the Nyquist frequency).
+    /// taken from three bands either side, as far as the synthesis filled them
+    /// ([`Synthesis::bands`]).
     fn expected_force(
         &self,
         c: &LinearCoupling,
@@ -208,14 +208,19 @@ impl Scenario {
             self.s.bands,
         );
         let ns = h.samples().len();
-        let lowest = crate::spectrum::band_index_of(fs / ns as f64);
-        let highest = crate::spectrum::band_index_of(0.5 * fs) - 1;
+        // the bands the synthesis filled, as it chose them
+        let synthesised = Synthesis::builder()
+            .speed_m_per_s(v)
+            .sample_rate_hz(fs)
+            .samples(ns)
+            .build()?
+            .bands()?;
         let wide = BandSet::from_indices(
             (bands.first_index() - 3)
-                .max(lowest)
+                .max(synthesised.first_index())
                 .min(bands.first_index()),
             (bands.last_index() + 3)
-                .min(highest)
+                .min(synthesised.last_index())
                 .max(bands.last_index()),
         )?;
         let r_wide = spectrum.to_frequency_bands(v, wide)?;
