@@ -232,14 +232,9 @@ impl Scenario {
             s,
             base: self.base.clone(),
         };
-        let o = match shared {
-            Some(built) => built
-                .as_ref()
-                .map_err(Clone::clone)
-                .and_then(|t| sc.run_on_track(observer, Some(t))),
-            None => sc.run_on_track(observer, None),
-        }
-        .map_err(|e| e.within(&format!("ensemble.seed_{seed}")))?;
+        let o = sc
+            .run_on_shared(observer, shared)
+            .map_err(|e| e.within(&format!("ensemble.seed_{seed}")))?;
         let sound = o.sound().map(|p| p.total().clone());
         let ScenarioOutput {
             summary,

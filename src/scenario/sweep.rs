@@ -35,6 +35,36 @@ pub(super) enum Shared {
     Lateral(Result<(RationalLateralTrack, LateralFitReports)>),
 }
 
+impl Shared {
+    /// The built track a single-wheel point on `config` shares: the points differ in speed,
+    /// load and seed, never in their track (a moving-load rail is built at each point's speed).
+    fn track(&self, config: &TrackConfig) -> Option<&Result<(AnyTrack, Option<FitReport>)>> {
+        match (self, config) {
+            (_, TrackConfig::MovingLoadRail(_)) => None,
+            (Shared::Track(built), _) => Some(built),
+            _ => None,
+        }
+    }
+}
+
+impl Scenario {
+    /// The single-wheel run on `shared`, a track built for this scenario's configuration (its
+    /// fit's failure is this run's error), or on its own track when none is given.
+    pub(super) fn run_on_shared<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+        shared: Option<&Result<(AnyTrack, Option<FitReport>)>>,
+    ) -> Result<ScenarioOutput> {
+        match shared {
+            Some(built) => built
+                .as_ref()
+                .map_err(Clone::clone)
+                .and_then(|t| self.run_on_track(observer, Some(t))),
+            None => self.run_on_track(observer, None),
+        }
+    }
+}
+
 /// A validated sweep: point `i` is speed `i / (loads · seeds)`, load `(i / seeds) % loads`,
 /// seed `i % seeds`, so that any machine computes any point alone and a sweep split into shards
 /// (`i % n == k`) and merged equals the whole sweep bit for bit.
@@ -396,15 +426,9 @@ impl Sweep {
         } else if sc.s.ensemble.is_some() {
             ensemble_row(&sc, observer, shared, &mut row).map_err(point)?;
         } else {
-            let o = match (shared, &sc.s.track) {
-                // the points differ in speed, load and seed, never in their track
-                (Shared::Track(built), t) if !matches!(t, TrackConfig::MovingLoadRail(_)) => built
-                    .as_ref()
-                    .map_err(Clone::clone)
-                    .and_then(|track| sc.run_on_track(observer, Some(track))),
-                _ => sc.run_observed(observer),
-            }
-            .map_err(point)?;
+            let o = sc
+                .run_on_shared(observer, shared.track(&sc.s.track))
+                .map_err(point)?;
             let sm = o.summary();
             row.peak_force_n = sm.peak_force_n();
             row.min_force_n = sm.min_force_n();
@@ -485,11 +509,7 @@ fn ensemble_row<O: Observer + ?Sized>(
     shared: &Shared,
     row: &mut SweepRow,
 ) -> Result<()> {
-    let track = match (shared, &sc.s.track) {
-        (Shared::Track(built), t) if !matches!(t, TrackConfig::MovingLoadRail(_)) => Some(built),
-        _ => None,
-    };
-    let o = sc.run_ensemble_on(observer, track)?;
+    let o = sc.run_ensemble_on(observer, shared.track(&sc.s.track))?;
     let runs = o.summaries();
     row.peak_force_n = runs
         .iter()
