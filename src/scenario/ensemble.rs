@@ -225,8 +225,13 @@ impl Scenario {
     ) -> Result<Realisation> {
         let mut s = self.s.clone();
         s.ensemble = None;
-        if let Some(x) = s.excitation.seed_mut() {
-            *x = seed;
+        let first = s.excitation.seed_mut().map(|x| std::mem::replace(x, seed));
+        // eq. 3 does not depend on the seed: the first realisation computes it, the others do
+        // not; no realisation keeps a linearised run, so none makes one (a summary depends on
+        // neither)
+        s.outputs.linearised_run = false;
+        if first != Some(seed) {
+            s.outputs.linear = false;
         }
         let sc = Scenario {
             s,
