@@ -10,7 +10,7 @@
 //!   sleeper-passing frequency V/d against speed and pad stiffness, and the band spectrum of the
 //!   same run against the force of the paper's moderate roughness on the same track.
 //!
-//! Run: `cargo run --release --example discrete_supports` (`-- --quick`: fewer speeds).
+//! Run: `cargo run --release --features plot --example discrete_supports` (`-- --quick`: fewer speeds).
 
 mod common;
 

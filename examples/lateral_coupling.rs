@@ -16,7 +16,7 @@
 //! typical values, not data (the paper gives none); the spread over the contact offsets is part
 //! of the answer.
 //!
-//! Run: `cargo run --release --example lateral_coupling`
+//! Run: `cargo run --release --features plot --example lateral_coupling`
 
 mod common;
 

@@ -7,7 +7,7 @@
 //! And in the time domain (`solver::WheelSetSolver` on a `track::MovingLoadRail`): a 2 mm flat
 //! on the leading wheel of a bogie at 50 km/h against the same wheel alone on the rail.
 //!
-//! Run: `cargo run --release --example multiple_wheels`
+//! Run: `cargo run --release --features plot --example multiple_wheels`
 
 mod common;
 

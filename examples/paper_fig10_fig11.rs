@@ -9,7 +9,7 @@
 //! revolution; no contact filter (as the paper). Roughness: the detailed linear model directly,
 //! through the CNOSSOS contact filter (the paper's spectra were already filtered).
 //!
-//! Run: `cargo run --release --example paper_fig10_fig11` (`-- --quick`: three speeds).
+//! Run: `cargo run --release --features plot --example paper_fig10_fig11` (`-- --quick`: three speeds).
 //! Writes `target/wheelrail-examples/paper_fig10_fig11/{fig10_bands.csv, fig11_lwa.csv,
 //! fig10a.svg, fig10b.svg, fig11_100kn.svg, fig11_50kn.svg}`.
 

@@ -9,7 +9,7 @@
 //! wheel on the Timoshenko track for the sound), on a continuous rail (the paper's pin-jointed
 //! rail is not specified), no contact filter.
 //!
-//! Run: `cargo run --release --example paper_fig12_fig13` (`-- --quick`: three speeds).
+//! Run: `cargo run --release --features plot --example paper_fig12_fig13` (`-- --quick`: three speeds).
 //! Writes `target/wheelrail-examples/paper_fig12_fig13/{joints_lwa.csv, joints_average_lwa.csv,
 //! fig12a.svg, fig12b.svg, fig13a.svg, fig13b.svg}`.
 

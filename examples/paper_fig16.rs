@@ -9,7 +9,7 @@
 //! corrugated cases, 1.6 m at 0.05 mm; the mattress filter of each is the quasi-static ratio of
 //! the roughness the loaded patch passes on to the roughness itself.
 //!
-//! Run: `cargo run --release --example paper_fig16` (`-- --quick`: fewer speeds).
+//! Run: `cargo run --release --features plot --example paper_fig16` (`-- --quick`: fewer speeds).
 //! Writes `target/wheelrail-examples/paper_fig16/{fig16_filters.csv, fig16.svg,
 //! mattress_time_domain.csv}`.
 

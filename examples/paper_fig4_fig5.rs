@@ -2,7 +2,7 @@
 //! and the seven loads 10–100 kN, non-linear against linear contact, plus the linear-validity
 //! advisor's verdict for each of the 28 cases.
 //!
-//! Run: `cargo run --release --features parallel --example paper_fig4_fig5`
+//! Run: `cargo run --release --features parallel,plot --example paper_fig4_fig5`
 //! (`-- --quick` for a short check: 1 seed, 0.25 s records).
 
 mod common;

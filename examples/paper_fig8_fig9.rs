@@ -2,7 +2,7 @@
 //! 100 kN) and the peak force against speed of Fig. 9 (new and rounded 1 and 2 mm flats,
 //! 10–160 km/h), with the speed at which contact is first lost.
 //!
-//! Run: `cargo run --release --example paper_fig8_fig9` (`-- --quick` for a coarse speed grid).
+//! Run: `cargo run --release --features plot --example paper_fig8_fig9` (`-- --quick` for a coarse speed grid).
 
 mod common;
 

@@ -7,7 +7,7 @@
 //!   wheel (time histories and force spectra), and the mass-wheel spectrum corrected by the hybrid
 //!   method (equivalent roughness through the modal wheel's linear model).
 //!
-//! Run: `cargo run --release --example paper_joints` (`-- --quick` for fewer speeds).
+//! Run: `cargo run --release --features plot --example paper_joints` (`-- --quick` for fewer speeds).
 
 mod common;
 

@@ -1,7 +1,7 @@
 //! Receptances of the wheel models, the contact spring, the continuous tracks and their rational
 //! fits, 20 Hz – 6 kHz (cf. the paper's Fig. 3), and the fit reports.
 //!
-//! Run: `cargo run --release --example receptances`
+//! Run: `cargo run --release --features plot --example receptances`
 
 mod common;
 

@@ -1,7 +1,7 @@
 //! Synthesises the paper's four roughness cases (§2.3) at 100 km/h, prints their band levels and
 //! r.m.s. amplitudes, and writes CSV + SVG under `target/wheelrail-examples/roughness/`.
 //!
-//! Run: `cargo run --release --example roughness`
+//! Run: `cargo run --release --features plot --example roughness`
 
 mod common;
 

@@ -160,6 +160,9 @@ pub mod lateral;
 pub mod limits;
 pub mod linear;
 pub mod observe;
+#[cfg(feature = "plot")]
+#[cfg_attr(docsrs, doc(cfg(feature = "plot")))]
+pub mod plot;
 pub mod presets;
 pub mod radiation;
 pub mod roughness;

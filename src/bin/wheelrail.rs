@@ -56,6 +56,12 @@ enum Command {
         /// the band statistics over the seeds instead of one run's files.
         #[arg(long, value_name = "N")]
         seeds: Option<usize>,
+        /// Also write SVG figures of what the run produced (the force history with the impacts
+        /// marked, the force bands with their intervals and linear references, the
+        /// linear/non-linear comparison, the equivalent roughness, the sound power per
+        /// component, as the scenario asks for them; `wheelrail::plot::figures`).
+        #[arg(long)]
+        plot: bool,
     },
     /// Run a sweep file (a scenario over speeds × loads × seeds), all points or one shard;
     /// writes `sweep.csv`, or `sweep-K-of-N.csv` for a shard.
@@ -345,7 +351,8 @@ fn run(command: Command) -> Result<(), Failure> {
             out,
             time_limit_s,
             seeds,
-        } => run_scenario(&scenario, &out, time_limit_s, seeds),
+            plot,
+        } => run_scenario(&scenario, &out, time_limit_s, seeds, plot),
         Command::Sweep { sweep, out, shard } => run_sweep(&sweep, &out, shard.as_deref()),
         Command::Merge { dirs, out } => merge(&dirs, &out),
         Command::Roughness {
@@ -378,6 +385,7 @@ fn run_scenario(
     out: &Path,
     time_limit_s: Option<f64>,
     seeds: Option<usize>,
+    plot: bool,
 ) -> Result<(), Failure> {
     let mut progress = RunBar::new(time_limit_s)?;
     let s = Scenario::from_file(scenario).map_err(|e| file_error(scenario, "invalid", e))?;
@@ -420,7 +428,11 @@ fn run_scenario(
             progress.finish(o)?
         }
     };
-    for (name, text) in o.files().map_err(computation)? {
+    let mut files = o.files().map_err(computation)?;
+    if plot {
+        files.extend(wheelrail::plot::figures(&o).map_err(computation)?);
+    }
+    for (name, text) in files {
         write(&out.join(name), &text)?;
     }
     for d in o.diagnostics() {

@@ -30,7 +30,7 @@ const FLOORS: &[&[&str]] = &[
         "presets",
         "testing",
     ],
-    &["scenario", "config"],
+    &["scenario", "config", "plot"],
 ];
 
 /// Every top-level module and the top-level modules its code (not its tests or comments) names

@@ -851,3 +851,29 @@ fn run_with_seeds_writes_the_ensemble_the_library_computes() {
     );
     assert!(!bad.join("o").join("summary.json").exists());
 }
+
+#[test]
+fn run_plot_writes_the_library_figures() {
+    let dir = scratch("cli_run_plot");
+    let scenario = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scenario_bogie.json");
+    let out = bin()
+        .args(["run", scenario, "--plot", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = Scenario::from_file(scenario).unwrap().run_any().unwrap();
+    let figures = wheelrail::plot::figures(&run).unwrap();
+    assert!(figures.len() >= 4);
+    for (name, svg) in figures {
+        assert_eq!(
+            std::fs::read_to_string(dir.join(&name)).unwrap(),
+            svg,
+            "{name}"
+        );
+    }
+}

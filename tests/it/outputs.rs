@@ -133,3 +133,156 @@ fn times_count_from_the_record_and_each_loss_of_contact_is_a_row() {
     assert_eq!(row[6], sim.time_s(10));
     assert_eq!(row[6] - row[0], settle);
 }
+
+/// The figures of item 8 (`wheelrail::plot`), checked on their data and their SVG.
+#[cfg(feature = "plot")]
+mod plots {
+    use super::*;
+    use wheelrail::plot;
+    use wheelrail::scenario::AnyOutput;
+
+    /// An SVG document as a viewer needs it: one root, balanced text elements, no number that
+    /// is not one, and the given labels.
+    fn well_formed(name: &str, svg: &str, labels: &[&str]) {
+        assert!(
+            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{name}"
+        );
+        assert_eq!(
+            svg.matches("<text").count(),
+            svg.matches("</text>").count(),
+            "{name}"
+        );
+        for bad in ["NaN", "inf"] {
+            assert!(!svg.contains(bad), "{name} holds {bad}");
+        }
+        for l in labels {
+            assert!(svg.contains(l), "{name} lacks the label {l:?}");
+        }
+    }
+
+    #[test]
+    fn the_force_history_keeps_every_peak_and_marks_each_impact() {
+        let o = scenario(
+            r#"{ "flat": { "flat": { "depth_m": 2e-3, "wheel_radius_m": 0.46 } } }"#,
+            "{}",
+        )
+        .run()
+        .unwrap();
+        let sim = o.simulation();
+        let chart = plot::force_history(sim);
+        let force = &chart.series()[0];
+        // the envelope of a record longer than the drawn points keeps its extremes
+        assert!(sim.len() > plot::HISTORY_POINTS);
+        assert!(force.points().len() <= plot::HISTORY_POINTS);
+        let max = force.points().map(|p| p.1).fold(f64::MIN, f64::max);
+        let min = force.points().map(|p| p.1).fold(f64::MAX, f64::min);
+        assert_eq!(max, sim.peak_force_n());
+        assert_eq!(min, sim.min_force_n());
+        // one marker per impact, at its time from the record's start and its force
+        let impacts: Vec<(f64, f64)> = sim
+            .loss_episodes()
+            .iter()
+            .filter_map(|e| Some((e.impact_time_s? - sim.start_time_s(), e.impact_force_n?)))
+            .collect();
+        assert!(!impacts.is_empty());
+        let marked: Vec<(f64, f64)> = chart.series()[2].points().collect();
+        assert_eq!(marked, impacts);
+        let svg = chart.to_svg().unwrap();
+        well_formed(
+            "force history",
+            &svg,
+            &["Contact force, N", "Time from the record"],
+        );
+    }
+
+    #[test]
+    fn every_configuration_has_its_figures_with_labelled_axes() {
+        let single = scenario(
+            PAPER,
+            r#"{ "linear": true, "equivalent_roughness": true, "sound": {} }"#,
+        );
+        let run = single.run_any().unwrap();
+        let figures = plot::figures(&run).unwrap();
+        let names: Vec<&str> = figures.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "force_history.svg",
+                "force_bands.svg",
+                "linear_comparison.svg",
+                "equivalent_roughness.svg",
+                "sound_power.svg"
+            ]
+        );
+        let labels: [&[&str]; 5] = [
+            &["Contact force, N"],
+            &[
+                "dB re 1 N",
+                "Hz",
+                "90 % interval of the true level",
+                "linearised run",
+            ],
+            &[
+                "Level difference, dB",
+                "non-linear − linearised run (exact)",
+                "significant",
+            ],
+            &["Wavelength, mm", "dB re 1 µm"],
+            &["dB re 1 pW", "L_WA", "rail", "wheel", "total"],
+        ];
+        for ((n, svg), l) in figures.iter().zip(labels) {
+            well_formed(n, svg, l);
+        }
+        // the comparison's data are the scenario's numbers
+        let AnyOutput::Single(o) = run.output() else {
+            unreachable!()
+        };
+        let c = o.comparison().unwrap();
+        let chart = plot::comparison(c);
+        let drawn: Vec<f64> = chart.series()[1].ranges().map(|r| r.0).collect();
+        let low: Vec<f64> = c
+            .bands()
+            .iter()
+            .map(|b| b.versus_eq3.map_or(f64::NAN, |d| d.low_db))
+            .collect();
+        assert_eq!(drawn.len(), low.len());
+        assert!(drawn
+            .iter()
+            .zip(&low)
+            .all(|(a, b)| a == b || (a.is_nan() && b.is_nan())));
+
+        // an ensemble, a wheel set and lateral coupling
+        let ensemble = single.with_ensemble(3).unwrap().run_any().unwrap();
+        let e = plot::figures(&ensemble).unwrap();
+        assert_eq!(e[0].0, "ensemble_force_bands.svg");
+        well_formed(&e[0].0, &e[0].1, &["over 3 realisations", "dB re 1 N"]);
+        for (file, names) in [
+            (
+                "scenario_bogie.json",
+                &["force_history_wheel_0.svg", "force_bands_wheel_0.svg"][..],
+            ),
+            (
+                "scenario_lateral.json",
+                &[
+                    "force_history.svg",
+                    "lateral_force_history.svg",
+                    "force_bands.svg",
+                ][..],
+            ),
+        ] {
+            let path = format!("{}/docs/{file}", env!("CARGO_MANIFEST_DIR"));
+            let s = Scenario::from_file(path).unwrap();
+            let figs = plot::figures(&s.run_any().unwrap()).unwrap();
+            for n in names {
+                let (_, svg) = figs.iter().find(|(m, _)| m == n).unwrap();
+                let label = if n.contains("bands") {
+                    "Hz"
+                } else {
+                    "Time from the record"
+                };
+                well_formed(n, svg, &[label]);
+            }
+        }
+    }
+}
