@@ -128,6 +128,22 @@ pub enum Diagnostic {
     /// during an impact the patch length varies, so a filter for the static patch is only an
     /// approximation (the paper's §6 asks for a time-domain, mattress contact there).
     FrequencyFilterOnImpact,
+    /// The rail radiation of an Euler–Bernoulli rail in bands where it departs from the
+    /// Timoshenko rail on the same foundation: without shear deformation and rotary inertia its
+    /// decay rate falls too low (below 0.8 dB/m above about 1.1 kHz on the standard track, where
+    /// the Timoshenko rail keeps 0.9–1.4 dB/m) and its point receptance too low, so the rail's
+    /// sound power is in error — for a joint on the standard track 2.5–3.5 dB too high in the
+    /// 1–3.15 kHz bands, 1.4 dB at 4 kHz, 0.1 dB at 5 kHz (tests/it/defects.rs). Use the
+    /// Timoshenko rail for radiation.
+    #[non_exhaustive]
+    EulerBernoulliRadiation {
+        /// The lowest band centre from which on, up to the top band, the Euler–Bernoulli decay
+        /// rate is below the Timoshenko one by more than [`EB_DEPARTURE_DB`], Hz.
+        from_hz: f64,
+        /// The largest `10 log₁₀(Δ_Timoshenko / Δ_EB)` over those bands, dB: how far too low
+        /// the decay rate is.
+        decay_deficit_db: f64,
+    },
 }
 
 impl fmt::Display for Diagnostic {
@@ -190,8 +206,65 @@ impl fmt::Display for Diagnostic {
                 f,
                 "a frequency-domain contact filter on an impact is an approximation: the contact patch varies during the impact"
             ),
+            Diagnostic::EulerBernoulliRadiation {
+                from_hz,
+                decay_deficit_db,
+            } => write!(
+                f,
+                "an Euler–Bernoulli rail radiates from the {from_hz:.0} Hz band up, where its decay rate is too low (by up to {decay_deficit_db:.1} dB) and its rail sound power in error (2.5–3.5 dB too high for a joint on the standard track); use the Timoshenko rail for radiation"
+            ),
         }
     }
+}
+
+/// How far below the Timoshenko rail's the decay rate of an Euler–Bernoulli rail may fall,
+/// as `10 log₁₀(Δ_T / Δ_EB)` in dB, before [`euler_bernoulli_radiation`] warns.
+pub const EB_DEPARTURE_DB: f64 = 1.0;
+
+/// Checks a track used for rail radiation over `bands`: for a rail without shear deformation
+/// ([`WaveguideTrack::timoshenko_counterpart`](crate::track::WaveguideTrack::timoshenko_counterpart)
+/// is `Some`: the Euler–Bernoulli rail), [`Diagnostic::EulerBernoulliRadiation`] when its
+/// decay rate is below the Timoshenko rail's by more than [`EB_DEPARTURE_DB`] in every band
+/// from some band up to the top one. The standard track departs from the 1 kHz band.
+///
+/// ```
+/// use wheelrail::diagnostics::{euler_bernoulli_radiation, Diagnostic};
+/// use wheelrail::spectrum::BandSet;
+/// use wheelrail::track::{EulerBernoulliTrack, TimoshenkoTrack};
+/// let bands = BandSet::new(100.0, 5000.0)?;
+/// let d = euler_bernoulli_radiation(&EulerBernoulliTrack::standard(), bands);
+/// assert!(matches!(d, Some(Diagnostic::EulerBernoulliRadiation { from_hz, .. }) if from_hz > 900.0 && from_hz < 1100.0));
+/// assert!(euler_bernoulli_radiation(&TimoshenkoTrack::standard(), bands).is_none());
+/// // below 800 Hz the two rails agree
+/// assert!(euler_bernoulli_radiation(&EulerBernoulliTrack::standard(), BandSet::new(100.0, 800.0)?).is_none());
+/// # Ok::<(), wheelrail::Error>(())
+/// ```
+pub fn euler_bernoulli_radiation(
+    track: &dyn crate::track::WaveguideTrack,
+    bands: BandSet,
+) -> Option<Diagnostic> {
+    let timoshenko = track.timoshenko_counterpart()?;
+    use crate::track::WaveguideTrack as _;
+    let excess: Vec<(f64, f64)> = bands
+        .bands()
+        .map(|b| {
+            let w = 2.0 * std::f64::consts::PI * b.center_hz();
+            let ratio = timoshenko.decay_rate_db_per_m(w) / track.decay_rate_db_per_m(w);
+            (b.nominal_hz(), 10.0 * ratio.log10())
+        })
+        .collect();
+    // the bands from the last one within the tolerance (or a non-finite ratio) to the top
+    let first = excess
+        .iter()
+        .rposition(|(_, d)| !(d.is_finite() && *d > EB_DEPARTURE_DB))
+        .map_or(0, |i| i + 1);
+    let above = &excess[first..];
+    let from_hz = above.first()?.0;
+    let decay_deficit_db = above.iter().map(|e| e.1).fold(f64::MIN, f64::max);
+    Some(Diagnostic::EulerBernoulliRadiation {
+        from_hz,
+        decay_deficit_db,
+    })
 }
 
 /// The bands of `bands` whose wavelength `V/f` at `speed_m_per_s` the table `spectrum` does

@@ -37,6 +37,13 @@ pub trait ContactFilter: Send + Sync {
     /// zero or negative (outside every band); 0 dB or the longest tabulated value for +∞.
     fn band_attenuation_db(&self, wavelength_m: f64) -> f64;
 
+    /// A short description of the filter, as the outputs that applied it report it (e.g.
+    /// `"CNOSSOS-EU, wheel diameter 0.92 m, load 50 kN"`); a filter of the caller's own is
+    /// `"a user-defined contact filter"` unless it says otherwise.
+    fn describe(&self) -> String {
+        "a user-defined contact filter".into()
+    }
+
     /// `roughness` with the filter added to each band level (levels below −300 dB are held at
     /// −300 dB).
     ///
@@ -67,6 +74,9 @@ pub trait ContactFilter: Send + Sync {
 impl<F: ContactFilter + ?Sized> ContactFilter for &F {
     fn band_attenuation_db(&self, wavelength_m: f64) -> f64 {
         (**self).band_attenuation_db(wavelength_m)
+    }
+    fn describe(&self) -> String {
+        (**self).describe()
     }
 }
 
@@ -240,6 +250,13 @@ impl ContactFilter for AnalyticalFilter {
         };
         // a band average of |H|² ≤ 1 (rounding can put it a hair above)
         10.0 * mean.min(1.0).log10()
+    }
+    fn describe(&self) -> String {
+        format!(
+            "analytical (Remington), patch semi-axis {:.3} mm along the rail, effective α' = {:.3}",
+            1e3 * self.a_m,
+            self.alpha_eff
+        )
     }
 }
 
@@ -466,6 +483,13 @@ impl ContactFilter for CnossosFilter {
         let t = pos - i as f64;
         self.table_db[i] + t * (self.table_db[i + 1] - self.table_db[i])
     }
+    fn describe(&self) -> String {
+        format!(
+            "CNOSSOS-EU, wheel diameter {:.3} m, load {:.1} kN",
+            self.diameter_m,
+            1e-3 * self.load_n
+        )
+    }
 }
 
 /// A tabulated contact filter: attenuations (dB) at band-centre wavelengths, interpolated
@@ -537,6 +561,9 @@ impl ContactFilter for FilterCurve {
         let i = w.iter().position(|x| *x < wavelength_m).unwrap_or(n - 1);
         let t = (wavelength_m / w[i - 1]).ln() / (w[i] / w[i - 1]).ln();
         a[i - 1] + t * (a[i] - a[i - 1])
+    }
+    fn describe(&self) -> String {
+        format!("tabulated, {} wavelengths", self.wavelengths_m.len())
     }
 }
 

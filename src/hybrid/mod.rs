@@ -17,6 +17,21 @@
 //! and rail displacements). The band form is the exact inverse of the forward band model, so the
 //! round trip is exact; the often-quoted `L_F + 10 log10⟨|S|²⟩` agrees with it where `S` varies
 //! little across a band.
+//!
+//! # Contact filters: which excitation gets which
+//! The contact patch (about 10–15 mm long) averages the roughness across it; a point-contact
+//! model leaves that out. The conventions, after the paper's §6, the same in scenario files
+//! (`outputs.sound.filter`, docs/scenario.md) and here:
+//!
+//! | excitation | contact filter | why |
+//! |---|---|---|
+//! | the paper's roughness cases ([`PaperRoughness`](crate::roughness::PaperRoughness)) | none | their spectra are filtered already |
+//! | a roughness spectrum of your own, a measured profile | one, on the roughness or the equivalent roughness ([`NoiseModel::with_filter`]: analytical, CNOSSOS-EU, or a mattress filter of profiles) | without one the sound above `V / 10 mm` is too high ([`Diagnostic::NoContactFilter`](crate::diagnostics::Diagnostic::NoContactFilter) in scenarios) |
+//! | a wheel flat, a rail joint ([`impact_noise`]) | none by default | the patch varies during an impact: a frequency-domain filter is only an approximation ([`Diagnostic::FrequencyFilterOnImpact`](crate::diagnostics::Diagnostic::FrequencyFilterOnImpact) when one is set) |
+//! | the mattress contact in the time domain ([`MattressContact`](crate::contact::MattressContact)) | none | the contact law sees the profile across the patch: it is the filter |
+//!
+//! Every sound output says which filter it applied ([`ImpactNoise::contact_filter`], a
+//! scenario's `Summary::contact_filter` and the first line of its `sound_power.csv`).
 
 use crate::contact::ContactLaw;
 use crate::error::{validate, Error, Result};
@@ -200,10 +215,17 @@ pub struct ImpactNoise {
     equivalent_roughness: BandSpectrum,
     sound: SoundPower,
     record_s: f64,
+    contact_filter: Option<String>,
     diagnostics: Vec<crate::diagnostics::Diagnostic>,
 }
 
 impl ImpactNoise {
+    /// The contact filter the detailed model applied
+    /// ([`ContactFilter::describe`](crate::contact::filter::ContactFilter::describe)), `None`
+    /// for none — the default for an impact (module docs).
+    pub fn contact_filter(&self) -> Option<&str> {
+        self.contact_filter.as_deref()
+    }
     /// Peak force, minimum force and loss of contact of the non-linear simple model.
     pub fn summary(&self) -> &PeakSummary {
         &self.summary
@@ -227,7 +249,10 @@ impl ImpactNoise {
     /// The warnings of the record: a peak between samples
     /// ([`sampled_peak`](crate::diagnostics::sampled_peak)), a record that ends before the
     /// impact's response has decayed ([`undecayed_end`](crate::diagnostics::undecayed_end): the
-    /// sound energy then includes the cut).
+    /// sound energy then includes the cut), a contact filter on the impact
+    /// ([`Diagnostic::FrequencyFilterOnImpact`](crate::diagnostics::Diagnostic::FrequencyFilterOnImpact)),
+    /// an Euler–Bernoulli rail radiating where it departs from the Timoshenko rail
+    /// ([`euler_bernoulli_radiation`](crate::diagnostics::euler_bernoulli_radiation)).
     pub fn diagnostics(&self) -> &[crate::diagnostics::Diagnostic] {
         &self.diagnostics
     }
@@ -315,6 +340,15 @@ where
         .into_iter()
         .chain(crate::diagnostics::sampled_peak(history.force_n(), fs, w))
         .chain(crate::diagnostics::undecayed_end(history.force_n(), fs, w))
+        .chain(
+            detailed
+                .contact_filter()
+                .map(|_| crate::diagnostics::Diagnostic::FrequencyFilterOnImpact),
+        )
+        .chain(crate::diagnostics::euler_bernoulli_radiation(
+            detailed.track(),
+            bands,
+        ))
         .collect();
     Ok(ImpactNoise {
         summary: *history.summary(),
@@ -322,6 +356,7 @@ where
         equivalent_roughness: equivalent,
         sound,
         record_s: history.force_n().len() as f64 / fs,
+        contact_filter: detailed.contact_filter().map(|f| f.describe()),
         diagnostics,
     })
 }

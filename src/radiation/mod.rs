@@ -594,6 +594,16 @@ impl<'a> NoiseModel<'a> {
         }
     }
 
+    /// The track whose rail radiates (an Euler–Bernoulli rail radiates too much above about
+    /// 1 kHz: [`diagnostics::euler_bernoulli_radiation`](crate::diagnostics::euler_bernoulli_radiation)).
+    pub fn track(&self) -> &'a dyn WaveguideTrack {
+        self.track
+    }
+    /// The contact filter applied, if any ([`NoiseModel::with_filter`]).
+    pub fn contact_filter(&self) -> Option<&'a dyn ContactFilter> {
+        self.filter
+    }
+
     /// The coupled receptance sum `S = α_w + α_r + α_c` of the detailed model, m/N.
     fn s(&self, w: f64) -> Complex64 {
         self.wheel.receptance(w) + self.track.receptance(w) + self.contact_receptance_m_per_n

@@ -111,6 +111,9 @@ impl WaveguideTrack for EulerBernoulliTrack {
         let (k1, _) = self.k1_ei(w);
         propagating_first(k1, -Complex64::i() * k1)
     }
+    fn timoshenko_counterpart(&self) -> Option<super::TimoshenkoTrack> {
+        super::TimoshenkoTrack::new(self.rail, self.foundation).ok()
+    }
 }
 
 impl TryFrom<BeamTrackSpec> for EulerBernoulliTrack {

@@ -236,11 +236,26 @@ pub trait WaveguideTrack: Receptance {
     fn decay_rate_db_per_m(&self, omega_rad_per_s: f64) -> f64 {
         20.0 * std::f64::consts::E.log10() * self.wavenumbers(omega_rad_per_s).0.im.abs()
     }
+
+    /// For a rail model without shear deformation and rotary inertia (the Euler–Bernoulli
+    /// rail), the Timoshenko rail on the same foundation: the model it departs from at high
+    /// frequency (its decay rate falls too low above about 1 kHz on the standard track, so its
+    /// rail radiation is too high; [`diagnostics::euler_bernoulli_radiation`](crate::diagnostics::euler_bernoulli_radiation)).
+    /// `None` (the default) for a model that includes them.
+    fn timoshenko_counterpart(&self) -> Option<TimoshenkoTrack> {
+        None
+    }
 }
 
 impl<T: WaveguideTrack + ?Sized> WaveguideTrack for &T {
     fn wavenumbers(&self, omega_rad_per_s: f64) -> (Complex64, Complex64) {
         (**self).wavenumbers(omega_rad_per_s)
+    }
+    fn decay_rate_db_per_m(&self, omega_rad_per_s: f64) -> f64 {
+        (**self).decay_rate_db_per_m(omega_rad_per_s)
+    }
+    fn timoshenko_counterpart(&self) -> Option<TimoshenkoTrack> {
+        (**self).timoshenko_counterpart()
     }
 }
 

@@ -394,6 +394,21 @@ fn joint_noise_with(
     input_s: Option<f64>,
 ) -> wheelrail::Result<wheelrail::hybrid::ImpactNoise> {
     use wheelrail::radiation::{NoiseModel, Radiation};
+    let (modal, track) = (
+        presets::modal_wheel(),
+        wheelrail::track::TimoshenkoTrack::standard(),
+    );
+    let model = NoiseModel::new(&modal, &track, &presets::hertz(), W, Radiation::reference())?;
+    joint_noise_through(&model, arrival_s, record_s, input_s)
+}
+
+/// [`joint_noise_with`] through the detailed model `model`.
+fn joint_noise_through(
+    model: &wheelrail::radiation::NoiseModel<'_>,
+    arrival_s: f64,
+    record_s: f64,
+    input_s: Option<f64>,
+) -> wheelrail::Result<wheelrail::hybrid::ImpactNoise> {
     let v = 50.0 / 3.6;
     let joint = RailJoint::builder().gap_m(7e-3).step_up_m(1e-3).build()?;
     let simple = InteractionSolver::new(
@@ -402,11 +417,6 @@ fn joint_noise_with(
         presets::hertz(),
         Rk4::default(),
     );
-    let (modal, track) = (
-        presets::modal_wheel(),
-        wheelrail::track::TimoshenkoTrack::standard(),
-    );
-    let model = NoiseModel::new(&modal, &track, &presets::hertz(), W, Radiation::reference())?;
     let pass = Passage::builder()
         .speed_m_per_s(v)
         .arrival_s(arrival_s)
@@ -418,7 +428,7 @@ fn joint_noise_with(
         &simple,
         &exc,
         &settled(W, 40_960.0, record_s, 0.02),
-        &model,
+        model,
         v,
         wheelrail::spectrum::BandSet::rolling_noise(),
         &mut wheelrail::observe::Quiet,
@@ -573,5 +583,66 @@ fn an_impact_whose_input_ends_before_the_run_is_warned() -> wheelrail::Result<()
     assert!(!whole
         .iter()
         .any(|d| matches!(d, Diagnostic::ExcitationShorterThanRun { .. })));
+    Ok(())
+}
+
+/// Issue 25 item 4: the hybrid chain reports its contact filter and warns for one on an impact,
+/// and for an Euler–Bernoulli rail radiating where it departs from the Timoshenko rail — whose
+/// rail sound power is then too high in every band from the warning's up (measured: 2.5–3.5 dB
+/// in 1–3.15 kHz, 1.38 dB at 4 kHz, 0.13 dB at 5 kHz).
+#[test]
+fn the_hybrid_chain_reports_its_filter_and_an_euler_bernoulli_rail() -> wheelrail::Result<()> {
+    use wheelrail::contact::filter::CnossosFilter;
+    use wheelrail::diagnostics::Diagnostic;
+    use wheelrail::radiation::{NoiseModel, Radiation};
+    use wheelrail::track::{EulerBernoulliTrack, TimoshenkoTrack};
+    let modal = presets::modal_wheel();
+    let (eb, ti) = (EulerBernoulliTrack::standard(), TimoshenkoTrack::standard());
+    let hertz = presets::hertz();
+    let timoshenko = NoiseModel::new(&modal, &ti, &hertz, W, Radiation::reference())?;
+    let plain = joint_noise_through(&timoshenko, 0.05, 0.125, None)?;
+    assert_eq!(plain.contact_filter(), None);
+    let impact_filter = |d: &Diagnostic| matches!(d, Diagnostic::FrequencyFilterOnImpact);
+    let eb_warning = |d: &Diagnostic| matches!(d, Diagnostic::EulerBernoulliRadiation { .. });
+    assert!(!plain
+        .diagnostics()
+        .iter()
+        .any(|d| impact_filter(d) || eb_warning(d)));
+
+    let cnossos = CnossosFilter::new(0.92, W)?;
+    let filtered = joint_noise_through(&timoshenko.with_filter(&cnossos), 0.05, 0.125, None)?;
+    let expected = format!("CNOSSOS-EU, wheel diameter 0.920 m, load {:.1} kN", W / 1e3);
+    assert_eq!(filtered.contact_filter(), Some(expected.as_str()));
+    assert!(filtered.diagnostics().iter().any(impact_filter));
+
+    let euler = NoiseModel::new(&modal, &eb, &hertz, W, Radiation::reference())?;
+    let on_eb = joint_noise_through(&euler, 0.05, 0.125, None)?;
+    let Some(Diagnostic::EulerBernoulliRadiation {
+        from_hz,
+        decay_deficit_db,
+        ..
+    }) = on_eb.diagnostics().iter().find(|d| eb_warning(d)).cloned()
+    else {
+        panic!(
+            "no warning for the Euler–Bernoulli rail: {:?}",
+            on_eb.diagnostics()
+        )
+    };
+    assert_eq!(from_hz, 1000.0);
+    // the decay rates: 10 log10(1.421 / 0.478) at 5 kHz, the largest of the bands
+    assert!((decay_deficit_db - 4.73).abs() < 0.05, "{decay_deficit_db}");
+    // the rail's sound power of the same joint: higher on the Euler–Bernoulli rail in every
+    // band from the warning's up, by more than 2 dB in some
+    let (rail_eb, rail_ti) = (on_eb.sound().rail(), plain.sound().rail());
+    let excess = rail_eb.difference_db(rail_ti)?;
+    let above: Vec<f64> = rail_eb
+        .bands()
+        .bands()
+        .zip(&excess)
+        .filter(|(b, _)| b.nominal_hz() >= from_hz)
+        .map(|(_, d)| *d)
+        .collect();
+    assert!(above.iter().all(|d| *d > 0.0), "{above:?}");
+    assert!(above.iter().any(|d| *d > 2.0), "{above:?}");
     Ok(())
 }
