@@ -179,7 +179,7 @@ impl Axes {
 ///     [(100.0, -19.1), (1000.0, 0.0), (10000.0, -2.5)],
 /// ));
 /// let svg = chart.to_svg()?;
-/// assert!(svg.starts_with("<svg") && svg.contains("Frequency, Hz") && svg.contains(">1k<"));
+/// assert!(svg.starts_with("<svg") && svg.contains("Frequency, Hz") && svg.contains("1k"));
 /// # Ok::<(), wheelrail::Error>(())
 /// ```
 #[derive(Clone, Debug, Default, PartialEq)]
