@@ -219,16 +219,56 @@ struct RunBar {
     limit: Option<(Instant, f64)>,
     /// Whether the limit stopped the run.
     stopped: bool,
-    /// The last report's stage and count, and the runs seen (a scenario may run twice: the
-    /// linearised contact after the non-linear one), so that each run's bar is named.
+    /// What the bar is showing.
+    names: BarNames,
+}
+
+/// The name of what a bar shows, from the reports seen: a scenario may fit its track (several
+/// steps, each counted from 0), then run, then run again with the linearised contact; each is
+/// named, so that no bar seems to run backwards.
+#[derive(Debug, Default)]
+struct BarNames {
+    /// The last report's stage and count.
     last: Option<(Stage, u64)>,
+    /// The time-domain runs seen (settling and recording), and the steps of fits.
     runs: u32,
+    fit_steps: u32,
+}
+
+impl BarNames {
+    /// The name of the bar for the report `(stage, done)`.
+    fn name(&mut self, stage: Stage, done: u64) -> String {
+        let restarted = self.last.is_some_and(|(last, n)| stage == last && done < n);
+        let run = matches!(stage, Stage::Settling | Stage::Recording);
+        let new_run = match self.last {
+            None => run,
+            Some((last, _)) => {
+                run && ((stage == Stage::Settling && last != Stage::Settling) || restarted)
+            }
+        };
+        if new_run {
+            self.runs += 1;
+        }
+        if stage == Stage::Fitting
+            && (self.last.is_none_or(|(l, _)| l != Stage::Fitting) || restarted)
+        {
+            self.fit_steps += 1;
+        }
+        self.last = Some((stage, done));
+        match (stage, self.runs) {
+            (Stage::Fitting, _) => format!("fitting, step {}", self.fit_steps),
+            (Stage::Settling | Stage::Recording, 1) => format!("{stage:?}"),
+            (Stage::Settling | Stage::Recording, 2) => format!("linearised run: {stage:?}"),
+            (s, k) if run => format!("run {k}: {s:?}"),
+            (s, _) => format!("{s:?}"),
+        }
+    }
 }
 
 impl RunBar {
     /// A bar for a run; a time limit that is not a positive finite number of seconds is a bad
     /// argument.
-    fn new(time_limit_s: Option<f64>) -> Result<Self, Failure> {
+    fn new(what: &str, time_limit_s: Option<f64>) -> Result<Self, Failure> {
         if let Some(t) = time_limit_s {
             if !(t.is_finite() && t > 0.0) {
                 return Err(Failure(
@@ -241,11 +281,10 @@ impl RunBar {
             }
         }
         Ok(Self {
-            bar: bar(0, "run"),
+            bar: bar(0, what),
             limit: time_limit_s.map(|t| (Instant::now(), t)),
             stopped: false,
-            last: None,
-            runs: 1,
+            names: BarNames::default(),
         })
     }
 
@@ -285,24 +324,10 @@ impl RunBar {
 
 impl Observer for RunBar {
     fn observe(&mut self, p: &Progress<'_>) -> ControlFlow<()> {
-        // a count that falls within a stage, or settling after recording, starts another run:
-        // its bar is named, so that no bar seems to run backwards
         let (stage, done) = (p.stage(), p.done());
-        if let Some((last, n)) = self.last {
-            let restart = (stage == last && done < n)
-                || (stage == Stage::Settling && last == Stage::Recording);
-            if restart {
-                self.runs += 1;
-            }
-        }
-        self.last = Some((stage, done));
         self.bar.set_length(p.total());
         self.bar.set_position(done);
-        self.bar.set_message(match (self.runs, stage) {
-            (1, s) => format!("{s:?}"),
-            (2, s @ (Stage::Settling | Stage::Recording)) => format!("linearised run: {s:?}"),
-            (k, s) => format!("run {k}: {s:?}"),
-        });
+        self.bar.set_message(self.names.name(stage, done));
         match self.limit {
             Some((start, t)) if start.elapsed().as_secs_f64() > t => {
                 self.stopped = true;
@@ -387,7 +412,7 @@ fn run_scenario(
     seeds: Option<usize>,
     plot: bool,
 ) -> Result<(), Failure> {
-    let mut progress = RunBar::new(time_limit_s)?;
+    let mut progress = RunBar::new("run", time_limit_s)?;
     let s = Scenario::from_file(scenario).map_err(|e| file_error(scenario, "invalid", e))?;
     let s = match seeds {
         Some(n) => s
@@ -784,8 +809,9 @@ fn fit(
         .high_hz(high_hz)
         .build()
         .map_err(computation)?;
-    let (fitted, report) =
-        wheelrail::track::RationalTrack::fit(&t, &options).map_err(computation)?;
+    let mut progress = RunBar::new("fit", None)?;
+    let fitted = wheelrail::track::RationalTrack::fit_observed(&t, &options, &mut progress);
+    let (fitted, report) = progress.finish(fitted)?;
     let json = serde_json::to_string_pretty(&serde_json::json!({
         "track": fitted,
         "report": report,
@@ -813,5 +839,38 @@ fn main() -> ExitCode {
             note!("{message}");
             ExitCode::from(code)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{BarNames, Stage};
+
+    /// The bar's names over a scenario that fits its track in three steps, runs, and runs
+    /// again with the linearised contact: the fit's steps and the two runs are named apart.
+    #[test]
+    fn bars_name_each_fit_step_and_each_run() {
+        let mut b = BarNames::default();
+        let reports = [
+            (Stage::Fitting, 0, "fitting, step 1"),
+            (Stage::Fitting, 40, "fitting, step 1"),
+            (Stage::Fitting, 0, "fitting, step 2"),
+            (Stage::Fitting, 9, "fitting, step 2"),
+            (Stage::Fitting, 3, "fitting, step 3"),
+            (Stage::Settling, 0, "Settling"),
+            (Stage::Settling, 900, "Settling"),
+            (Stage::Recording, 0, "Recording"),
+            (Stage::Recording, 5000, "Recording"),
+            (Stage::Settling, 0, "linearised run: Settling"),
+            (Stage::Recording, 10, "linearised run: Recording"),
+            (Stage::Recording, 2, "run 3: Recording"),
+        ];
+        for (stage, done, name) in reports {
+            assert_eq!(b.name(stage, done), name, "{stage:?} {done}");
+        }
+        // a run without settling starts at recording
+        let mut r = BarNames::default();
+        assert_eq!(r.name(Stage::Recording, 0), "Recording");
+        assert_eq!(r.name(Stage::Recording, 7), "Recording");
     }
 }
