@@ -457,8 +457,16 @@ fn run_scenario(
     if plot {
         files.extend(wheelrail::plot::figures(&o).map_err(computation)?);
     }
-    for (name, text) in files {
-        write(&out.join(name), &text)?;
+    // a file that cannot be written says which were written before it
+    for (k, (name, text)) in files.iter().enumerate() {
+        write(&out.join(name), text).map_err(|Failure(code, message)| {
+            let before: Vec<&str> = files[..k].iter().map(|f| f.0.as_str()).collect();
+            let written = match before.len() {
+                0 => "nothing written".to_string(),
+                _ => format!("written before it: {}", before.join(", ")),
+            };
+            Failure(code, format!("{message} ({written})"))
+        })?;
     }
     for d in o.diagnostics() {
         note!("warning: {d}");

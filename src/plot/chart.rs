@@ -220,8 +220,15 @@ impl Chart {
     }
 
     /// The chart as an SVG document: grid, ticks and labels as the axes say, the series in
-    /// distinct styles and, for more than one series, a legend to the right of the plot area
-    /// (the canvas widens to hold it). Points outside the ranges are clipped.
+    /// distinct styles (dashed lines as SVG dash arrays: the document grows with the points,
+    /// not with the drawn length) and, for more than one series or one that is not a plain
+    /// line, a legend to the right of the plot area (the canvas widens to hold it; at most
+    /// [`LEGEND_ROWS`] rows, the rest counted in the last). Points outside the ranges are
+    /// clipped; a line of more points than the plot has pixel columns is drawn through the
+    /// least and largest value of each column (the same picture, in a bounded document). An
+    /// interval without a finite end (an empty band's −∞ dB) is drawn to the frame, with an
+    /// open arrow; one wholly outside the y range is not drawn. Text is cut to the space it has
+    /// (ending in "…"); characters that XML does not allow are left out.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for an `x_range` or `y_range` that is not two finite,
@@ -239,7 +246,7 @@ impl Chart {
                 reason: format!("cannot be drawn: {e}"),
             })?;
         }
-        Ok(svg)
+        Ok(with_dashes(svg))
     }
 }
 
@@ -256,20 +263,49 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 /// Dash patterns in pixels (on, off, on, off …): solid, dashed, dotted, dash-dot.
-const DASHES: [&[f64]; 4] = [&[], &[9.0, 5.0], &[2.0, 3.5], &[10.0, 4.0, 2.0, 4.0]];
+const DASHES: [&str; 4] = ["", "9 5", "2 3.5", "10 4 2 4"];
 const MARKERS: usize = 9;
 const FONT: &str = "sans-serif";
-/// The longest text drawn, characters (longer names and labels end in "…").
-const MAX_TEXT: usize = 120;
 /// The most ticks an axis gets.
 const MAX_TICKS: f64 = 200.0;
+/// The most labels a logarithmic axis gets before it labels every few decades only.
+const MAX_LOG_LABELS: usize = 12;
+/// The legend's rows at most: beyond, the last row counts the series left out.
+pub const LEGEND_ROWS: usize = 30;
+/// The width of the legend's names at most, px.
+const LEGEND_TEXT_PX: f64 = 420.0;
 const PLOT_WIDTH: u32 = 860;
 /// Legend line length and row height, px.
 const SAMPLE: f64 = 44.0;
 const ROW: f64 = 22.0;
 
-/// The finite range of the x (`pick` 0) or y values (with their intervals), positive only on a
-/// log axis.
+/// The colour a dashed line is drawn in first, standing for its palette colour and dash
+/// pattern: [`with_dashes`] writes the two into the document. Its red channel 1 is in no
+/// palette or grid colour.
+fn dash_colour(palette: usize, dash: usize) -> RGBColor {
+    RGBColor(1, palette as u8, dash as u8)
+}
+
+/// The document with each dashed line's stand-in colour ([`dash_colour`]) replaced by its
+/// palette colour and an SVG `stroke-dasharray`.
+fn with_dashes(mut svg: String) -> String {
+    for (pi, c) in PALETTE.iter().enumerate() {
+        for (di, pattern) in DASHES.iter().enumerate().skip(1) {
+            let stand_in = format!("stroke=\"#01{pi:02X}{di:02X}\"");
+            if svg.contains(&stand_in) {
+                let real = format!(
+                    "stroke=\"#{:02X}{:02X}{:02X}\" stroke-dasharray=\"{pattern}\"",
+                    c.0, c.1, c.2
+                );
+                svg = svg.replace(&stand_in, &real);
+            }
+        }
+    }
+    svg
+}
+
+/// The finite range of the x or y values (with their intervals' finite ends), positive only
+/// on a log axis.
 fn finite_range(series: &[Series], x: bool, log: bool) -> (f64, f64) {
     let vals = series.iter().flat_map(|s| {
         s.points
@@ -282,25 +318,53 @@ fn finite_range(series: &[Series], x: bool, log: bool) -> (f64, f64) {
         })
 }
 
-/// `v` with as few decimals as it needs, integers without a decimal point; very small or large
-/// values as `2e-7`.
-pub(super) fn fmt_num(v: f64) -> String {
-    if v.abs() < 1e-300 {
+/// `v` to `digits` significant digits, trailing zeros dropped; very small or large values in
+/// exponent form (`2.5e-7`).
+fn fmt_sig(v: f64, digits: usize) -> String {
+    let trim = |s: &str| -> String {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s.to_string()
+        }
+    };
+    if v == 0.0 {
         return "0".into();
     }
     if v.abs() < 1e-4 || v.abs() >= 1e7 {
-        let s = format!("{v:.6e}");
+        let s = format!("{v:.*e}", digits.saturating_sub(1));
         let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
-        let m = m.trim_end_matches('0').trim_end_matches('.');
-        return format!("{m}e{e}");
+        return format!("{}e{e}", trim(m));
     }
-    for d in 0..=8 {
-        let p = 10f64.powi(d);
-        if ((v * p).round() / p - v).abs() <= 1e-9 * v.abs() {
-            return format!("{v:.*}", d as usize);
-        }
-    }
-    format!("{v}")
+    let exp = v.abs().log10().floor() as i32;
+    let decimals = (digits as i32 - 1 - exp).max(0) as usize;
+    trim(&format!("{v:.decimals$}"))
+}
+
+/// A value of a 1-2-5 (or octave) sequence as short as it is exact.
+pub(super) fn fmt_num(v: f64) -> String {
+    (1..=17)
+        .map(|d| fmt_sig(v, d))
+        .find(|l| {
+            l.parse::<f64>()
+                .is_ok_and(|x| (x - v).abs() <= 1e-9 * v.abs())
+        })
+        .unwrap_or_else(|| format!("{v:e}"))
+}
+
+/// Labels of linear ticks spaced `step`: the fewest significant digits that put each label
+/// within a thousandth of the step of its tick (so that no two read alike and none is
+/// wrong); ticks closer than the float can tell apart get its shortest exact form.
+fn linear_labels(values: &[f64], step: f64) -> Vec<String> {
+    (1..=17)
+        .map(|d| values.iter().map(|v| fmt_sig(*v, d)).collect::<Vec<_>>())
+        .find(|labels| {
+            labels
+                .iter()
+                .zip(values)
+                .all(|(l, v)| l.parse::<f64>().is_ok_and(|x| (x - v).abs() <= 1e-3 * step))
+        })
+        .unwrap_or_else(|| values.iter().map(|v| format!("{v:e}")).collect())
 }
 
 /// A frequency label: 1000 Hz and above as "1k", "31.5k" when that is short, else as `fmt_num`.
@@ -322,9 +386,9 @@ fn nice_step(span: f64) -> f64 {
         .unwrap_or(10.0 * mag)
 }
 
+/// Whether `v` lies in `lo..=hi` of a (positive) log axis, to a relative 1e-9.
 fn inside(v: f64, lo: f64, hi: f64) -> bool {
-    let tol = 1e-9 * (hi - lo).abs().max(hi.abs());
-    v >= lo - tol && v <= hi + tol
+    v >= lo * (1.0 - 1e-9) && v <= hi * (1.0 + 1e-9)
 }
 
 type Ticks = (Vec<(f64, String)>, Vec<f64>);
@@ -336,16 +400,7 @@ fn ticks(scale: Scale, lo: f64, hi: f64, step: Option<f64>) -> Ticks {
     if scale == Scale::Linear || major.len() >= 3 {
         return (major, minor);
     }
-    let fmt = if scale == Scale::LogFrequency {
-        fmt_hz
-    } else {
-        fmt_num
-    };
-    let (linear, _) = scale_ticks(Scale::Linear, lo, hi, None);
-    (
-        linear.into_iter().map(|(v, _)| (v, fmt(v))).collect(),
-        Vec::new(),
-    )
+    scale_ticks(Scale::Linear, lo, hi, None)
 }
 
 /// Linear ticks: at multiples of `step`, or at the two ends when the range is too narrow for
@@ -361,19 +416,33 @@ fn linear_ticks(lo: f64, hi: f64, step: Option<f64>) -> Vec<(f64, String)> {
         }
     });
     let (a, b) = ((lo / step - 1e-9).ceil(), (hi / step + 1e-9).floor());
-    if !(a.is_finite() && b.is_finite() && a.abs() < 1e15 && b.abs() < 1e15 && b - a <= MAX_TICKS) {
-        return vec![(lo, fmt_num(lo)), (hi, fmt_num(hi))];
-    }
-    (a as i64..=b as i64)
-        .map(|k| {
-            let v = k as f64 * step;
-            (v, if k == 0 { "0".into() } else { fmt_num(v) })
-        })
+    let values: Vec<f64> =
+        if a.is_finite() && b.is_finite() && a.abs() < 1e15 && b.abs() < 1e15 && b - a <= MAX_TICKS
+        {
+            (a as i64..=b as i64).map(|k| k as f64 * step).collect()
+        } else {
+            vec![lo, hi]
+        };
+    let spacing = if values.len() > 1 {
+        values[1] - values[0]
+    } else {
+        step
+    };
+    values
+        .iter()
+        .copied()
+        .zip(linear_labels(&values, spacing))
         .collect()
 }
 
+/// Every `k`-th of `values` (the first kept), with `k` so that at most `max` are left.
+fn thinned(values: Vec<f64>, max: usize) -> Vec<f64> {
+    let k = values.len().div_ceil(max.max(1)).max(1);
+    values.into_iter().step_by(k).collect()
+}
+
 fn scale_ticks(scale: Scale, lo: f64, hi: f64, step: Option<f64>) -> Ticks {
-    // (a log axis is positive; `as` saturates, and the decades are bounded by the float's range)
+    // (a log axis is positive; the decades are bounded by the float's range)
     let decade = |v: f64| v.log10().clamp(-330.0, 310.0) as i32;
     let decades = (decade(lo) - 1)..=(decade(hi) + 1);
     let per_decade = |mantissas: &[f64]| -> Vec<f64> {
@@ -384,14 +453,18 @@ fn scale_ticks(scale: Scale, lo: f64, hi: f64, step: Option<f64>) -> Ticks {
             .collect()
     };
     let minor_of = |major: &[(f64, String)], all: Vec<f64>| -> Vec<f64> {
+        if major.len() > 2 * MAX_LOG_LABELS {
+            return Vec::new();
+        }
         all.into_iter()
             .filter(|v| major.iter().all(|(m, _)| (v / m - 1.0).abs() > 1e-6))
             .collect()
     };
+    let third = [1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0];
     match scale {
         Scale::Linear => (linear_ticks(lo, hi, step), Vec::new()),
-        Scale::LogFrequency => {
-            let third = [1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0];
+        // the octave centres from 1 Hz to 63 kHz; a wider axis is labelled by decades
+        Scale::LogFrequency if lo >= 0.5 && hi <= 1e5 => {
             let octaves = [
                 1.0, 2.0, 4.0, 8.0, 16.0, 31.5, 63.0, 125.0, 250.0, 500.0, 1e3, 2e3, 4e3, 8e3,
                 16e3, 31.5e3, 63e3,
@@ -407,28 +480,18 @@ fn scale_ticks(scale: Scale, lo: f64, hi: f64, step: Option<f64>) -> Ticks {
                     .map(|v| (v, fmt_hz(v)))
                     .collect();
             }
-            if major.len() > 24 {
-                major = per_decade(&[1.0])
-                    .into_iter()
-                    .map(|v| (v, fmt_hz(v)))
-                    .collect();
-            }
-            let minor = if major.len() > 24 {
-                Vec::new()
-            } else {
-                minor_of(&major, per_decade(&third))
-            };
+            let minor = minor_of(&major, per_decade(&third));
             (major, minor)
         }
-        Scale::Log | Scale::LogWavelength => {
+        Scale::LogFrequency | Scale::Log | Scale::LogWavelength => {
             let sets: [&[f64]; 3] = [
                 &[1.0, 2.0, 5.0],
                 &[1.0, 2.0, 3.0, 5.0, 7.0],
                 &[1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0],
             ];
             let mut vals = per_decade(sets[0]);
-            if vals.len() > 12 {
-                vals = per_decade(&[1.0]);
+            if vals.len() > MAX_LOG_LABELS {
+                vals = thinned(per_decade(&[1.0]), MAX_LOG_LABELS);
             }
             for s in &sets[1..] {
                 if vals.len() >= 5 {
@@ -436,15 +499,16 @@ fn scale_ticks(scale: Scale, lo: f64, hi: f64, step: Option<f64>) -> Ticks {
                 }
                 vals = per_decade(s);
             }
-            let major: Vec<(f64, String)> = vals.into_iter().map(|v| (v, fmt_num(v))).collect();
-            let minor = if major.len() > 24 {
-                Vec::new()
+            let fmt = if scale == Scale::LogFrequency {
+                fmt_hz
             } else {
-                minor_of(
-                    &major,
-                    per_decade(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]),
-                )
+                fmt_num
             };
+            let major: Vec<(f64, String)> = vals.into_iter().map(|v| (v, fmt(v))).collect();
+            let minor = minor_of(
+                &major,
+                per_decade(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]),
+            );
             (major, minor)
         }
     }
@@ -535,55 +599,50 @@ fn clip_polyline(pts: &[Option<Pt>], r: (f64, f64, f64, f64)) -> Vec<Vec<Pt>> {
     pieces
 }
 
-/// Cuts a polyline into the "on" parts of a dash pattern (pixels; empty: solid).
-fn dash(line: &[Pt], pattern: &[f64]) -> Vec<Vec<Pt>> {
-    if pattern.is_empty() || line.len() < 2 {
-        return vec![line.to_vec()];
-    }
-    let mut out = Vec::new();
-    let (mut k, mut left) = (0usize, pattern[0]);
-    let mut cur = vec![line[0]];
-    for w in line.windows(2) {
-        let (p, q) = (w[0], w[1]);
-        let len = ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt();
-        let mut pos = 0.0;
-        while len - pos > 1e-9 {
-            let take = left.min(len - pos);
-            pos += take;
-            left -= take;
-            let t = pos / len;
-            let at = (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1));
-            let on = k % 2 == 0;
-            if on {
-                cur.push(at);
-            }
-            if left <= 1e-9 {
-                if on {
-                    out.push(std::mem::take(&mut cur));
-                } else {
-                    cur = vec![at];
-                }
-                k = (k + 1) % pattern.len();
-                left = pattern[k];
-            }
-        }
-    }
-    if k % 2 == 0 && cur.len() > 1 {
-        out.push(cur);
-    }
-    out
-}
-
 fn ipt(p: Pt) -> (i32, i32) {
     (p.0.round() as i32, p.1.round() as i32)
+}
+
+/// A polyline in whole pixels with each run of points in one pixel column reduced to its
+/// first, least, largest and last point (in their order): the same picture.
+fn thin(pts: &[Pt]) -> Vec<(i32, i32)> {
+    let px: Vec<(i32, i32)> = pts.iter().map(|p| ipt(*p)).collect();
+    let mut out: Vec<(i32, i32)> = Vec::with_capacity(px.len().min(4096));
+    let mut k = 0;
+    while k < px.len() {
+        let x = px[k].0;
+        let mut end = k;
+        while end < px.len() && px[end].0 == x {
+            end += 1;
+        }
+        let run = &px[k..end];
+        let (lo, hi) = (0..run.len()).fold((0, 0), |(lo, hi), i| {
+            (
+                if run[i].1 < run[lo].1 { i } else { lo },
+                if run[i].1 > run[hi].1 { i } else { hi },
+            )
+        });
+        let mut keep = [0, lo.min(hi), lo.max(hi), run.len() - 1];
+        keep.sort_unstable();
+        for (j, i) in keep.iter().enumerate() {
+            if j == 0 || *i != keep[j - 1] {
+                let p = run[*i];
+                if out.last() != Some(&p) {
+                    out.push(p);
+                }
+            }
+        }
+        k = end;
+    }
+    out
 }
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
 type DrawResult = std::result::Result<(), DrawingAreaErrorKind<std::io::Error>>;
 
 fn polyline(root: &Area<'_>, pts: &[Pt], style: ShapeStyle) -> DrawResult {
-    if pts.len() > 1 {
-        let v: Vec<(i32, i32)> = pts.iter().map(|p| ipt(*p)).collect();
+    let v = thin(pts);
+    if v.len() > 1 {
         root.draw(&PathElement::new(v, style))?;
     }
     Ok(())
@@ -608,12 +667,34 @@ fn marker(root: &Area<'_>, shape: usize, p: Pt, c: RGBColor) -> DrawResult {
     }
 }
 
-/// An interval bar from `lo` to `hi` (pixels) at `x`, with caps.
-fn bar(root: &Area<'_>, x: f64, lo: f64, hi: f64, c: RGBColor) -> DrawResult {
+/// One end of an interval bar at `y` px: a cap for a finite end, an open arrow towards the
+/// frame for an infinite one.
+#[derive(Clone, Copy, PartialEq)]
+enum End {
+    Cap,
+    Open,
+}
+
+/// An interval bar from `lo` to `hi` (pixels, `lo` below `hi`) at `x`.
+fn bar(
+    root: &Area<'_>,
+    x: f64,
+    (lo, lo_end): (f64, End),
+    (hi, hi_end): (f64, End),
+    c: RGBColor,
+) -> DrawResult {
     let style = c.stroke_width(2);
     polyline(root, &[(x, lo), (x, hi)], style)?;
-    for y in [lo, hi] {
-        polyline(root, &[(x - 4.0, y), (x + 4.0, y)], style)?;
+    for (y, end, dir) in [(lo, lo_end, 1.0), (hi, hi_end, -1.0)] {
+        match end {
+            End::Cap => polyline(root, &[(x - 4.0, y), (x + 4.0, y)], style)?,
+            // a chevron pointing out of the plot
+            End::Open => polyline(
+                root,
+                &[(x - 4.0, y - 5.0 * dir), (x, y), (x + 4.0, y - 5.0 * dir)],
+                style,
+            )?,
+        }
     }
     Ok(())
 }
@@ -627,22 +708,45 @@ const X_TICK: TextKind = (15.0, HPos::Center, VPos::Top, false);
 const Y_TICK: TextKind = (15.0, HPos::Right, VPos::Center, false);
 const LEGEND: TextKind = (16.0, HPos::Left, VPos::Center, false);
 
-/// Text without control characters (not allowed in SVG) and at most [`MAX_TEXT`] characters.
-fn clean(s: &str) -> String {
-    let mut out: String = s
-        .chars()
-        .filter(|c| !c.is_control())
-        .take(MAX_TEXT + 1)
-        .collect();
-    if out.chars().count() > MAX_TEXT {
-        out = out.chars().take(MAX_TEXT - 1).collect();
-        out.push('…');
+/// The width of a character in a sans-serif font, in ems (generous for wide letters).
+fn em(c: char) -> f64 {
+    match c {
+        'W' | 'M' | 'm' | 'w' | '@' | '%' | '—' => 0.95,
+        c if c.is_uppercase() => 0.72,
+        c if c.is_ascii() => 0.56,
+        _ => 0.8,
     }
+}
+
+/// The estimated width of `s` at `size` px.
+fn text_width(s: &str, size: f64) -> f64 {
+    s.chars().map(em).sum::<f64>() * size
+}
+
+/// Text as SVG may hold it (no control characters, no U+FFFE/U+FFFF, which XML does not
+/// allow), cut to `width_px` at `size` px ending in "…".
+fn fitted(s: &str, size: f64, width_px: f64) -> String {
+    let ok = |c: &char| !c.is_control() && *c != '\u{FFFE}' && *c != '\u{FFFF}';
+    let clean: String = s.chars().filter(ok).collect();
+    if text_width(&clean, size) <= width_px {
+        return clean;
+    }
+    let mut out = String::new();
+    let mut w = em('…') * size;
+    for c in clean.chars() {
+        w += em(c) * size;
+        if w > width_px {
+            break;
+        }
+        out.push(c);
+    }
+    out.push('…');
     out
 }
 
-fn text(root: &Area<'_>, s: &str, at: Pt, (size, h, v, rotate): TextKind) -> DrawResult {
-    let s = clean(s);
+fn text(root: &Area<'_>, s: &str, at: Pt, kind: TextKind, width_px: f64) -> DrawResult {
+    let (size, h, v, rotate) = kind;
+    let s = fitted(s, size, width_px);
     if s.is_empty() {
         return Ok(());
     }
@@ -667,6 +771,9 @@ struct Frame {
     ym: AxisMap,
     x_ticks: Ticks,
     y_ticks: Ticks,
+    /// The legend's rows (0: no legend) and the width of its names, px.
+    legend_rows: usize,
+    legend_text_px: f64,
 }
 
 /// A range the caller gave: two finite increasing numbers, positive on a log axis.
@@ -724,56 +831,76 @@ fn data_range(a: f64, b: f64, log: bool, pad: bool) -> (f64, f64) {
     }
 }
 
+/// The x and y ranges of a chart, checked.
+fn ranges(chart: &Chart) -> Result<((f64, f64), (f64, f64))> {
+    let (axes, series) = (&chart.axes, &chart.series);
+    let log_x = axes.x_scale != Scale::Linear;
+    let has_markers = series.iter().any(|s| s.draw != Draw::Line);
+    let x = match axes.x_range {
+        Some(r) => checked_range("x_range", r, log_x)?,
+        None => {
+            let (a, b) = finite_range(series, true, log_x);
+            data_range(a, b, log_x, has_markers)
+        }
+    };
+    let y = match axes.y_range {
+        Some(r) => checked_range("y_range", r, false)?,
+        None => {
+            let (a, b) = finite_range(series, false, false);
+            data_range(a, b, false, true)
+        }
+    };
+    if let Some(step) = axes.y_step {
+        let count = (0.5 * y.1 - 0.5 * y.0) / step * 2.0;
+        if !(step.is_finite() && step > 0.0 && count <= MAX_TICKS) {
+            return Err(Error::InvalidParameter {
+                name: "y_step".into(),
+                value: step,
+                reason: format!(
+                    "must be positive and give at most {MAX_TICKS} ticks over the y range"
+                ),
+            });
+        }
+    }
+    Ok((x, y))
+}
+
 impl Frame {
     fn of(chart: &Chart) -> Result<Self> {
         let (axes, series) = (&chart.axes, &chart.series);
-        let legend = series.len() > 1;
-        let rows = series.len().min(100_000) as f64;
-        let height = 600.max((50.0 + ROW * rows + 20.0).ceil() as u32);
-        let chars = series
-            .iter()
-            .map(|s| clean(&s.name).chars().count())
-            .max()
-            .unwrap_or(0);
-        let legend_width = if legend {
-            (SAMPLE + 36.0 + 7.4 * chars as f64).ceil() as u32
+        let ((x0, x1), (y0, y1)) = ranges(chart)?;
+        let legend = series.len() > 1 || series.first().is_some_and(|s| s.draw != Draw::Line);
+        let legend_rows = if legend {
+            series.len().min(LEGEND_ROWS)
         } else {
             0
         };
-        let (left, right, top, bottom) = (
-            95.0,
-            f64::from(PLOT_WIDTH) - 25.0,
-            50.0,
-            f64::from(height) - 70.0,
-        );
-        let log_x = axes.x_scale != Scale::Linear;
-        let has_markers = series.iter().any(|s| s.draw != Draw::Line);
-        let (x0, x1) = match axes.x_range {
-            Some(r) => checked_range("x_range", r, log_x)?,
-            None => {
-                let (a, b) = finite_range(series, true, log_x);
-                data_range(a, b, log_x, has_markers)
-            }
+        let height = 600.max((50.0 + ROW * legend_rows as f64 + 20.0).ceil() as u32);
+        let legend_text_px = series
+            .iter()
+            .take(legend_rows)
+            .map(|s| text_width(&s.name, LEGEND.0))
+            .chain(
+                (series.len() > legend_rows && legend)
+                    .then(|| text_width(&format!("… and {} more series", series.len()), LEGEND.0)),
+            )
+            .fold(0.0, f64::max)
+            .min(LEGEND_TEXT_PX);
+        let legend_width = if legend {
+            (SAMPLE + 36.0 + legend_text_px).ceil() as u32
+        } else {
+            0
         };
-        let (y0, y1) = match axes.y_range {
-            Some(r) => checked_range("y_range", r, false)?,
-            None => {
-                let (a, b) = finite_range(series, false, false);
-                data_range(a, b, false, true)
-            }
-        };
-        if let Some(step) = axes.y_step {
-            let count = (0.5 * y1 - 0.5 * y0) / step * 2.0;
-            if !(step.is_finite() && step > 0.0 && count <= MAX_TICKS) {
-                return Err(Error::InvalidParameter {
-                    name: "y_step".into(),
-                    value: step,
-                    reason: format!(
-                        "must be positive and give at most {MAX_TICKS} ticks over the y range"
-                    ),
-                });
-            }
-        }
+        let x_ticks = ticks(axes.x_scale, x0, x1, None);
+        let y_ticks = ticks(Scale::Linear, y0, y1, axes.y_step);
+        // room for the longest y label left of the plot
+        let widest = y_ticks
+            .0
+            .iter()
+            .map(|t| text_width(&t.1, Y_TICK.0))
+            .fold(0.0, f64::max);
+        let left = (widest + 44.0).clamp(95.0, 300.0);
+        let (right, top, bottom) = (f64::from(PLOT_WIDTH) - 25.0, 50.0, f64::from(height) - 70.0);
         let reversed = axes.x_scale == Scale::LogWavelength;
         Ok(Self {
             width: PLOT_WIDTH + legend_width,
@@ -783,7 +910,7 @@ impl Frame {
             top,
             bottom,
             xm: AxisMap {
-                log: log_x,
+                log: axes.x_scale != Scale::Linear,
                 lo: x0,
                 hi: x1,
                 start: if reversed { right } else { left },
@@ -796,8 +923,10 @@ impl Frame {
                 start: bottom,
                 end: top,
             },
-            x_ticks: ticks(axes.x_scale, x0, x1, None),
-            y_ticks: ticks(Scale::Linear, y0, y1, axes.y_step),
+            x_ticks,
+            y_ticks,
+            legend_rows,
+            legend_text_px,
         })
     }
 }
@@ -807,10 +936,23 @@ fn draw(root: &Area<'_>, chart: &Chart, fr: &Frame) -> DrawResult {
     let (left, right, top, bottom) = (fr.left, fr.right, fr.top, fr.bottom);
     let grid_minor = RGBColor(236, 236, 236).stroke_width(1);
     let grid_major = RGBColor(200, 200, 200).stroke_width(1);
-    for x in fr.x_ticks.1.iter().filter_map(|v| fr.xm.px(*v)) {
+    let in_x = |x: &f64| (left - 0.5..=right + 0.5).contains(x);
+    for x in fr
+        .x_ticks
+        .1
+        .iter()
+        .filter_map(|v| fr.xm.px(*v))
+        .filter(in_x)
+    {
         polyline(root, &[(x, top), (x, bottom)], grid_minor)?;
     }
-    for x in fr.x_ticks.0.iter().filter_map(|t| fr.xm.px(t.0)) {
+    for x in fr
+        .x_ticks
+        .0
+        .iter()
+        .filter_map(|t| fr.xm.px(t.0))
+        .filter(in_x)
+    {
         polyline(root, &[(x, top), (x, bottom)], grid_major)?;
     }
     for y in fr.y_ticks.0.iter().filter_map(|t| fr.ym.px(t.0)) {
@@ -828,26 +970,58 @@ fn draw(root: &Area<'_>, chart: &Chart, fr: &Frame) -> DrawResult {
         (left, top),
     ];
     polyline(root, &corners, frame)?;
+    let n = fr.x_ticks.0.len().max(1) as f64;
     for (v, label) in &fr.x_ticks.0 {
-        if let Some(x) = fr.xm.px(*v) {
+        if let Some(x) = fr.xm.px(*v).filter(in_x) {
             polyline(root, &[(x, bottom), (x, bottom + 5.0)], frame)?;
-            text(root, label, (x, bottom + 8.0), X_TICK)?;
+            let room = ((right - left) / n).max(40.0);
+            text(root, label, (x, bottom + 8.0), X_TICK, room)?;
         }
     }
     for (v, label) in &fr.y_ticks.0 {
         if let Some(y) = fr.ym.px(*v) {
             polyline(root, &[(left - 5.0, y), (left, y)], frame)?;
-            text(root, label, (left - 8.0, y), Y_TICK)?;
+            text(root, label, (left - 8.0, y), Y_TICK, left - 36.0)?;
         }
     }
     let (mid_x, mid_y) = (0.5 * (left + right), 0.5 * (top + bottom));
-    text(root, &chart.axes.title, (mid_x, 14.0), TITLE)?;
-    text(root, &chart.axes.x_label, (mid_x, bottom + 32.0), X_LABEL)?;
-    text(root, &chart.axes.y_label, (16.0, mid_y), Y_LABEL)?;
-    if chart.series.len() > 1 {
+    let width = f64::from(fr.width);
+    text(
+        root,
+        &chart.axes.title,
+        (0.5 * width, 14.0),
+        TITLE,
+        width - 20.0,
+    )?;
+    text(
+        root,
+        &chart.axes.x_label,
+        (mid_x, bottom + 32.0),
+        X_LABEL,
+        right - left,
+    )?;
+    text(
+        root,
+        &chart.axes.y_label,
+        (16.0, mid_y),
+        Y_LABEL,
+        bottom - top,
+    )?;
+    if fr.legend_rows > 0 {
         draw_legend(root, chart, fr)?;
     }
     root.present()
+}
+
+/// The style of series `i`'s lines: its colour, dashed through a stand-in colour.
+fn line_style(i: usize) -> ShapeStyle {
+    let (pi, di) = (i % PALETTE.len(), i % DASHES.len());
+    let c = if di == 0 {
+        PALETTE[pi]
+    } else {
+        dash_colour(pi, di)
+    };
+    c.stroke_width(2)
 }
 
 fn draw_series(root: &Area<'_>, fr: &Frame, i: usize, s: &Series) -> DrawResult {
@@ -861,21 +1035,12 @@ fn draw_series(root: &Area<'_>, fr: &Frame, i: usize, s: &Series) -> DrawResult 
         .collect();
     if matches!(s.draw, Draw::Line | Draw::LineMarkers) {
         for piece in clip_polyline(&px, rect) {
-            for d in dash(&piece, DASHES[i % DASHES.len()]) {
-                polyline(root, &d, c.stroke_width(2))?;
-            }
+            polyline(root, &piece, line_style(i))?;
         }
     }
     if s.draw == Draw::Intervals {
         for p in &s.points {
-            let (Some(x), Some(lo), Some(hi)) = (fr.xm.px(p.0), fr.ym.px(p.2), fr.ym.px(p.3))
-            else {
-                continue;
-            };
-            if x >= fr.left && x <= fr.right {
-                let (lo, hi) = (lo.clamp(fr.top, fr.bottom), hi.clamp(fr.top, fr.bottom));
-                bar(root, x, lo, hi, c)?;
-            }
+            interval(root, fr, p, c)?;
         }
     }
     if s.draw != Draw::Line {
@@ -886,9 +1051,43 @@ fn draw_series(root: &Area<'_>, fr: &Frame, i: usize, s: &Series) -> DrawResult 
     Ok(())
 }
 
+/// The bar of one interval `(x, level, low, high)`: infinite ends open to the frame, nothing
+/// for a NaN end or an interval wholly outside the y range.
+fn interval(root: &Area<'_>, fr: &Frame, p: &(f64, f64, f64, f64), c: RGBColor) -> DrawResult {
+    let (lo, hi) = (p.2.min(p.3), p.2.max(p.3));
+    let Some(x) = fr.xm.px(p.0).filter(|x| (fr.left..=fr.right).contains(x)) else {
+        return Ok(());
+    };
+    if p.2.is_nan() || p.3.is_nan() || lo > fr.ym.hi || hi < fr.ym.lo {
+        return Ok(());
+    }
+    // an end beyond the y range ends at the frame, without a cap
+    let end = |v: f64, frame_px: f64| -> (f64, End) {
+        match fr.ym.px(v) {
+            Some(y) if (fr.top..=fr.bottom).contains(&y) => (y, End::Cap),
+            Some(_) => (frame_px, End::Cap),
+            None => (frame_px, End::Open),
+        }
+    };
+    let (low, high) = (end(lo, fr.bottom), end(hi, fr.top));
+    let beyond = |v: f64| v < fr.ym.lo || v > fr.ym.hi;
+    let low = if beyond(lo) && lo.is_finite() {
+        (fr.bottom, End::Open)
+    } else {
+        low
+    };
+    let high = if beyond(hi) && hi.is_finite() {
+        (fr.top, End::Open)
+    } else {
+        high
+    };
+    bar(root, x, low, high, c)
+}
+
 fn draw_legend(root: &Area<'_>, chart: &Chart, fr: &Frame) -> DrawResult {
     let (lx, ly) = (f64::from(PLOT_WIDTH), fr.top);
-    let box_bottom = ly + ROW * chart.series.len() as f64 + 6.0;
+    let rows = fr.legend_rows;
+    let box_bottom = ly + ROW * rows as f64 + 6.0;
     let box_right = f64::from(fr.width) - 8.0;
     polyline(
         root,
@@ -901,26 +1100,28 @@ fn draw_legend(root: &Area<'_>, chart: &Chart, fr: &Frame) -> DrawResult {
         ],
         RGBColor(160, 160, 160).stroke_width(1),
     )?;
-    for (i, s) in chart.series.iter().enumerate() {
-        let c = PALETTE[i % PALETTE.len()];
+    let room = fr.legend_text_px + 4.0;
+    for (i, s) in chart.series.iter().enumerate().take(rows) {
         let y = ly + ROW * (i as f64 + 0.5);
-        if y > f64::from(fr.height) {
+        let at = (lx + SAMPLE + 8.0, y);
+        if i + 1 == rows && chart.series.len() > rows {
+            let more = format!("… and {} more series", chart.series.len() - i);
+            text(root, &more, at, LEGEND, room)?;
             break;
         }
+        let c = PALETTE[i % PALETTE.len()];
         let mid = lx + 0.5 * SAMPLE;
         match s.draw {
             Draw::Line | Draw::LineMarkers => {
-                for d in dash(&[(lx, y), (lx + SAMPLE, y)], DASHES[i % DASHES.len()]) {
-                    polyline(root, &d, c.stroke_width(2))?;
-                }
+                polyline(root, &[(lx, y), (lx + SAMPLE, y)], line_style(i))?;
             }
-            Draw::Intervals => bar(root, mid, y - 8.0, y + 8.0, c)?,
+            Draw::Intervals => bar(root, mid, (y + 8.0, End::Cap), (y - 8.0, End::Cap), c)?,
             Draw::Markers => {}
         }
         if s.draw != Draw::Line {
             marker(root, i, (mid, y), c)?;
         }
-        text(root, &s.name, (lx + SAMPLE + 8.0, y), LEGEND)?;
+        text(root, &s.name, at, LEGEND, room)?;
     }
     Ok(())
 }
@@ -998,5 +1199,109 @@ mod tests {
         assert_eq!(fmt_num(2.5e-7), "2.5e-7");
         assert_eq!(fmt_num(0.125), "0.125");
         assert_eq!(fmt_hz(31_500.0), "31.5k");
+    }
+
+    /// The outside review's findings, each a regression test.
+    #[test]
+    fn documents_stay_small_and_valid_and_labels_exact() {
+        // a dashed zig-zag of 10⁵ points: one element, a dash array, a bounded document
+        let zig = |i: usize| (i as f64, if i.is_multiple_of(2) { 1.0 } else { -1.0 });
+        let c = Chart::new(Axes::new("t", "x", "y"))
+            .with(Series::line("a", [(0.0, 0.0), (1.0, 0.0)]))
+            .with(Series::line("dashed", (0..100_000).map(zig)));
+        let svg = c.to_svg().unwrap();
+        assert!(svg.contains("stroke-dasharray=\"9 5\""));
+        assert!(!svg.contains("stroke=\"#01"), "a stand-in colour is left");
+        assert!(svg.len() < 200_000, "{} bytes", svg.len());
+        // characters XML refuses are left out
+        let svg = Chart::new(Axes::new("a\u{FFFE}b\u{FFFF}", "x", "y"))
+            .with(Series::line("s", [(1.0, 1.0), (10.0, 2.0)]))
+            .to_svg()
+            .unwrap();
+        assert!(!svg.contains('\u{FFFE}') && !svg.contains('\u{FFFF}') && svg.contains("ab"));
+        // tick labels that read apart and true, however narrow the range
+        for (lo, hi, step) in [
+            (1e7, 1e7 + 10.0, None),
+            (1e6 + 1e-4, 1e6 + 2e-4, None),
+            (1e15, 1e15 + 100.0, Some(10.0)),
+            (-1.234567e-100, -1.234566e-100, None),
+            (0.0, 1.0, None),
+        ] {
+            let t = linear_ticks(lo, hi, step);
+            let spacing = t[1].0 - t[0].0;
+            for w in t.windows(2) {
+                assert_ne!(w[0].1, w[1].1, "{lo} .. {hi}");
+            }
+            for (v, l) in &t {
+                let x: f64 = l.parse().unwrap();
+                assert!((x - v).abs() <= 1e-3 * spacing, "{l} for {v}");
+            }
+        }
+        assert_eq!(
+            linear_ticks(0.0, 1.0, None)
+                .iter()
+                .map(|t| t.1.as_str())
+                .collect::<Vec<_>>(),
+            ["0", "0.2", "0.4", "0.6", "0.8", "1"]
+        );
+        // log ticks inside the plot over 10 decades; wide frequency axes labelled to their end
+        let axes = Axes::new("t", "x", "y")
+            .x_scale(Scale::Log)
+            .x_range(1e-3, 1e7);
+        let f = Frame::of(&Chart::new(axes)).unwrap();
+        for (v, _) in &f.x_ticks.0 {
+            let x = f.xm.px(*v).unwrap();
+            assert!(x >= f.left - 0.5 && x <= f.right + 0.5, "{v} at {x}");
+        }
+        let (major, _) = ticks(Scale::LogFrequency, 10.0, 1e6, None);
+        assert!(major.last().unwrap().0 >= 1e5, "{major:?}");
+        for (lo, hi) in [(1e-300, 1e300), (1.0, 1e30)] {
+            for scale in [Scale::Log, Scale::LogFrequency] {
+                assert!(ticks(scale, lo, hi, None).0.len() <= MAX_LOG_LABELS);
+            }
+        }
+        // the legend and the canvas stay bounded; text fits its room
+        let many = (0..1000).fold(Chart::new(Axes::new("t", "x", "y")), |c, k| {
+            c.with(Series::line(
+                format!("s{k}"),
+                [(0.0, k as f64), (1.0, k as f64)],
+            ))
+        });
+        let f = Frame::of(&many).unwrap();
+        assert_eq!(f.legend_rows, LEGEND_ROWS);
+        assert!(f.height <= 800);
+        assert!(many.to_svg().unwrap().contains("… and 971 more series"));
+        let wide = "W".repeat(200);
+        assert!(text_width(&fitted(&wide, 20.0, 800.0), 20.0) <= 800.0);
+        // a one-series interval chart has its legend
+        let iv = Chart::new(Axes::new("t", "x", "y"))
+            .with(Series::intervals("90 % interval", [(1.0, 0.5, 0.0, 1.0)]));
+        assert!(iv.to_svg().unwrap().contains("90 % interval"));
+    }
+
+    #[test]
+    fn intervals_without_a_finite_end_are_drawn_open_and_outside_ones_not() {
+        let polylines = |p: (f64, f64, f64, f64)| {
+            Chart::new(Axes::new("t", "x", "y").y_range(0.0, 1.0))
+                .with(Series::intervals("i", [p]))
+                .to_svg()
+                .unwrap()
+                .matches("<polyline")
+                .count()
+        };
+        let none = polylines((0.5, f64::NAN, f64::NAN, f64::NAN));
+        // bar and two caps / a chevron: three elements more than nothing
+        assert_eq!(polylines((0.5, 0.5, 0.2, 0.8)), none + 3);
+        assert_eq!(polylines((0.5, 0.5, f64::NEG_INFINITY, 0.8)), none + 3);
+        assert_eq!(
+            polylines((0.5, 0.5, 4.0, 6.0)),
+            none,
+            "wholly above the range"
+        );
+        assert_eq!(
+            polylines((0.5, 0.5, -6.0, -4.0)),
+            none,
+            "wholly below the range"
+        );
     }
 }

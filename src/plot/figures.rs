@@ -44,7 +44,8 @@ impl Series {
 }
 
 /// The envelope of `values` at sample times `t(i)`: every point when there are at most
-/// [`HISTORY_POINTS`], else the least and largest of each span, in time order.
+/// [`HISTORY_POINTS`], else the least and largest of each span, in time order (NaN left out
+/// of a span that has a number; a span of NaN keeps one, which breaks the line).
 pub fn envelope(values: &[f64], t: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
     let n = values.len();
     if n <= HISTORY_POINTS {
@@ -54,12 +55,14 @@ pub fn envelope(values: &[f64], t: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
     let mut out = Vec::with_capacity(HISTORY_POINTS);
     for k in 0..spans {
         let (a, b) = (k * n / spans, ((k + 1) * n / spans).max(k * n / spans + 1));
+        // the least and largest value of the span, NaN left out (kept only in a span of NaN)
         let (mut lo, mut hi) = (a, a);
         for i in a..b {
-            if values[i] < values[lo] {
+            let v = values[i];
+            if v < values[lo] || values[lo].is_nan() {
                 lo = i;
             }
-            if values[i] > values[hi] {
+            if v > values[hi] || values[hi].is_nan() {
                 hi = i;
             }
         }
@@ -198,4 +201,24 @@ pub fn roughness(title: impl Into<String>, spectra: &[(&str, &RoughnessSpectrum)
         chart.push(Series::line_markers(*name, pts));
     }
     chart
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_envelope_keeps_a_peak_after_a_nan() {
+        let mut v = vec![0.0; 10_000];
+        v[0] = f64::NAN;
+        v[1] = 1e6;
+        v[5000] = -3.0;
+        let e = envelope(&v, |i| i as f64);
+        assert!(e.len() <= HISTORY_POINTS);
+        let max = e.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        let min = e.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+        assert_eq!((max, min), (1e6, -3.0));
+        // a span of NaN keeps one, so that the line breaks there
+        assert!(envelope(&[f64::NAN; 10_000], |i| i as f64)[0].1.is_nan());
+    }
 }
