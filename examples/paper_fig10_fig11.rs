@@ -43,9 +43,7 @@ fn main() -> Result<()> {
     let speeds: &[f64] = if quick {
         &[30.0, 80.0, 160.0]
     } else {
-        &[
-            20.0, 30.0, 40.0, 50.0, 60.0, 80.0, 100.0, 120.0, 140.0, 160.0,
-        ]
+        &common::paper::FIG11_SPEEDS_KMH
     };
 
     // Fig. 10
@@ -165,11 +163,15 @@ fn main() -> Result<()> {
         );
     }
 
-    println!("Fig. 11: L_WA (dB(A) re 1 pW) and its slope (dB per decade of speed, from 30 km/h)");
+    println!(
+        "Fig. 11: L_WA (dB(A) re 1 pW) and its slope (dB per decade of speed, from 30 km/h; \
+         rounded flats from 50 km/h, where they lose contact; as docs/validation.md)"
+    );
     let head: Vec<String> = speeds.iter().map(|v| format!("{v:>6.0}")).collect();
     println!("{:<26} {:>4} {}  slope", "case", "kN", head.join(""));
     for (case, load, pts) in &curves {
-        let from30: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 >= 30.0).collect();
+        let k0 = if case.contains("rounded") { 50.0 } else { 30.0 };
+        let from30: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 >= k0).collect();
         let row: Vec<String> = pts.iter().map(|p| format!("{:>6.1}", p.1)).collect();
         println!(
             "{case:<26} {load:>4.0} {}  {:>5.1}",

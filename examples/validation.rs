@@ -809,8 +809,8 @@ fn joints(md: &mut Md) -> Result<()> {
         md,
         "## The paper's §4–5: rail joints (100 kN, rigid wheel, 7 mm gap, `examples/paper_joints`)
 
-Peak force / W at 50 / 100 / 150 / 200 km/h (sound power is the subject of a later issue; the
-joints are compared here as forces).
+Peak force / W at 50 / 100 / 150 / 200 km/h (here as forces; their sound power is in the J
+rows of the sound section below).
 
 | claim | result |
 |---|---|
@@ -864,12 +864,56 @@ fn sound(md: &mut Md) -> Result<()> {
     let from = |l: &[f64], k0: f64| -> f64 {
         paper::slope_per_decade(&pts(l).into_iter().filter(|p| p.0 >= k0).collect::<Vec<_>>())
     };
+    // F10 at the speeds of `paper_fig10_fig11` (slopes from 30 km/h; rounded flats from 50)
+    let fig11 = paper::FIG11_SPEEDS_KMH;
+    let f10_slope = |l: &[f64], k0: f64| -> f64 {
+        let p: Vec<(f64, f64)> = fig11
+            .iter()
+            .copied()
+            .zip(l.iter().copied())
+            .filter(|p| p.0 >= k0)
+            .collect();
+        paper::slope_per_decade(&p)
+    };
+    let f10_rough = |c: PaperRoughness| -> Result<Vec<f64>> {
+        fig11
+            .iter()
+            .map(|k| Ok(paper::rolling_noise(c, *k, W)?.lwa_db()))
+            .collect()
+    };
+    let f10_flat = |i: usize| -> Result<Vec<f64>> {
+        fig11
+            .iter()
+            .map(|k| Ok(paper::flat_noise(&fl[i].1, *k, W)?.sound().lwa_db()))
+            .collect()
+    };
+    let f10_moderate = f10_slope(&f10_rough(PaperRoughness::Moderate)?, 30.0);
+    let f10_corrugated = f10_slope(&f10_rough(PaperRoughness::Corrugated)?, 30.0);
+    let f10_flats = [
+        f10_slope(&f10_flat(0)?, 30.0),
+        f10_slope(&f10_flat(1)?, 30.0),
+        f10_slope(&f10_flat(2)?, 50.0),
+        f10_slope(&f10_flat(3)?, 50.0),
+    ];
+    // the corrugation's 31.5 mm band at the slowest and fastest speed, and its A-weighting
+    let corrugation_hz = |kmh: f64| kmh / 3.6 / 0.0315;
+    let (c_lo, c_hi) = (corrugation_hz(30.0), corrugation_hz(fig11[fig11.len() - 1]));
+    let (a_lo, a_hi) = (
+        wheelrail::spectrum::a_weighting_db(c_lo),
+        wheelrail::spectrum::a_weighting_db(c_hi),
+    );
+    let corrugated_note = if (25.0..=40.0).contains(&f10_corrugated) {
+        String::new()
+    } else {
+        format!(
+            " — outside 25–40 because the corrugation's 31.5 mm peak moves with speed from {c_lo:.0} Hz (30 km/h) to {c_hi:.0} Hz ({:.0} km/h), from where the A-weighting takes {a_lo:.1} dB to where it gives {a_hi:+.1} dB, and towards the contact-force peak near 1 kHz: its L_WA rises faster than that of a broadband roughness",
+            fig11[fig11.len() - 1]
+        )
+    };
+
     // flats (index 0: 2 mm new, 1: 1 mm new, 2: 2 mm rounded, 3: 1 mm rounded)
     let new2 = flat_lwa(0, W)?;
     let new2_50 = flat_lwa(0, 50e3)?;
-    let new1 = flat_lwa(1, W)?;
-    let rnd2 = flat_lwa(2, W)?;
-    let rnd1 = flat_lwa(3, W)?;
     let moderate = rough(PaperRoughness::Moderate, W)?;
     let moderate_50 = rough(PaperRoughness::Moderate, 50e3)?;
     let corrugated = rough(PaperRoughness::Corrugated, W)?;
@@ -1013,6 +1057,34 @@ fn sound(md: &mut Md) -> Result<()> {
         x1.max(x2) < c && c < m + 1.5
     });
     let (f5, f25) = (at(lam(5.0)), at(lam(2.5)));
+    // the shortest bands, where the mattress attenuates more than CNOSSOS
+    let short: Vec<(f64, (f64, f64, f64, f64))> = [2.0, 1.6, 1.25, 1.0]
+        .iter()
+        .map(|mm| (*mm, at(lam(*mm))))
+        .collect();
+    let below: Vec<String> = short
+        .iter()
+        .filter(|(_, (_, _, m, c))| m < c)
+        .map(|(mm, _)| format!("{mm}"))
+        .collect();
+    let short_list = short
+        .iter()
+        .map(|(mm, (_, _, m, c))| format!("{mm} mm mattress {m:.1} / CNOSSOS {c:.1}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let per_octave = |i: usize, j: usize| {
+        let (a, b) = (short[i].1, short[j].1);
+        (a.2 - b.2, a.3 - b.3)
+    };
+    let (m_oct, c_oct) = per_octave(0, 3);
+    let short_note = if below.is_empty() {
+        "the mattress attenuates no more than CNOSSOS".to_string()
+    } else {
+        format!(
+            "the mattress attenuates more than CNOSSOS at {} mm — outside the paper's order: from 2 to 1 mm its attenuation keeps steepening ({m_oct:.1} dB per octave; the patch averages ever more wavelengths) while the CNOSSOS table flattens ({c_oct:.1} dB per octave); the paper's mattress and DPRS curves come from its measured roughness, ours from synthetic profiles of six spectra",
+            below.join(", ")
+        )
+    };
     let effects_joint = v
         .iter()
         .map(|k| paper::mattress_effect(false, *k))
@@ -1032,6 +1104,28 @@ fn sound(md: &mut Md) -> Result<()> {
             )
         })
         .collect();
+    let flat_cuts = effects_flat
+        .iter()
+        .zip(v)
+        .map(|(e, k)| format!("{k:.0} km/h: {:.0} Hz", e.cut_3db_hz))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let (slow, fast) = (&effects_flat[0], &effects_flat[effects_flat.len() - 1]);
+    let flat_note = if slow.cut_3db_hz < 0.5 * fast.cut_3db_hz * v[0] / v[v.len() - 1] {
+        format!(
+            " — not in proportion to speed: at {:.0} km/h the mattress lowers the impact itself (peak {:.2} → {:.2} W), so every band from {:.0} Hz up falls by more than 3 dB; the patch, {:.1} mm long, spans the flat's trailing corner, whose point contact sees a sharp curvature at any speed. At {:.0} km/h, where the point-contact peak is lower ({:.2} W), the cut lies at {:.0} Hz as for the joint",
+            v[0],
+            slow.peak_point,
+            slow.peak_mattress,
+            slow.cut_3db_hz,
+            lengths[2],
+            v[v.len() - 1],
+            fast.peak_point,
+            fast.cut_3db_hz
+        )
+    } else {
+        String::new()
+    };
     let eff = |e: &[paper::MattressEffect]| -> String {
         e.iter()
             .zip(v)
@@ -1064,8 +1158,8 @@ about differences and trends. Figures: `examples/paper_fig10_fig11`, `paper_fig1
 | F8: the 2 mm new flat exceeds the moderate-roughness noise at all speeds 30–120 km/h (bands where it does) | L_WA flat − roughness {}; bands {} |
 | F8: corrugated roughness exceeds the flat at 120 km/h | corrugated − flat: {:+.1} dB |
 | F9: noise above 400 Hz rises with speed for both, roughness faster (30 → 120 km/h) | flat {:+.1} dB, roughness {:+.1} dB |
-| F10: roughness ≈ 30 log V (25–40 dB/decade) | moderate {:.1}, corrugated {:.1} dB/decade |
-| F10: flats ≈ 20 log V once contact is lost (15–25) | 2 mm new {:.1}, 1 mm new {:.1} (from 30 km/h); 2 mm rounded {:.1}, 1 mm rounded {:.1} (from 50 km/h) |
+| F10: roughness ≈ 30 log V (25–40 dB/decade; {} km/h as `paper_fig10_fig11`, slopes from 30 km/h) | moderate {:.1}, corrugated {:.1} dB/decade{} |
+| F10: flats ≈ 20 log V once contact is lost (15–25; the same speeds) | 2 mm new {:.1}, 1 mm new {:.1} (from 30 km/h); 2 mm rounded {:.1}, 1 mm rounded {:.1} (from 50 km/h) |
 | F11: flat +≈3 dB from 50 to 100 kN (2–4.5); roughness insensitive | 2 mm new flat {}; moderate roughness {} dB |
 | J2: step-down: peak force and noise nearly independent of speed (peak < 10 %, noise < ~5 dB over 30–160 km/h) | 2 mm: peak {:.2}–{:.2} W ({:.1} %), L_WA {:+.1} dB |
 | J3: step-up: monotone in height and speed, ≈ 20 log V (15–25) | monotone in height: {}; in speed: {}; slopes 1 / 2 / 3 mm: {:.1} / {:.1} / {:.1} dB/decade |
@@ -1076,7 +1170,9 @@ about differences and trends. Figures: `examples/paper_fig10_fig11`, `paper_fig1
 | J9: over a 20 m joint spacing: 5 mm dip ≈ rolling noise; with 2 mm step ≈ +10 dB; ≈ 30 log V | 5 mm dip − rolling {} dB; 5 mm dip + 2 mm up − rolling {} dB; slopes {:.1} / {:.1} dB/decade |
 | C1: contact length 10–15 mm (2a, 25 / 50 / 100 kN) | {:.1} / {:.1} / {:.1} mm |
 | C2: at λ < 10 mm analytical < CNOSSOS (DPRS-like) ≲ 2-D mattress | holds at 8, 5, 3.15, 2.5 mm: {}; at 5 mm α=1 {:.1}, α=2 {:.1}, mattress {:.1}, CNOSSOS {:.1} dB; at 2.5 mm {:.1}, {:.1}, {:.1}, {:.1} dB |
+| C2 at the shortest wavelengths (2–1 mm) | {}; {} |
 | C3: a time-domain contact filter cuts flat and joint noise above ≈1 kHz at 160 km/h, lower in proportion to speed (2 mm step-up joint: the band from which every higher band is reduced > 3 dB) | {} |
+| C3 for the 2 mm new flat (the same measure) | {}{} |
 | the mattress in the time domain, 2 mm step-up joint: peak force and L_WA, point → mattress | {} |
 | the mattress in the time domain, 2 mm new flat (also lower at low speed: the patch smooths the impact at the trailing corner) | {} |
 
@@ -1087,12 +1183,14 @@ about differences and trends. Figures: `examples/paper_fig10_fig11`, `paper_fig1
         c_lwa[3] - new2[3],
         rise_flat,
         rise_rough,
-        from(&m_lwa, 30.0),
-        from(&c_lwa, 30.0),
-        from(&new2, 30.0),
-        from(&new1, 30.0),
-        from(&rnd2, 50.0),
-        from(&rnd1, 50.0),
+        fig11.iter().map(|k| format!("{k:.0}")).collect::<Vec<_>>().join(", "),
+        f10_moderate,
+        f10_corrugated,
+        corrugated_note,
+        f10_flats[0],
+        f10_flats[1],
+        f10_flats[2],
+        f10_flats[3],
         fmt_list(&diff(&new2, &new2_50), 1),
         fmt_list(&diff(&m_lwa, &m50_lwa), 1),
         pmin / W,
@@ -1122,7 +1220,11 @@ about differences and trends. Figures: `examples/paper_fig10_fig11`, `paper_fig1
         order_ok,
         f5.0, f5.1, f5.2, f5.3,
         f25.0, f25.1, f25.2, f25.3,
+        short_list,
+        short_note,
         cut_per_v.join(", "),
+        flat_cuts,
+        flat_note,
         eff(&effects_joint),
         eff(&effects_flat),
     );

@@ -246,6 +246,12 @@ pub const NOISE_FS: f64 = 40_960.0;
 /// Joint spacing for the time-averaged joint noise, m (typical 18–25 m; the paper gives none).
 pub const JOINT_SPACING_M: f64 = 20.0;
 
+/// The speeds of Fig. 11 (L_WA against speed), km/h: `paper_fig10_fig11` and the F10 rows of
+/// docs/validation.md (slopes from 30 km/h) use the same.
+pub const FIG11_SPEEDS_KMH: [f64; 10] = [
+    20.0, 30.0, 40.0, 50.0, 60.0, 80.0, 100.0, 120.0, 140.0, 160.0,
+];
+
 /// The bands of the sound-power results.
 pub fn noise_bands() -> BandSet {
     BandSet::rolling_noise()
