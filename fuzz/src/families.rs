@@ -43,6 +43,7 @@ pub type Family = (&'static str, u32, fn(&mut Cx));
 pub const FAMILIES: &[Family] = &[
     ("spectrum", 10, spectrum),
     ("statistics", 4, statistics),
+    ("plot", 3, plot),
     ("roughness", 8, roughness),
     ("contact", 8, contact),
     ("wheel", 8, wheel),
@@ -2326,4 +2327,106 @@ pub fn statistics(cx: &mut Cx) {
         || BandEstimate::with_expected_lines(s.clone(), &freqs, &shape),
         |e| e.degrees_of_freedom().to_vec(),
     );
+}
+
+// ---- figures (issue 25, item 8) ----------------------------------------------------------------
+
+/// An SVG document's defects as numbers the harness flags: NaN for a `NaN` or `inf` in it, for
+/// a character XML does not allow, or for a document larger than 64 bytes per point drawn (plus
+/// a fixed 1 MB).
+fn svg_defects(svg: &str, points: usize) -> Vec<f64> {
+    let bad_char = svg.chars().any(|c| {
+        (c.is_control() && !matches!(c, '\n' | '\t' | '\r')) || c == '\u{FFFE}' || c == '\u{FFFF}'
+    });
+    let too_big = svg.len() > 1_000_000 + 64 * points;
+    if svg.contains("NaN") || svg.contains("inf") || bad_char || too_big || !svg.starts_with("<svg")
+    {
+        vec![f64::NAN]
+    } else {
+        Vec::new()
+    }
+}
+
+pub fn plot(cx: &mut Cx) {
+    use wheelrail::plot::{self, Axes, Chart, Scale, Series};
+    let texts = ["Level, dB re 1 N", "", "<&\"'>", "a\u{0}b\u{FFFE}c\u{FFFF}", "WWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWWW", "Frequency, Hz"];
+    let scale = cx.pick(&[
+        Scale::Linear,
+        Scale::LogFrequency,
+        Scale::LogWavelength,
+        Scale::Log,
+    ]);
+    let mut axes = Axes::new(cx.pick(&texts), cx.pick(&texts), cx.pick(&texts)).x_scale(scale);
+    if cx.coin(0.3) {
+        let lo = cx.num(10.0);
+        axes = axes.x_range(lo, lo * cx.num(100.0));
+    }
+    if cx.coin(0.3) {
+        let lo = cx.num(-10.0);
+        axes = axes.y_range(lo, lo + cx.num(50.0));
+    }
+    if cx.coin(0.2) {
+        axes = axes.y_step(cx.num(5.0));
+    }
+    let mut chart = Chart::new(axes);
+    let mut points = 0;
+    for k in 0..cx.len(3).min(64) {
+        let n = cx.len(200).min(200_000);
+        points += n;
+        let x0 = cx.num(20.0);
+        let pts: Vec<(f64, f64)> = (0..n)
+            .map(|i| (x0 * (1.0 + i as f64), cx.num(60.0)))
+            .collect();
+        let name = format!("{} {k}", cx.pick(&texts));
+        chart.push(match cx.int(0, 3) {
+            0 => Series::line(name, pts),
+            1 => Series::markers(name, pts),
+            2 => Series::line_markers(name, pts),
+            _ => Series::intervals(
+                name,
+                pts.iter()
+                    .map(|p| (p.0, p.1, p.1 - cx.num(3.0), p.1 + cx.num(3.0)))
+                    .collect::<Vec<_>>(),
+            ),
+        });
+    }
+    cx.call_with(
+        "Chart::to_svg",
+        || chart.to_svg(),
+        |svg| svg_defects(svg, points),
+    );
+    // the figures of results with hostile data
+    if let Some(s) = band_spectrum(cx) {
+        let n = s.bands().len();
+        cx.call_with(
+            "plot::band_spectra",
+            || plot::band_spectra("t", &[("s", &s)], None).to_svg(),
+            |svg| svg_defects(svg, n),
+        );
+    }
+    if let Some(r) = roughness_spectrum(cx) {
+        let n = r.wavelengths_m().len();
+        cx.call_with(
+            "plot::roughness",
+            || plot::roughness("t", &[("r", &r)]).to_svg(),
+            |svg| svg_defects(svg, n),
+        );
+    }
+    let values: Vec<f64> = cx.vec(5000, 1e5);
+    cx.eval("plot::envelope keeps the largest value", || {
+        let e = plot::envelope(&values, |i| i as f64);
+        let largest = |v: &mut dyn Iterator<Item = f64>| {
+            v.filter(|x| !x.is_nan()).fold(f64::NEG_INFINITY, f64::max)
+        };
+        let (max_in, max_out) = (
+            largest(&mut values.iter().copied()),
+            largest(&mut e.iter().map(|p| p.1)),
+        );
+        let bounded = e.len() <= plot::HISTORY_POINTS.max(values.len().min(plot::HISTORY_POINTS));
+        if bounded && max_in == max_out {
+            0.0
+        } else {
+            f64::NAN
+        }
+    });
 }

@@ -961,6 +961,17 @@ fn draw(root: &Area<'_>, chart: &Chart, fr: &Frame) -> DrawResult {
     for (i, s) in chart.series.iter().enumerate() {
         draw_series(root, fr, i, s)?;
     }
+    draw_axes(root, chart, fr)?;
+    if fr.legend_rows > 0 {
+        draw_legend(root, chart, fr)?;
+    }
+    root.present()
+}
+
+/// The frame, the ticks with their labels, the title and the axis labels.
+fn draw_axes(root: &Area<'_>, chart: &Chart, fr: &Frame) -> DrawResult {
+    let (left, right, top, bottom) = (fr.left, fr.right, fr.top, fr.bottom);
+    let in_x = |x: &f64| (left - 0.5..=right + 0.5).contains(x);
     let frame = BLACK.stroke_width(1);
     let corners = [
         (left, top),
@@ -1006,11 +1017,7 @@ fn draw(root: &Area<'_>, chart: &Chart, fr: &Frame) -> DrawResult {
         (16.0, mid_y),
         Y_LABEL,
         bottom - top,
-    )?;
-    if fr.legend_rows > 0 {
-        draw_legend(root, chart, fr)?;
-    }
-    root.present()
+    )
 }
 
 /// The style of series `i`'s lines: its colour, dashed through a stand-in colour.
