@@ -2332,13 +2332,13 @@ pub fn statistics(cx: &mut Cx) {
 // ---- figures (issue 25, item 8) ----------------------------------------------------------------
 
 /// An SVG document's defects as numbers the harness flags: NaN for a `NaN` or `inf` in it, for
-/// a character XML does not allow, or for a document larger than 64 bytes per point drawn (plus
-/// a fixed 1 MB).
+/// a character XML does not allow, or for a document larger than 512 bytes per point drawn (an
+/// interval bar and its marker; plus a fixed 1 MB).
 fn svg_defects(svg: &str, points: usize) -> Vec<f64> {
     let bad_char = svg.chars().any(|c| {
         (c.is_control() && !matches!(c, '\n' | '\t' | '\r')) || c == '\u{FFFE}' || c == '\u{FFFF}'
     });
-    let too_big = svg.len() > 1_000_000 + 64 * points;
+    let too_big = svg.len() > 1_000_000 + 512 * points;
     if svg.contains("NaN") || svg.contains("inf") || bad_char || too_big || !svg.starts_with("<svg")
     {
         vec![f64::NAN]

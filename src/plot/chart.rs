@@ -287,21 +287,43 @@ fn dash_colour(palette: usize, dash: usize) -> RGBColor {
 }
 
 /// The document with each dashed line's stand-in colour ([`dash_colour`]) replaced by its
-/// palette colour and an SVG `stroke-dasharray`.
-fn with_dashes(mut svg: String) -> String {
-    for (pi, c) in PALETTE.iter().enumerate() {
-        for (di, pattern) in DASHES.iter().enumerate().skip(1) {
-            let stand_in = format!("stroke=\"#01{pi:02X}{di:02X}\"");
-            if svg.contains(&stand_in) {
-                let real = format!(
-                    "stroke=\"#{:02X}{:02X}{:02X}\" stroke-dasharray=\"{pattern}\"",
-                    c.0, c.1, c.2
+/// palette colour and an SVG `stroke-dasharray`, in one pass.
+fn with_dashes(svg: String) -> String {
+    use std::fmt::Write as _;
+    const TAG: &str = "stroke=\"#01";
+    if !svg.contains(TAG) {
+        return svg;
+    }
+    let mut out = String::with_capacity(svg.len() + svg.len() / 8);
+    let mut rest = svg.as_str();
+    while let Some(k) = rest.find(TAG) {
+        out.push_str(&rest[..k]);
+        let after = &rest[k + TAG.len()..];
+        // two hex digits of the palette index, two of the dash pattern, the closing quote
+        let code = after.get(..5).and_then(|h| {
+            let p = usize::from_str_radix(&h[..2], 16).ok()?;
+            let d = usize::from_str_radix(&h[2..4], 16).ok()?;
+            (h.ends_with('"') && p < PALETTE.len() && (1..DASHES.len()).contains(&d))
+                .then_some((p, d))
+        });
+        match code {
+            Some((p, d)) => {
+                let c = PALETTE[p];
+                let _ = write!(
+                    out,
+                    "stroke=\"#{:02X}{:02X}{:02X}\" stroke-dasharray=\"{}\"",
+                    c.0, c.1, c.2, DASHES[d]
                 );
-                svg = svg.replace(&stand_in, &real);
+                rest = &after[5..];
+            }
+            None => {
+                out.push_str(TAG);
+                rest = after;
             }
         }
     }
-    svg
+    out.push_str(rest);
+    out
 }
 
 /// The finite range of the x or y values (with their intervals' finite ends), positive only
@@ -1045,22 +1067,36 @@ fn draw_series(root: &Area<'_>, fr: &Frame, i: usize, s: &Series) -> DrawResult 
             polyline(root, &piece, line_style(i))?;
         }
     }
+    // a marker or bar drawn again on the same pixels changes nothing: each is drawn once
     if s.draw == Draw::Intervals {
+        let mut drawn = std::collections::HashSet::new();
         for p in &s.points {
-            interval(root, fr, p, c)?;
+            interval(root, fr, p, c, &mut drawn)?;
         }
     }
     if s.draw != Draw::Line {
+        let mut drawn = std::collections::HashSet::new();
         for p in px.iter().flatten().filter(|p| inside(p)) {
-            marker(root, i, *p, c)?;
+            if drawn.insert(ipt(*p)) {
+                marker(root, i, *p, c)?;
+            }
         }
     }
     Ok(())
 }
 
+/// The pixels of an interval bar: its column and its two ends, with their kinds.
+type BarKey = (i32, i32, i32, bool, bool);
+
 /// The bar of one interval `(x, level, low, high)`: infinite ends open to the frame, nothing
 /// for a NaN end or an interval wholly outside the y range.
-fn interval(root: &Area<'_>, fr: &Frame, p: &(f64, f64, f64, f64), c: RGBColor) -> DrawResult {
+fn interval(
+    root: &Area<'_>,
+    fr: &Frame,
+    p: &(f64, f64, f64, f64),
+    c: RGBColor,
+    drawn: &mut std::collections::HashSet<BarKey>,
+) -> DrawResult {
     let (lo, hi) = (p.2.min(p.3), p.2.max(p.3));
     let Some(x) = fr.xm.px(p.0).filter(|x| (fr.left..=fr.right).contains(x)) else {
         return Ok(());
@@ -1088,6 +1124,16 @@ fn interval(root: &Area<'_>, fr: &Frame, p: &(f64, f64, f64, f64), c: RGBColor) 
     } else {
         high
     };
+    let key = (
+        x.round() as i32,
+        low.0.round() as i32,
+        high.0.round() as i32,
+        low.1 == End::Cap,
+        high.1 == End::Cap,
+    );
+    if !drawn.insert(key) {
+        return Ok(());
+    }
     bar(root, x, low, high, c)
 }
 
