@@ -13,6 +13,15 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_wheelrail"))
 }
 
+/// Asserts that a command succeeded, showing its standard error if not.
+fn succeeded(out: &std::process::Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 fn scratch(name: &str) -> PathBuf {
     let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&d);
@@ -29,11 +38,7 @@ fn run_writes_what_the_library_computes() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let lib = Scenario::from_json(&std::fs::read_to_string(scenario).unwrap())
         .unwrap()
         .run()
@@ -70,11 +75,7 @@ fn run_writes_every_wheel_of_a_bogie() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let lib = Scenario::from_file(scenario)
         .unwrap()
         .run_wheel_set()
@@ -125,11 +126,7 @@ fn run_writes_the_lateral_forces() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let lib = Scenario::from_file(scenario)
         .unwrap()
         .run_lateral()
@@ -185,11 +182,7 @@ fn roughness_of_a_record() {
         .arg(&spectrum)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     // 8 m of record: one segment of its length, shorter than the 32 m that resolve the
     // limit's 400 mm band, so the longest bands are not assessed and the limit is not "met"
     let message = String::from_utf8_lossy(&out.stderr);
@@ -264,11 +257,7 @@ fn fit_a_track() {
         .arg(&fitted)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&fitted).unwrap()).unwrap();
     let t: wheelrail::track::RationalTrack =
@@ -365,11 +354,7 @@ fn sharded_sweep_merges_to_the_whole() {
         .arg(&whole)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let shards = dir.join("shards");
     for k in 0..3 {
         let out = bin()
@@ -380,11 +365,7 @@ fn sharded_sweep_merges_to_the_whole() {
             .args(["--shard", &format!("{k}/3")])
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        succeeded(&out);
     }
     let merged = dir.join("merged.csv");
     let out = bin()
@@ -394,11 +375,7 @@ fn sharded_sweep_merges_to_the_whole() {
         .arg(&merged)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let a = std::fs::read(whole.join("sweep.csv")).unwrap();
     let b = std::fs::read(&merged).unwrap();
     assert_eq!(a, b);
@@ -629,11 +606,7 @@ fn hostile_files_and_closed_pipes() {
             .args(["--shard", &format!("{k}/2")])
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        succeeded(&out);
     }
     let out = bin()
         .arg("merge")
@@ -794,11 +767,7 @@ fn run_with_seeds_writes_the_ensemble_the_library_computes() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.starts_with("3 seeds: peak force"), "{stdout}");
     let lib = Scenario::from_json(&std::fs::read_to_string(scenario).unwrap())
@@ -861,11 +830,7 @@ fn run_plot_writes_the_library_figures() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let run = Scenario::from_file(scenario).unwrap().run_any().unwrap();
     let figures = wheelrail::plot::figures(&run).unwrap();
     assert!(figures.len() >= 4);
