@@ -9,6 +9,7 @@
 //! 5. [A sweep in parallel, with progress](#5-a-sweep-in-parallel-with-progress)
 //! 6. [A scenario from the command line](#6-a-scenario-from-the-command-line-or-from-rust)
 //! 7. [Is this difference real?](#7-is-this-difference-real)
+//! 8. [Look at it: SVG figures of a run](#8-look-at-it-svg-figures-of-a-run)
 //!
 //! # 1. My roughness → force spectra (non-linear and eq. 3) and the equivalent roughness
 //!
@@ -300,6 +301,40 @@
 //! let ensemble = Scenario::from_json(json)?.with_ensemble(16)?.run_ensemble()?;
 //! let iv = ensemble.force().intervals();
 //! assert!(iv.high_db()[0] - iv.low_db()[0] < ensemble.force().level_std_db()[0].unwrap() * 2.0);
+//! # }
+//! # Ok::<(), wheelrail::Error>(())
+//! ```
+//!
+//! # 8. Look at it: SVG figures of a run
+//!
+//! `wheelrail run scenario.json --out results/ --plot` writes the figures beside the CSV files;
+//! from Rust, [`plot::figures`](crate::plot::figures) gives the same documents (feature `plot`),
+//! and the charts behind them take series of your own.
+//!
+//! ```
+//! # #[cfg(all(feature = "serde", feature = "plot"))] {
+//! use wheelrail::plot::{self, Series};
+//! use wheelrail::scenario::Scenario;
+//! let json = r#"{
+//!   "wheel": { "rigid": { "mass_kg": 600.0 } },
+//!   "track": "standard_fit",
+//!   "contact": { "hertz": { "hertz_constant_n_per_m1_5": 9.41e10 } },
+//!   "excitation": { "flat": { "flat": { "depth_m": 2e-3, "wheel_radius_m": 0.46 } } },
+//!   "settings": { "preload_n": 50000.0, "sample_rate_hz": 16384.0, "duration_s": 0.25, "settle_s": 0.05 },
+//!   "speed_m_per_s": 27.8,
+//!   "bands": { "low_hz": 63.0, "high_hz": 2000.0 }
+//! }"#;
+//! let run = Scenario::from_json(json)?.run_any()?;
+//! let dir = std::env::temp_dir().join("wheelrail-guide-figures");
+//! std::fs::create_dir_all(&dir).unwrap();
+//! for (name, svg) in plot::figures(&run)? {
+//!     std::fs::write(dir.join(name), svg).unwrap(); // force_history.svg, force_bands.svg
+//! }
+//! // a chart of one's own: the force history with the static load doubled marked
+//! let wheelrail::scenario::AnyOutput::Single(o) = run.output() else { unreachable!() };
+//! let mut chart = plot::force_history(o.simulation());
+//! chart.push(Series::line("2 W", [(0.0, 1e5), (0.25, 1e5)]));
+//! assert!(chart.to_svg()?.contains("Contact force, N"));
 //! # }
 //! # Ok::<(), wheelrail::Error>(())
 //! ```
