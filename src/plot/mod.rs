@@ -32,7 +32,7 @@ mod figures;
 #[cfg(feature = "serde")]
 mod scenario;
 
-pub use chart::{Axes, Chart, Draw, Scale, Series};
+pub use chart::{Axes, Chart, Draw, Scale, Series, LEGEND_ROWS};
 pub use figures::{
     band_spectra, bands_with_intervals, ensemble_bands, envelope, force_history, reference_label,
     roughness, sound_power, HISTORY_POINTS,
