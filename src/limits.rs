@@ -334,6 +334,7 @@ fn largest_prime_factor_at_most(mut n: usize, p: usize) -> bool {
 
 /// [`check`] of a count that the parameter `name` = `value` (not the count itself, e.g. a
 /// duration in seconds) leads to.
+#[cfg(feature = "serde")]
 pub(crate) fn check_count(
     name: &str,
     value: f64,
