@@ -895,19 +895,52 @@ fn sound(md: &mut Md) -> Result<()> {
         f10_slope(&f10_flat(2)?, 50.0),
         f10_slope(&f10_flat(3)?, 50.0),
     ];
-    // the corrugation's 31.5 mm band at the slowest and fastest speed, and its A-weighting
-    let corrugation_hz = |kmh: f64| kmh / 3.6 / 0.0315;
-    let (c_lo, c_hi) = (corrugation_hz(30.0), corrugation_hz(fig11[fig11.len() - 1]));
-    let (a_lo, a_hi) = (
-        wheelrail::spectrum::a_weighting_db(c_lo),
-        wheelrail::spectrum::a_weighting_db(c_hi),
+    // why the corrugated slope is steep: the A-weighting (unweighted slopes), the share of the
+    // corrugation's band in L_WA, and the sound power per unit roughness in that band
+    let unweighted = |c: PaperRoughness| -> Result<f64> {
+        let l: Vec<f64> = fig11
+            .iter()
+            .map(|k| Ok(paper::rolling_noise(c, *k, W)?.total().overall_db()))
+            .collect::<Result<_>>()?;
+        Ok(f10_slope(&l, 30.0))
+    };
+    let (u_corrugated, u_moderate) = (
+        unweighted(PaperRoughness::Corrugated)?,
+        unweighted(PaperRoughness::Moderate)?,
     );
+    let corrugation_hz = |kmh: f64| kmh / 3.6 / 0.0315;
+    let v_top = fig11[fig11.len() - 1];
+    let (c_lo, c_hi) = (corrugation_hz(30.0), corrugation_hz(v_top));
+    // (the band of the corrugation: its share of the A-weighted power, and its power level
+    // less its roughness level, dB re 1 pW per µm)
+    let at_peak = |kmh: f64| -> Result<(f64, f64, f64)> {
+        let p = paper::rolling_noise(PaperRoughness::Corrugated, kmh, W)?;
+        let bands = p.bands();
+        let band = wheelrail::spectrum::ThirdOctaveBand::from_frequency_hz(corrugation_hz(kmh))?;
+        let i = bands
+            .position(band)
+            .expect("the corrugation lies in the noise bands");
+        let weighted: Vec<f64> = bands
+            .bands()
+            .zip(p.total().mean_squares())
+            .map(|(b, w)| w * 10f64.powf(wheelrail::spectrum::a_weighting_db(b.center_hz()) / 10.0))
+            .collect();
+        let share = weighted[i] / weighted.iter().sum::<f64>();
+        let rough = PaperRoughness::Corrugated
+            .spectrum(paper::STUDY_SPEED)?
+            .to_frequency_bands(kmh / 3.6, bands)?;
+        let transfer = p.total().levels_db()[i] - rough.levels_db()[i];
+        Ok((band.nominal_hz(), share, transfer))
+    };
+    let ((b_lo, s_lo, t_lo), (b_hi, s_hi, t_hi)) = (at_peak(30.0)?, at_peak(v_top)?);
     let corrugated_note = if (25.0..=40.0).contains(&f10_corrugated) {
         String::new()
     } else {
         format!(
-            " — outside 25–40 because the corrugation's 31.5 mm peak moves with speed from {c_lo:.0} Hz (30 km/h) to {c_hi:.0} Hz ({:.0} km/h), from where the A-weighting takes {a_lo:.1} dB to where it gives {a_hi:+.1} dB, and towards the contact-force peak near 1 kHz: its L_WA rises faster than that of a broadband roughness",
-            fig11[fig11.len() - 1]
+            " — outside 25–40, and not through the A-weighting (unweighted: corrugated {u_corrugated:.1}, moderate {u_moderate:.1} dB/decade): the corrugation's 31.5 mm peak moves from {c_lo:.0} Hz at 30 km/h, where its {b_lo:.0} Hz band carries {:.0} % of the A-weighted power, to {c_hi:.0} Hz at {v_top:.0} km/h, where its {b_hi:.0} Hz band carries {:.0} %; the sound power per unit roughness (wheel and rail response and radiation, through the contact filter) is {:.0} dB higher in the {b_hi:.0} Hz band than in the {b_lo:.0} Hz one, so the peak rolls into where the system radiates most",
+            100.0 * s_lo,
+            100.0 * s_hi,
+            t_hi - t_lo
         )
     };
 
@@ -1077,11 +1110,12 @@ fn sound(md: &mut Md) -> Result<()> {
         (a.2 - b.2, a.3 - b.3)
     };
     let (m_oct, c_oct) = per_octave(0, 3);
+    let m_oct_long = f5.2 - f25.2;
     let short_note = if below.is_empty() {
         "the mattress attenuates no more than CNOSSOS".to_string()
     } else {
         format!(
-            "the mattress attenuates more than CNOSSOS at {} mm — outside the paper's order: from 2 to 1 mm its attenuation keeps steepening ({m_oct:.1} dB per octave; the patch averages ever more wavelengths) while the CNOSSOS table flattens ({c_oct:.1} dB per octave); the paper's mattress and DPRS curves come from its measured roughness, ours from synthetic profiles of six spectra",
+            "the mattress attenuates more than CNOSSOS at {} mm — outside the paper's order: the mattress keeps a steady slope ({m_oct_long:.1} dB per octave from 5 to 2.5 mm, {m_oct:.1} from 2 to 1 mm) while the CNOSSOS table flattens ({c_oct:.1} dB per octave from 2 to 1 mm); the paper's mattress and DPRS curves come from its measured roughness, ours from synthetic profiles of six spectra",
             below.join(", ")
         )
     };
@@ -1111,17 +1145,30 @@ fn sound(md: &mut Md) -> Result<()> {
         .collect::<Vec<_>>()
         .join(", ");
     let (slow, fast) = (&effects_flat[0], &effects_flat[effects_flat.len() - 1]);
-    let flat_note = if slow.cut_3db_hz < 0.5 * fast.cut_3db_hz * v[0] / v[v.len() - 1] {
+    let drops: Vec<f64> = effects_flat
+        .iter()
+        .map(|e| 100.0 * (1.0 - e.peak_mattress / e.peak_point))
+        .collect();
+    let (d_lo, d_hi) = drops
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), d| {
+            (a.min(*d), b.max(*d))
+        });
+    let monotone_cut = effects_flat
+        .windows(2)
+        .all(|w| w[1].cut_3db_hz >= w[0].cut_3db_hz);
+    let flat_note = if slow.cut_3db_hz < 0.5 * fast.cut_3db_hz * v[0] / v[v.len() - 1]
+        || !monotone_cut
+    {
         format!(
-            " — not in proportion to speed: at {:.0} km/h the mattress lowers the impact itself (peak {:.2} → {:.2} W), so every band from {:.0} Hz up falls by more than 3 dB; the patch, {:.1} mm long, spans the flat's trailing corner, whose point contact sees a sharp curvature at any speed. At {:.0} km/h, where the point-contact peak is lower ({:.2} W), the cut lies at {:.0} Hz as for the joint",
-            v[0],
+            " — not in proportion to speed{}: the mattress lowers the flat's peak force at every speed (by {d_lo:.0}–{d_hi:.0} %: {:.2} → {:.2} W at {:.0} km/h, {:.2} → {:.2} W at {:.0} km/h), and the measure, which needs every higher band to fall by more than 3 dB, moves with the one band that falls less; the flat does not show the joint's cut that rises with speed, and this page does not explain the jumps",
+            if monotone_cut { "" } else { " nor monotone in it" },
             slow.peak_point,
             slow.peak_mattress,
-            slow.cut_3db_hz,
-            lengths[2],
-            v[v.len() - 1],
+            v[0],
             fast.peak_point,
-            fast.cut_3db_hz
+            fast.peak_mattress,
+            v[v.len() - 1],
         )
     } else {
         String::new()

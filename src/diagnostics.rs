@@ -130,18 +130,20 @@ pub enum Diagnostic {
     FrequencyFilterOnImpact,
     /// The rail radiation of an Euler–Bernoulli rail in bands where it departs from the
     /// Timoshenko rail on the same foundation: without shear deformation and rotary inertia its
-    /// decay rate falls too low (below 0.8 dB/m above about 1.1 kHz on the standard track, where
-    /// the Timoshenko rail keeps 0.9–1.4 dB/m) and its point receptance too low, so the rail's
-    /// sound power is in error — for a joint on the standard track 2.5–3.5 dB too high in the
-    /// 1–3.15 kHz bands, 1.4 dB at 4 kHz, 0.1 dB at 5 kHz (tests/it/defects.rs). Use the
-    /// Timoshenko rail for radiation.
+    /// decay rate differs (on the standard track it falls below 0.8 dB/m from about 1.15 kHz,
+    /// where the Timoshenko rail keeps 0.88–1.42 dB/m up to 5 kHz) and so does its point
+    /// receptance, so the rail's sound power is in error — for a joint on the standard track
+    /// 2.5–3.5 dB too high in the 1–3.15 kHz bands, 1.4 dB at 4 kHz, 0.1 dB at 5 kHz
+    /// (tests/it/defects.rs). Use the Timoshenko rail for radiation.
     #[non_exhaustive]
     EulerBernoulliRadiation {
-        /// The lowest band centre from which on, up to the top band, the Euler–Bernoulli decay
-        /// rate is below the Timoshenko one by more than [`EB_DEPARTURE_DB`], Hz.
+        /// The first band of the departure, Hz (nominal).
         from_hz: f64,
-        /// The largest `10 log₁₀(Δ_Timoshenko / Δ_EB)` over those bands, dB: how far too low
-        /// the decay rate is.
+        /// Its last band, Hz (nominal).
+        to_hz: f64,
+        /// The largest `10 log₁₀(Δ_Timoshenko / Δ_EB)` in magnitude over those bands, with its
+        /// sign, dB: positive where the Euler–Bernoulli rail decays too little (radiates too
+        /// much).
         decay_deficit_db: f64,
     },
 }
@@ -208,10 +210,11 @@ impl fmt::Display for Diagnostic {
             ),
             Diagnostic::EulerBernoulliRadiation {
                 from_hz,
+                to_hz,
                 decay_deficit_db,
             } => write!(
                 f,
-                "an Euler–Bernoulli rail radiates from the {from_hz:.0} Hz band up, where its decay rate is too low (by up to {decay_deficit_db:.1} dB) and its rail sound power in error (2.5–3.5 dB too high for a joint on the standard track); use the Timoshenko rail for radiation"
+                "an Euler–Bernoulli rail radiates in the {from_hz:.0}–{to_hz:.0} Hz bands, where its decay rate departs from the Timoshenko rail's by up to {decay_deficit_db:+.1} dB (10 log10 of their ratio; positive: it decays too little), so its rail sound power is in error; use the Timoshenko rail for radiation"
             ),
         }
     }
@@ -223,20 +226,33 @@ pub const EB_DEPARTURE_DB: f64 = 1.0;
 
 /// Checks a track used for rail radiation over `bands`: for a rail without shear deformation
 /// ([`WaveguideTrack::timoshenko_counterpart`](crate::track::WaveguideTrack::timoshenko_counterpart)
-/// is `Some`: the Euler–Bernoulli rail), [`Diagnostic::EulerBernoulliRadiation`] when its
-/// decay rate is below the Timoshenko rail's by more than [`EB_DEPARTURE_DB`] in every band
-/// from some band up to the top one. The standard track departs from the 1 kHz band.
+/// is `Some`: the Euler–Bernoulli rail), [`Diagnostic::EulerBernoulliRadiation`] for the first
+/// run of at least three consecutive bands (all the bands, when there are fewer) in which its
+/// decay rate differs from the Timoshenko rail's by more than [`EB_DEPARTURE_DB`], the same
+/// way in each.
+/// The standard track departs from the 1 kHz band to 5 kHz (deficits 1.2–4.7 dB); a single
+/// band just over the threshold (250 Hz, 1.02 dB) is not a departure.
 ///
 /// ```
 /// use wheelrail::diagnostics::{euler_bernoulli_radiation, Diagnostic};
 /// use wheelrail::spectrum::BandSet;
 /// use wheelrail::track::{EulerBernoulliTrack, TimoshenkoTrack};
-/// let bands = BandSet::new(100.0, 5000.0)?;
-/// let d = euler_bernoulli_radiation(&EulerBernoulliTrack::standard(), bands);
-/// assert!(matches!(d, Some(Diagnostic::EulerBernoulliRadiation { from_hz, .. }) if from_hz > 900.0 && from_hz < 1100.0));
+/// let (eb, bands) = (EulerBernoulliTrack::standard(), BandSet::new(100.0, 5000.0)?);
+/// let d = euler_bernoulli_radiation(&eb, bands);
+/// assert!(matches!(d, Some(Diagnostic::EulerBernoulliRadiation { from_hz, to_hz, .. })
+///     if from_hz == 1000.0 && to_hz == 5000.0));
 /// assert!(euler_bernoulli_radiation(&TimoshenkoTrack::standard(), bands).is_none());
-/// // below 800 Hz the two rails agree
-/// assert!(euler_bernoulli_radiation(&EulerBernoulliTrack::standard(), BandSet::new(100.0, 800.0)?).is_none());
+/// // below 800 Hz the two rails agree (one band, 250 Hz, just over 1 dB)
+/// assert!(euler_bernoulli_radiation(&eb, BandSet::new(10.0, 800.0)?).is_none());
+/// // bands beyond the Timoshenko rail's second cut-on (where it decays less) do not hide it
+/// use wheelrail::track::{Foundation, Rail};
+/// let lossless = EulerBernoulliTrack::new(
+///     Rail::builder().loss_factor(0.0).build()?,
+///     Foundation::standard_ballasted(),
+/// )?;
+/// let d = euler_bernoulli_radiation(&lossless, BandSet::new(1000.0, 20_000.0)?);
+/// assert!(matches!(d, Some(Diagnostic::EulerBernoulliRadiation { from_hz, to_hz, decay_deficit_db, .. })
+///     if from_hz == 1000.0 && to_hz == 5000.0 && decay_deficit_db > 4.0));
 /// # Ok::<(), wheelrail::Error>(())
 /// ```
 pub fn euler_bernoulli_radiation(
@@ -245,7 +261,7 @@ pub fn euler_bernoulli_radiation(
 ) -> Option<Diagnostic> {
     let timoshenko = track.timoshenko_counterpart()?;
     use crate::track::WaveguideTrack as _;
-    let excess: Vec<(f64, f64)> = bands
+    let deficit: Vec<(f64, f64)> = bands
         .bands()
         .map(|b| {
             let w = 2.0 * std::f64::consts::PI * b.center_hz();
@@ -253,18 +269,34 @@ pub fn euler_bernoulli_radiation(
             (b.nominal_hz(), 10.0 * ratio.log10())
         })
         .collect();
-    // the bands from the last one within the tolerance (or a non-finite ratio) to the top
-    let first = excess
-        .iter()
-        .rposition(|(_, d)| !(d.is_finite() && *d > EB_DEPARTURE_DB))
-        .map_or(0, |i| i + 1);
-    let above = &excess[first..];
-    let from_hz = above.first()?.0;
-    let decay_deficit_db = above.iter().map(|e| e.1).fold(f64::MIN, f64::max);
-    Some(Diagnostic::EulerBernoulliRadiation {
-        from_hz,
-        decay_deficit_db,
-    })
+    let departs = |d: f64| d.is_finite() && d.abs() > EB_DEPARTURE_DB;
+    let min_run = deficit.len().min(3);
+    let mut k = 0;
+    while k < deficit.len() {
+        if !departs(deficit[k].1) {
+            k += 1;
+            continue;
+        }
+        // a run keeps one sign: the Euler–Bernoulli rail decays too little, or too much
+        let positive = deficit[k].1 > 0.0;
+        let end = (k..deficit.len())
+            .find(|&j| !departs(deficit[j].1) || (deficit[j].1 > 0.0) != positive)
+            .unwrap_or(deficit.len());
+        if end - k >= min_run.max(1) {
+            let run = &deficit[k..end];
+            let worst = run
+                .iter()
+                .map(|r| r.1)
+                .fold(0.0, |a: f64, d| if d.abs() > a.abs() { d } else { a });
+            return Some(Diagnostic::EulerBernoulliRadiation {
+                from_hz: run[0].0,
+                to_hz: run[run.len() - 1].0,
+                decay_deficit_db: worst,
+            });
+        }
+        k = end;
+    }
+    None
 }
 
 /// The bands of `bands` whose wavelength `V/f` at `speed_m_per_s` the table `spectrum` does

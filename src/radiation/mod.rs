@@ -763,6 +763,17 @@ impl<'a> NoiseModel<'a> {
             let p = if in_bands && ms > 0.0 {
                 let w = 2.0 * PI * f;
                 let ratio = simple.total_receptance(w).norm_sqr() / self.s(w).norm_sqr();
+                // a filter that is not finite is the filter's fault, as in `rolling_noise`
+                if let Some(c) = self.filter {
+                    let wavelength = speed_m_per_s / f;
+                    if !c.band_attenuation_db(wavelength).is_finite() {
+                        return Err(Error::param(
+                            "wavelength_m",
+                            wavelength,
+                            "the contact filter is not finite there",
+                        ));
+                    }
+                }
                 let fd = ms * ratio * self.filter_factor(f, speed_m_per_s);
                 let p = self.power_per_force(f).map(|x| x * fd);
                 if !p.iter().all(|x| x.is_finite()) {

@@ -615,10 +615,25 @@ fn the_hybrid_chain_reports_its_filter_and_an_euler_bernoulli_rail() -> wheelrai
     assert_eq!(filtered.contact_filter(), Some(expected.as_str()));
     assert!(filtered.diagnostics().iter().any(impact_filter));
 
+    // a filter of the caller's own that is not finite is named as the fault, in Err
+    struct Broken(f64);
+    impl wheelrail::contact::filter::ContactFilter for Broken {
+        fn band_attenuation_db(&self, _wavelength_m: f64) -> f64 {
+            self.0
+        }
+    }
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let broken = Broken(bad);
+        let e = joint_noise_through(&timoshenko.with_filter(&broken), 0.05, 0.125, None)
+            .expect_err("a filter that is not finite");
+        assert_eq!(e.parameter(), Some("wavelength_m"), "{e}");
+    }
+
     let euler = NoiseModel::new(&modal, &eb, &hertz, W, Radiation::reference())?;
     let on_eb = joint_noise_through(&euler, 0.05, 0.125, None)?;
     let Some(Diagnostic::EulerBernoulliRadiation {
         from_hz,
+        to_hz,
         decay_deficit_db,
         ..
     }) = on_eb.diagnostics().iter().find(|d| eb_warning(d)).cloned()
@@ -628,7 +643,7 @@ fn the_hybrid_chain_reports_its_filter_and_an_euler_bernoulli_rail() -> wheelrai
             on_eb.diagnostics()
         )
     };
-    assert_eq!(from_hz, 1000.0);
+    assert_eq!((from_hz, to_hz), (1000.0, 5000.0));
     // the decay rates: 10 log10(1.421 / 0.478) at 5 kHz, the largest of the bands
     assert!((decay_deficit_db - 4.73).abs() < 0.05, "{decay_deficit_db}");
     // the rail's sound power of the same joint: higher on the Euler–Bernoulli rail in every
