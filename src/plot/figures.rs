@@ -104,7 +104,7 @@ pub fn force_history(simulation: &Simulation) -> Chart {
         .collect();
     if !impacts.is_empty() {
         chart.push(Series::markers(
-            "impact: the largest force after a loss of contact",
+            "impact: largest force after a loss",
             impacts,
         ));
     }
