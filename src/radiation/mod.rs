@@ -761,33 +761,7 @@ impl<'a> NoiseModel<'a> {
             // lines outside the bands (or the crate's frequency range) do not radiate into them
             let in_bands = f >= bands.lower_hz() && f < bands.upper_hz() && f >= f_lo && f <= f_hi;
             let p = if in_bands && ms > 0.0 {
-                let w = 2.0 * PI * f;
-                let ratio = simple.total_receptance(w).norm_sqr() / self.s(w).norm_sqr();
-                // a filter that is not finite is the filter's fault, as in `rolling_noise`
-                if let Some(c) = self.filter {
-                    let wavelength = speed_m_per_s / f;
-                    if !c.band_attenuation_db(wavelength).is_finite() {
-                        return Err(Error::param(
-                            "wavelength_m",
-                            wavelength,
-                            "the contact filter is not finite there",
-                        ));
-                    }
-                }
-                let fd = ms * ratio * self.filter_factor(f, speed_m_per_s);
-                let p = self.power_per_force(f).map(|x| x * fd);
-                if !p.iter().all(|x| x.is_finite()) {
-                    return Err(if self.power_per_force(f).iter().all(|x| x.is_finite()) {
-                        Error::param(
-                            "force_mean_squares_n2",
-                            ms,
-                            format!("at {f:e} Hz gives a sound power that overflows"),
-                        )
-                    } else {
-                        self.radiation_error(f)
-                    });
-                }
-                p
+                self.line_power(f, ms, simple, speed_m_per_s)?
             } else {
                 [0.0; 3]
             };
@@ -802,6 +776,44 @@ impl<'a> NoiseModel<'a> {
             band_sums(frequencies_hz, &sleeper, bands)?,
         ];
         SoundPower::new(bands, sums, "force_mean_squares_n2")
+    }
+
+    /// The rail, wheel and sleeper power of one force line (`f` Hz, mean square `ms` N²) of the
+    /// simple model through the detailed one ([`NoiseModel::from_force_lines`]).
+    fn line_power(
+        &self,
+        f: f64,
+        ms: f64,
+        simple: &LinearCoupling,
+        speed_m_per_s: f64,
+    ) -> Result<[f64; 3]> {
+        let w = 2.0 * PI * f;
+        let ratio = simple.total_receptance(w).norm_sqr() / self.s(w).norm_sqr();
+        // a filter that is not finite is the filter's fault, as in `rolling_noise`
+        if let Some(c) = self.filter {
+            let wavelength = speed_m_per_s / f;
+            if !c.band_attenuation_db(wavelength).is_finite() {
+                return Err(Error::param(
+                    "wavelength_m",
+                    wavelength,
+                    "the contact filter is not finite there",
+                ));
+            }
+        }
+        let fd = ms * ratio * self.filter_factor(f, speed_m_per_s);
+        let p = self.power_per_force(f).map(|x| x * fd);
+        if p.iter().all(|x| x.is_finite()) {
+            return Ok(p);
+        }
+        Err(if self.power_per_force(f).iter().all(|x| x.is_finite()) {
+            Error::param(
+                "force_mean_squares_n2",
+                ms,
+                format!("at {f:e} Hz gives a sound power that overflows"),
+            )
+        } else {
+            self.radiation_error(f)
+        })
     }
 
     /// The hybrid method from a contact-force record `force_n` of the simple non-linear model,
