@@ -2370,7 +2370,12 @@ pub fn plot(cx: &mut Cx) {
     }
     let mut chart = Chart::new(axes);
     let mut points = 0;
+    // at most about 10⁶ points a chart: drawing costs about 0.6 µs a point (3.4 million points
+    // took 2.1 s, over the harness's 2 s budget for one call; seed 1, case 490)
     for k in 0..cx.len(3).min(64) {
+        if points > 1_000_000 {
+            break;
+        }
         let n = cx.len(200).min(200_000);
         points += n;
         let x0 = cx.num(20.0);
