@@ -658,11 +658,25 @@ impl<'a> NoiseModel<'a> {
         [rail, wheel, sleeper]
     }
 
-    /// The filter's attenuation as a power factor at `f_hz` and `speed`.
-    fn filter_factor(&self, f_hz: f64, speed: f64) -> f64 {
-        self.filter.map_or(1.0, |c| {
-            10f64.powf(c.band_attenuation_db(speed / f_hz) / 10.0)
-        })
+    /// The filter's attenuation as a power factor at `f_hz` and `speed` (1 without a filter).
+    ///
+    /// # Errors
+    /// A filter that is not finite at the line's wavelength: the filter's fault, named as
+    /// [`ContactFilter::apply`] names it in `rolling_noise`.
+    fn filter_factor(&self, f_hz: f64, speed: f64) -> Result<f64> {
+        let Some(c) = self.filter else {
+            return Ok(1.0);
+        };
+        let wavelength = speed / f_hz;
+        let a = c.band_attenuation_db(wavelength);
+        if !a.is_finite() {
+            return Err(Error::param(
+                "wavelength_m",
+                wavelength,
+                "the contact filter is not finite there",
+            ));
+        }
+        Ok(10f64.powf(a / 10.0))
     }
 
     /// Rolling noise: the sound power excited by `roughness` at `speed_m_per_s` (the linear
@@ -789,18 +803,7 @@ impl<'a> NoiseModel<'a> {
     ) -> Result<[f64; 3]> {
         let w = 2.0 * PI * f;
         let ratio = simple.total_receptance(w).norm_sqr() / self.s(w).norm_sqr();
-        // a filter that is not finite is the filter's fault, as in `rolling_noise`
-        if let Some(c) = self.filter {
-            let wavelength = speed_m_per_s / f;
-            if !c.band_attenuation_db(wavelength).is_finite() {
-                return Err(Error::param(
-                    "wavelength_m",
-                    wavelength,
-                    "the contact filter is not finite there",
-                ));
-            }
-        }
-        let fd = ms * ratio * self.filter_factor(f, speed_m_per_s);
+        let fd = ms * ratio * self.filter_factor(f, speed_m_per_s)?;
         let p = self.power_per_force(f).map(|x| x * fd);
         if p.iter().all(|x| x.is_finite()) {
             return Ok(p);
