@@ -364,7 +364,7 @@ fn fmt_sig(v: f64, digits: usize) -> String {
 }
 
 /// A value of a 1-2-5 (or octave) sequence as short as it is exact.
-pub(super) fn fmt_num(v: f64) -> String {
+fn fmt_num(v: f64) -> String {
     (1..=17)
         .map(|d| fmt_sig(v, d))
         .find(|l| {
@@ -1104,26 +1104,14 @@ fn interval(
     if p.2.is_nan() || p.3.is_nan() || lo > fr.ym.hi || hi < fr.ym.lo {
         return Ok(());
     }
-    // an end beyond the y range ends at the frame, without a cap
+    // an end inside the y range gets a cap; one beyond it, or infinite, runs open to the frame
     let end = |v: f64, frame_px: f64| -> (f64, End) {
         match fr.ym.px(v) {
-            Some(y) if (fr.top..=fr.bottom).contains(&y) => (y, End::Cap),
-            Some(_) => (frame_px, End::Cap),
-            None => (frame_px, End::Open),
+            Some(y) if (fr.ym.lo..=fr.ym.hi).contains(&v) => (y, End::Cap),
+            _ => (frame_px, End::Open),
         }
     };
     let (low, high) = (end(lo, fr.bottom), end(hi, fr.top));
-    let beyond = |v: f64| v < fr.ym.lo || v > fr.ym.hi;
-    let low = if beyond(lo) && lo.is_finite() {
-        (fr.bottom, End::Open)
-    } else {
-        low
-    };
-    let high = if beyond(hi) && hi.is_finite() {
-        (fr.top, End::Open)
-    } else {
-        high
-    };
     let key = (
         x.round() as i32,
         low.0.round() as i32,

@@ -23,12 +23,28 @@ pub fn reference_label(reference: Reference) -> &'static str {
     }
 }
 
+/// The label of the time axis of a history.
+pub(super) const TIME_LABEL: &str = "Time from the record's start, s";
+
+/// A band spectrum's levels (dB) at its bands' exact centre frequencies, Hz.
+pub(super) fn band_points(spectrum: &BandSpectrum) -> Vec<(f64, f64)> {
+    let centres = spectrum.bands().centers_hz();
+    centres.into_iter().zip(spectrum.levels_db()).collect()
+}
+
+/// The legend entry of band intervals: "90 % interval of the true level".
+pub(super) fn interval_name(intervals: &BandIntervals) -> String {
+    format!(
+        "{:.0} % interval of the true level",
+        100.0 * intervals.confidence()
+    )
+}
+
 impl Series {
     /// A band spectrum's levels at the bands' exact centre frequencies, Hz (a band without
     /// energy, −∞ dB, breaks the line).
     pub fn of_bands(name: impl Into<String>, spectrum: &BandSpectrum) -> Self {
-        let centres = spectrum.bands().centers_hz();
-        Series::line_markers(name, centres.into_iter().zip(spectrum.levels_db()))
+        Series::line_markers(name, band_points(spectrum))
     }
     /// Band intervals as bars from low to high with a marker at the estimate.
     pub fn of_intervals(name: impl Into<String>, intervals: &BandIntervals) -> Self {
@@ -85,19 +101,15 @@ pub fn force_history(simulation: &Simulation) -> Chart {
         1 => "Contact force: 1 loss of contact".to_string(),
         k => format!("Contact force: {k} losses of contact"),
     };
-    let mut chart = Chart::new(Axes::new(
-        title,
-        "Time from the record's start, s",
-        "Contact force, N",
-    ))
-    .with(Series::line(
-        "contact force",
-        envelope(f, |i| simulation.record_time_s(i)),
-    ))
-    .with(Series::line(
-        "static load",
-        [(0.0, simulation.preload_n()), (end, simulation.preload_n())],
-    ));
+    let mut chart = Chart::new(Axes::new(title, TIME_LABEL, "Contact force, N"))
+        .with(Series::line(
+            "contact force",
+            envelope(f, |i| simulation.record_time_s(i)),
+        ))
+        .with(Series::line(
+            "static load",
+            [(0.0, simulation.preload_n()), (end, simulation.preload_n())],
+        ));
     let impacts: Vec<(f64, f64)> = episodes
         .iter()
         .filter_map(|e| Some((e.impact_time_s? - t0, e.impact_force_n?)))
@@ -133,11 +145,10 @@ pub fn band_spectra(
         .x_scale(Scale::LogFrequency),
     );
     for (name, s) in spectra {
-        let series = Series::of_bands(*name, s);
         // beside interval bars (markers at their levels), the spectra as lines
         chart.push(match intervals {
-            Some(_) => Series::line(*name, series.points().collect::<Vec<_>>()),
-            None => series,
+            Some(_) => Series::line(*name, band_points(s)),
+            None => Series::of_bands(*name, s),
         });
     }
     if let Some((name, iv)) = intervals {
@@ -148,11 +159,7 @@ pub fn band_spectra(
 
 /// A band spectrum with the interval of each band's true level.
 pub fn bands_with_intervals(title: impl Into<String>, intervals: &BandIntervals) -> Chart {
-    let name = format!(
-        "{:.0} % interval of the true level",
-        100.0 * intervals.confidence()
-    );
-    band_spectra(title, &[], Some((&name, intervals)))
+    band_spectra(title, &[], Some((&interval_name(intervals), intervals)))
 }
 
 /// Sound power per component and in total, dB re 1 pW per band, the total's L_WA in the title.

@@ -2,8 +2,8 @@
 
 use super::chart::{Axes, Chart, Scale, Series};
 use super::figures::{
-    band_spectra, bands_with_intervals, ensemble_bands, envelope, force_history, roughness,
-    sound_power,
+    band_points, band_spectra, bands_with_intervals, ensemble_bands, envelope, force_history,
+    interval_name, roughness, sound_power, TIME_LABEL,
 };
 use crate::error::Result;
 use crate::scenario::{AnyOutput, EnsembleOutput, LinearComparison, ScenarioOutput, ScenarioRun};
@@ -88,9 +88,7 @@ fn force_bands(o: &ScenarioOutput) -> Chart {
         (None, Some(l)) => spectra.push(("eq. 3", l)),
         _ => {}
     }
-    let name = s
-        .force_interval()
-        .map(|i| format!("{:.0} % interval of the true level", 100.0 * i.confidence()));
+    let name = s.force_interval().map(interval_name);
     band_spectra(
         "Contact force (F − W), one-third-octave bands",
         &spectra,
@@ -118,21 +116,15 @@ fn single(o: &ScenarioOutput, add: &mut dyn FnMut(&str, Chart)) {
     }
 }
 
-/// A spectrum's levels at its bands' centres.
-fn of(s: &BandSpectrum) -> Vec<(f64, f64)> {
-    s.bands()
-        .centers_hz()
-        .into_iter()
-        .zip(s.levels_db())
-        .collect()
-}
-
 fn ensemble(o: &EnsembleOutput, add: &mut dyn FnMut(&str, Chart)) {
     let title = format!("Contact force (F − W) over {} seeds", o.seeds().len());
     let mut chart = ensemble_bands(title, o.force());
     match (o.expected_force_spectrum(), o.eq3_force_spectrum()) {
-        (Some(e), _) => chart.push(Series::line("eq. 3, the records' expectation", of(e))),
-        (None, Some(e)) => chart.push(Series::line("eq. 3", of(e))),
+        (Some(e), _) => chart.push(Series::line(
+            "eq. 3, the records' expectation",
+            band_points(e),
+        )),
+        (None, Some(e)) => chart.push(Series::line("eq. 3", band_points(e))),
         _ => {}
     }
     add("ensemble_force_bands.svg", chart);
@@ -184,7 +176,7 @@ pub fn figures(run: &ScenarioRun) -> Result<Vec<(String, String)>> {
             if let Some(lat) = sim.lateral_force_n() {
                 let c = Chart::new(Axes::new(
                     "Lateral contact force",
-                    "Time from the record's start, s",
+                    TIME_LABEL,
                     "Lateral force, N",
                 ))
                 .with(Series::line(
