@@ -875,10 +875,11 @@ fn sound(md: &mut Md) -> Result<()> {
             .collect();
         paper::slope_per_decade(&p)
     };
-    let f10_rough = |c: PaperRoughness| -> Result<Vec<f64>> {
+    // each case once at the Fig. 11 speeds (the speeds of the other claims are among them)
+    let f10_rough = |c: PaperRoughness| -> Result<Vec<wheelrail::radiation::SoundPower>> {
         fig11
             .iter()
-            .map(|k| Ok(paper::rolling_noise(c, *k, W)?.lwa_db()))
+            .map(|k| paper::rolling_noise(c, *k, W))
             .collect()
     };
     let f10_flat = |i: usize| -> Result<Vec<f64>> {
@@ -887,26 +888,43 @@ fn sound(md: &mut Md) -> Result<()> {
             .map(|k| Ok(paper::flat_noise(&fl[i].1, *k, W)?.sound().lwa_db()))
             .collect()
     };
-    let f10_moderate = f10_slope(&f10_rough(PaperRoughness::Moderate)?, 30.0);
-    let f10_corrugated = f10_slope(&f10_rough(PaperRoughness::Corrugated)?, 30.0);
+    // where a speed of the other claims (`v`) stands among the Fig. 11 speeds
+    let i11 = |kmh: f64| {
+        fig11
+            .iter()
+            .position(|f| *f == kmh)
+            .expect("a Fig. 11 speed")
+    };
+    let at_v = |l: &[f64]| -> Vec<f64> { v.iter().map(|k| l[i11(*k)]).collect() };
+    let level = |p: &[wheelrail::radiation::SoundPower], a: bool| -> Vec<f64> {
+        p.iter()
+            .map(|x| {
+                if a {
+                    x.lwa_db()
+                } else {
+                    x.total().overall_db()
+                }
+            })
+            .collect()
+    };
+    let (p_moderate, p_corrugated) = (
+        f10_rough(PaperRoughness::Moderate)?,
+        f10_rough(PaperRoughness::Corrugated)?,
+    );
+    let f10_moderate = f10_slope(&level(&p_moderate, true), 30.0);
+    let f10_corrugated = f10_slope(&level(&p_corrugated, true), 30.0);
+    let flat0 = f10_flat(0)?;
     let f10_flats = [
-        f10_slope(&f10_flat(0)?, 30.0),
+        f10_slope(&flat0, 30.0),
         f10_slope(&f10_flat(1)?, 30.0),
         f10_slope(&f10_flat(2)?, 50.0),
         f10_slope(&f10_flat(3)?, 50.0),
     ];
     // why the corrugated slope is steep: the A-weighting (unweighted slopes), the share of the
     // corrugation's band in L_WA, and the sound power per unit roughness in that band
-    let unweighted = |c: PaperRoughness| -> Result<f64> {
-        let l: Vec<f64> = fig11
-            .iter()
-            .map(|k| Ok(paper::rolling_noise(c, *k, W)?.total().overall_db()))
-            .collect::<Result<_>>()?;
-        Ok(f10_slope(&l, 30.0))
-    };
     let (u_corrugated, u_moderate) = (
-        unweighted(PaperRoughness::Corrugated)?,
-        unweighted(PaperRoughness::Moderate)?,
+        f10_slope(&level(&p_corrugated, false), 30.0),
+        f10_slope(&level(&p_moderate, false), 30.0),
     );
     let corrugation_hz = |kmh: f64| kmh / 3.6 / 0.0315;
     let v_top = fig11[fig11.len() - 1];
@@ -914,7 +932,7 @@ fn sound(md: &mut Md) -> Result<()> {
     // (the band of the corrugation: its share of the A-weighted power, and its power level
     // less its roughness level, dB re 1 pW per µm)
     let at_peak = |kmh: f64| -> Result<(f64, f64, f64)> {
-        let p = paper::rolling_noise(PaperRoughness::Corrugated, kmh, W)?;
+        let p = &p_corrugated[i11(kmh)];
         let bands = p.bands();
         let band = wheelrail::spectrum::ThirdOctaveBand::from_frequency_hz(corrugation_hz(kmh))?;
         let i = bands
@@ -945,15 +963,16 @@ fn sound(md: &mut Md) -> Result<()> {
     };
 
     // flats (index 0: 2 mm new, 1: 1 mm new, 2: 2 mm rounded, 3: 1 mm rounded)
-    let new2 = flat_lwa(0, W)?;
+    let new2 = at_v(&flat0);
     let new2_50 = flat_lwa(0, 50e3)?;
-    let moderate = rough(PaperRoughness::Moderate, W)?;
+    let moderate: Vec<wheelrail::radiation::SoundPower> =
+        v.iter().map(|k| p_moderate[i11(*k)].clone()).collect();
     let moderate_50 = rough(PaperRoughness::Moderate, 50e3)?;
-    let corrugated = rough(PaperRoughness::Corrugated, W)?;
-    let lwa = |p: &[wheelrail::radiation::SoundPower]| -> Vec<f64> {
-        p.iter().map(|x| x.lwa_db()).collect()
-    };
-    let (m_lwa, m50_lwa, c_lwa) = (lwa(&moderate), lwa(&moderate_50), lwa(&corrugated));
+    let (m_lwa, m50_lwa, c_lwa) = (
+        at_v(&level(&p_moderate, true)),
+        level(&moderate_50, true),
+        at_v(&level(&p_corrugated, true)),
+    );
     let diff = |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x - y).collect() };
     // F8: bands where the 2 mm flat exceeds the moderate roughness, 30–120 km/h
     let mut bands_above = Vec::new();
