@@ -506,16 +506,7 @@ fn run_sweep(sweep: &Path, out: &Path, shard: Option<&str>) -> Result<(), Failur
     let rows = sw.run_observed(&indices, &progress);
     progress.0.finish_and_clear();
     let rows = rows.map_err(computation)?;
-    let mut csv = format!(
-        "# points {} sweep {}\n{}\n",
-        sw.len(),
-        sw.fingerprint(),
-        SweepRow::CSV_HEADER
-    );
-    for row in &rows {
-        csv.push_str(&row.to_csv_line());
-        csv.push('\n');
-    }
+    let csv = sw.csv(&rows);
     let name = if shard.is_some() {
         format!("sweep-{k}-of-{n}.csv")
     } else {

@@ -198,6 +198,11 @@ impl Scenario {
         self
     }
 
+    /// The folder relative file paths are taken from (`None`: the working directory).
+    pub fn base_dir(&self) -> Option<&Path> {
+        self.base.as_deref()
+    }
+
     /// The scenario as pretty JSON (numbers written so that they read back exactly).
     ///
     /// # Errors

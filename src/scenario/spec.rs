@@ -313,7 +313,12 @@ pub enum FilterConfig {
 }
 
 impl FilterConfig {
-    pub(super) fn build(&self, preload_n: f64) -> Result<Option<Box<dyn ContactFilter>>> {
+    /// The filter (`None` for [`FilterConfig::None`]); a CNOSSOS table without its own load
+    /// takes `preload_n`.
+    ///
+    /// # Errors
+    /// A parameter its filter refuses, named under `outputs.sound.filter`.
+    pub fn build(&self, preload_n: f64) -> Result<Option<Box<dyn ContactFilter>>> {
         Ok(match *self {
             FilterConfig::None => None,
             FilterConfig::Cnossos {

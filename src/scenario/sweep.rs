@@ -492,12 +492,56 @@ impl Sweep {
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
         let text = read_text(".", path)?;
-        let mut sweep: Sweep = from_json_str(&text)?;
-        sweep.s.scenario = sweep
-            .s
-            .scenario
-            .with_base_dir(path.parent().map(Path::to_path_buf));
-        Ok(sweep)
+        Ok(Self::from_json(&text)?.with_base_dir(path.parent().map(Path::to_path_buf)))
+    }
+
+    /// A sweep from its JSON form (the file format); relative file paths in its scenario are
+    /// taken from the working directory ([`Sweep::with_base_dir`] to change that).
+    ///
+    /// # Errors
+    /// [`Error::Scenario`]: an invalid sweep, naming the field's path.
+    pub fn from_json(json: &str) -> Result<Self> {
+        from_json_str(json)
+    }
+
+    /// The sweep as pretty JSON (numbers written so that they read back exactly; the
+    /// [`fingerprint`](Sweep::fingerprint) of the sweep read back is the same).
+    ///
+    /// # Errors
+    /// None for a validated sweep (every number is finite).
+    pub fn to_json(&self) -> Result<String> {
+        serde_json::to_string_pretty(self).map_err(|e| Error::Scenario {
+            path: ".".into(),
+            reason: e.to_string(),
+        })
+    }
+
+    /// The same sweep with its scenario's relative file paths taken from `dir`.
+    #[must_use]
+    pub fn with_base_dir(mut self, dir: Option<PathBuf>) -> Self {
+        self.s.scenario = self.s.scenario.with_base_dir(dir);
+        self
+    }
+
+    /// The folder its scenario's relative file paths are taken from.
+    pub fn base_dir(&self) -> Option<&Path> {
+        self.s.scenario.base_dir()
+    }
+
+    /// The file `wheelrail sweep` writes for `rows`: a `# points N sweep FINGERPRINT` line,
+    /// [`SweepRow::CSV_HEADER`], one [`SweepRow::to_csv_line`] per row in the order given.
+    pub fn csv(&self, rows: &[SweepRow]) -> String {
+        let mut csv = format!(
+            "# points {} sweep {}\n{}\n",
+            self.len(),
+            self.fingerprint(),
+            SweepRow::CSV_HEADER
+        );
+        for row in rows {
+            csv.push_str(&row.to_csv_line());
+            csv.push('\n');
+        }
+        csv
     }
 }
 
