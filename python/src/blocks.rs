@@ -654,8 +654,64 @@ fn a_weighting_db<'py>(
     ))
 }
 
+/// The same calls without the Python layer, timed in Rust (for the overhead measurement of
+/// python/examples/overhead.py): `what` is `scenario_run` (`doc` a scenario), `wheel_receptance`
+/// or `track_receptance` (`doc` the model, on `freqs_hz`); seconds per call, `repeats` calls.
+#[pyfunction]
+fn _rust_seconds(
+    py: Python<'_>,
+    what: &str,
+    doc: &Bound<'_, PyAny>,
+    freqs_hz: &Bound<'_, PyAny>,
+    repeats: usize,
+) -> PyResult<Vec<f64>> {
+    let time = |f: &dyn Fn() -> wheelrail::Result<()>| -> wheelrail::Result<Vec<f64>> {
+        (0..repeats)
+            .map(|_| {
+                let t = std::time::Instant::now();
+                f()?;
+                Ok(t.elapsed().as_secs_f64())
+            })
+            .collect()
+    };
+    let f = finite_floats(py, "freqs_hz", freqs_hz)?;
+    let on_grid = |r: &dyn Receptance| {
+        let mut out = Vec::with_capacity(f.len());
+        for x in &f {
+            out.push(r.receptance(2.0 * std::f64::consts::PI * x));
+        }
+        std::hint::black_box(out);
+    };
+    match what {
+        "scenario_run" => {
+            let text = crate::json_text(py, "doc", doc)?;
+            let s = wheelrail::scenario::Scenario::from_json(&text).py()?;
+            py.detach(|| time(&|| s.run_any().map(std::hint::black_box).map(|_| ())))
+                .py()
+        }
+        "wheel_receptance" => {
+            let w: AnyWheel = model(py, "wheel", doc)?;
+            py.detach(|| time(&|| {
+                on_grid(&w);
+                Ok(())
+            }))
+            .py()
+        }
+        "track_receptance" => {
+            let t = track_model(py, doc)?;
+            py.detach(|| time(&|| t.with(|r| {
+                on_grid(r);
+                Ok(())
+            })))
+            .py()
+        }
+        _ => Err(bad_argument("what", format!("`{what}` is not timed here"))),
+    }
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Roughness>()?;
+    m.add_function(wrap_pyfunction!(_rust_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(wheel_receptance, m)?)?;
     m.add_function(wrap_pyfunction!(track_receptance, m)?)?;
     m.add_function(wrap_pyfunction!(eq3, m)?)?;

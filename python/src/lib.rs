@@ -317,15 +317,25 @@ pub(crate) fn supervised<T: Send>(
     let monitor = Monitor::default();
     let mut pending: Option<PyErr> = None;
     let mut shown = (u64::MAX, u64::MAX, u8::MAX);
+    let signal = (std::sync::Mutex::new(false), std::sync::Condvar::new());
     let result = std::thread::scope(|s| {
-        let handle = s.spawn(|| work(&monitor));
+        let (monitor, signal_ref) = (&monitor, &signal);
+        let handle = s.spawn(move || {
+            let r = work(monitor);
+            // the waiting thread wakes at once, not at the end of its slice
+            let (done, wake) = signal_ref;
+            *done.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = true;
+            wake.notify_all();
+            r
+        });
         loop {
             let finished = py.detach(|| {
-                let until = std::time::Instant::now() + Duration::from_millis(50);
-                while !handle.is_finished() && std::time::Instant::now() < until {
-                    std::thread::sleep(Duration::from_millis(2));
-                }
-                handle.is_finished()
+                let (done, wake) = &signal;
+                let guard = done.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+                let (guard, _) = wake
+                    .wait_timeout_while(guard, Duration::from_millis(50), |d| !*d)
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                *guard
             });
             if pending.is_none() {
                 if let Err(e) = py.check_signals() {

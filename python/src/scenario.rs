@@ -249,36 +249,45 @@ impl Run {
     }
 }
 
-/// A CSV text with a header line as columns of floats (empty fields NaN).
+/// A CSV text with a header line as columns: numbers as float arrays (an empty field NaN), a
+/// column of `true`/`false` as a bool array, any other as an array of strings.
 pub(crate) fn csv_columns<'py>(
     py: Python<'py>,
-    name: &str,
+    _name: &str,
     text: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     // comment lines (`# contact filter: …`) come before the header
     let mut lines = text.lines().skip_while(|l| l.starts_with('#'));
     let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
-    for (ln, line) in lines.enumerate() {
+    let mut cells: Vec<Vec<&str>> = vec![Vec::new(); header.len()];
+    for line in lines {
         for (j, cell) in line.split(',').enumerate() {
-            let v = if cell.is_empty() {
-                f64::NAN
-            } else {
-                cell.parse::<f64>().map_err(|_| {
-                    PyRuntimeError::new_err(format!(
-                        "{name}: line {}: `{cell}` is not a number (a bug of the crate's writer)",
-                        ln + 2
-                    ))
-                })?
-            };
-            if let Some(c) = cols.get_mut(j) {
-                c.push(v);
+            if let Some(c) = cells.get_mut(j) {
+                c.push(cell);
             }
         }
     }
+    let np = py.import("numpy")?;
     let d = PyDict::new(py);
-    for (h, c) in header.into_iter().zip(cols) {
-        d.set_item(h, array(py, c))?;
+    for (h, c) in header.into_iter().zip(cells) {
+        let numbers: Option<Vec<f64>> = c
+            .iter()
+            .map(|x| {
+                if x.is_empty() {
+                    Some(f64::NAN)
+                } else {
+                    x.parse::<f64>().ok()
+                }
+            })
+            .collect();
+        if let Some(v) = numbers {
+            d.set_item(h, array(py, v))?;
+        } else if c.iter().all(|x| *x == "true" || *x == "false") {
+            let v: Vec<bool> = c.iter().map(|x| *x == "true").collect();
+            d.set_item(h, np.call_method1("array", (v,))?)?;
+        } else {
+            d.set_item(h, np.call_method1("array", (c,))?)?;
+        }
     }
     Ok(d)
 }
