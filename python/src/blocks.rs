@@ -691,18 +691,24 @@ fn _rust_seconds(
         }
         "wheel_receptance" => {
             let w: AnyWheel = model(py, "wheel", doc)?;
-            py.detach(|| time(&|| {
-                on_grid(&w);
-                Ok(())
-            }))
+            py.detach(|| {
+                time(&|| {
+                    on_grid(&w);
+                    Ok(())
+                })
+            })
             .py()
         }
         "track_receptance" => {
             let t = track_model(py, doc)?;
-            py.detach(|| time(&|| t.with(|r| {
-                on_grid(r);
-                Ok(())
-            })))
+            py.detach(|| {
+                time(&|| {
+                    t.with(|r| {
+                        on_grid(r);
+                        Ok(())
+                    })
+                })
+            })
             .py()
         }
         _ => Err(bad_argument("what", format!("`{what}` is not timed here"))),

@@ -324,14 +324,18 @@ pub(crate) fn supervised<T: Send>(
             let r = work(monitor);
             // the waiting thread wakes at once, not at the end of its slice
             let (done, wake) = signal_ref;
-            *done.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = true;
+            *done
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner) = true;
             wake.notify_all();
             r
         });
         loop {
             let finished = py.detach(|| {
                 let (done, wake) = &signal;
-                let guard = done.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+                let guard = done
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
                 let (guard, _) = wake
                     .wait_timeout_while(guard, Duration::from_millis(50), |d| !*d)
                     .unwrap_or_else(std::sync::PoisonError::into_inner);
