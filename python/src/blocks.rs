@@ -21,6 +21,9 @@ use wheelrail::spectrum::{BandSet, BandSpectrum, Reference};
 use wheelrail::system::Receptance;
 use wheelrail::track::TimoshenkoTrack;
 
+/// The most frequencies a receptance is evaluated at in one call.
+const MAX_FREQUENCIES: usize = 10_000_000;
+
 /// A roughness spectrum in one-third-octave wavelength bands, dB re 1 µm (a physical surface).
 #[pyclass(module = "wheelrail._wheelrail", frozen)]
 #[derive(Clone)]
@@ -198,6 +201,19 @@ impl Roughness {
         Ok(array(py, h.samples().to_vec()))
     }
 
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, (Vec<f64>, Vec<f64>))> {
+        Ok((
+            py.get_type::<Roughness>().into_any(),
+            (
+                self.inner.wavelengths_m().to_vec(),
+                self.inner.levels_db().to_vec(),
+            ),
+        ))
+    }
+
     fn __repr__(&self) -> String {
         let (a, b) = self.inner.wavelength_range_m();
         format!(
@@ -256,7 +272,12 @@ fn band_spectrum(py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult
     };
     let centres = finite_floats(py, &format!("{name}.centre_hz"), &get("centre_hz")?)?;
     let ms = finite_floats(py, &format!("{name}.mean_square"), &get("mean_square")?)?;
-    let reference: String = get("reference")?.extract()?;
+    let reference: String = get("reference")?.extract().map_err(|_| {
+        bad_argument(
+            &format!("{name}.reference"),
+            "must be a text: force, displacement, velocity or sound_power",
+        )
+    })?;
     let reference = match reference.as_str() {
         "force" => Reference::Force,
         "displacement" => Reference::Displacement,
@@ -276,7 +297,13 @@ fn band_spectrum(py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult
         ));
     };
     let bands = BandSet::new(*first, *last)
-        .map_err(|e| e.within(&format!("{name}.centre_hz")))
+        .map_err(|e| match e {
+            wheelrail::Error::EmptyBandRange { .. } => wheelrail::Error::InvalidInput {
+                name: format!("{name}.centre_hz"),
+                reason: "must increase from band to band".into(),
+            },
+            e => e.within(&format!("{name}.centre_hz")),
+        })
         .py()?;
     let exact = bands.len() == centres.len()
         && bands
@@ -340,10 +367,27 @@ fn evaluate(
             reason: "must be positive".into(),
         }));
     }
-    supervised(py, None, move |_| {
+    if f.len() > MAX_FREQUENCIES {
+        return Err(crate::py_error(wheelrail::Error::TooLarge {
+            name: "freqs_hz".into(),
+            value: f.len() as f64,
+            what: "frequencies",
+            requested: f.len() as f64,
+            limit: MAX_FREQUENCIES as f64,
+        }));
+    }
+    supervised(py, None, move |monitor| {
         model.with(|r| {
-        let mut out = Vec::with_capacity(f.len());
-        for (i, fi) in f.iter().enumerate() {
+            let mut out = Vec::with_capacity(f.len());
+            for (i, fi) in f.iter().enumerate() {
+                // Ctrl-C between frequencies (a discrete track's takes milliseconds)
+                if i % 64 == 0 && monitor.cancelled() {
+                    return Err(wheelrail::Error::Cancelled {
+                        task: "receptance",
+                        done: i as u64,
+                        total: f.len() as u64,
+                    });
+                }
             let a = r.receptance(2.0 * std::f64::consts::PI * fi);
             if !(a.re.is_finite() && a.im.is_finite()) {
                 return Err(wheelrail::Error::InvalidParameter {
@@ -566,6 +610,17 @@ fn rolling_noise<'py>(
             None => Ok((m.rolling_noise(rough, speed_m_per_s, bands)?, None)),
         }
     })?;
+    if !power.lwa_db().is_finite() {
+        return Err(bad_argument(
+            "roughness",
+            format!(
+                "has no energy in the bands {low_hz} … {high_hz} Hz at {speed_m_per_s:e} m/s \
+                 (its wavelengths {:e} … {:e} m map outside them)",
+                rough.wavelength_range_m().0,
+                rough.wavelength_range_m().1
+            ),
+        ));
+    }
     let d = PyDict::new(py);
     d.set_item("rail", bands_dict(py, power.rail())?)?;
     d.set_item("wheel", bands_dict(py, power.wheel())?)?;

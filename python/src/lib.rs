@@ -62,7 +62,7 @@ pyo3::create_exception!(
     wheelrail,
     ScenarioError,
     WheelrailError,
-    "A scenario or sweep document is invalid: `parameter` is the field's path."
+    "A scenario or sweep document is invalid (syntax, a field unknown or missing, a file that cannot be read): `parameter` is the field's path. A value a model refuses is an InvalidParameterError naming its path."
 );
 pyo3::create_exception!(
     wheelrail,
@@ -89,12 +89,17 @@ pub(crate) fn py_error(e: wheelrail::Error) -> PyErr {
         | E::StepSizeTooSmall { .. }
         | E::TooManySteps { .. } => (SolverError::new_err(msg), None),
         E::Cancelled { .. } => (CancelledError::new_err(msg), None),
+        // a document's value the model refuses is an invalid parameter (at its path)
+        E::Scenario { reason, .. } if reason.starts_with("invalid parameter `") => {
+            (InvalidParameterError::new_err(msg), None)
+        }
         E::Scenario { .. } => (ScenarioError::new_err(msg), None),
         _ => (WheelrailError::new_err(msg), None),
     };
-    let parameter = match &e {
-        E::Scenario { path, .. } => Some(path.clone()),
-        _ => e.parameter().map(str::to_string),
+    let (parameter, value) = match &e {
+        E::Scenario { path, reason } => inner_parameter(path, reason),
+        E::EmptyBandRange { .. } => (Some("low_hz".to_string()), value),
+        _ => (e.parameter().map(str::to_string), value),
     };
     Python::attach(|py| {
         let v = err.value(py);
@@ -103,6 +108,53 @@ pub(crate) fn py_error(e: wheelrail::Error) -> PyErr {
         let _ = v.setattr("value", value);
     });
     err
+}
+
+/// The parameter a scenario error is about, with its path, and its value: the document path
+/// of the error joined to the name inside its reason (`settings` and "invalid parameter
+/// `preload_n` = 0e0: …" give `settings.preload_n` and 0), else the path alone (`None` for
+/// the document's root).
+fn inner_parameter(path: &str, reason: &str) -> (Option<String>, Option<f64>) {
+    let join = |name: &str| {
+        if path == "." || path.is_empty() {
+            name.to_string()
+        } else if name.starts_with('[') {
+            format!("{path}{name}")
+        } else {
+            format!("{path}.{name}")
+        }
+    };
+    let quoted = |after: &str| -> Option<(String, &str)> {
+        let start = reason.find(after)? + after.len();
+        let rest = &reason[start..];
+        let end = rest.find('`')?;
+        Some((rest[..end].to_string(), &rest[end + 1..]))
+    };
+    if let Some((name, rest)) = quoted("invalid parameter `") {
+        let value = rest
+            .strip_prefix(" = ")
+            .and_then(|v| v.split(':').next())
+            .and_then(|v| v.trim().parse::<f64>().ok());
+        return (Some(join(&name)), value);
+    }
+    for lead in ["invalid input `", "length mismatch: `"] {
+        if let Some((name, _)) = quoted(lead) {
+            return (Some(join(&name)), None);
+        }
+    }
+    if let Some(name) = reason.strip_prefix('`').and_then(|r| r.split('`').next()) {
+        // `name` = value asks for … (too large)
+        let value = reason
+            .split(" = ")
+            .nth(1)
+            .and_then(|v| v.split_whitespace().next())
+            .and_then(|v| v.parse::<f64>().ok());
+        return (Some(join(name)), value);
+    }
+    (
+        (path != "." && !path.is_empty()).then(|| path.to_string()),
+        None,
+    )
 }
 
 /// `Result<T, wheelrail::Error>` into `PyResult<T>`.
@@ -210,6 +262,7 @@ pub(crate) fn json_text(py: Python<'_>, name: &str, doc: &Bound<'_, PyAny>) -> P
     let json = py.import("json")?;
     let kwargs = PyDict::new(py);
     kwargs.set_item("allow_nan", false)?;
+    kwargs.set_item("default", wrap_pyfunction!(json_default, py)?)?;
     json.call_method("dumps", (doc,), Some(&kwargs))
         .and_then(|s| s.extract::<String>())
         .map_err(|e| {
@@ -218,6 +271,19 @@ pub(crate) fn json_text(py: Python<'_>, name: &str, doc: &Bound<'_, PyAny>) -> P
                 format!("is neither a JSON text nor JSON-serialisable plain data (dicts, lists, numbers, strings; no NaN): {e}"),
             )
         })
+}
+
+/// What `json.dumps` makes of an object it does not know: a numpy scalar or array (anything
+/// with `tolist`) as its plain values.
+#[pyfunction]
+fn json_default<'py>(o: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    if o.hasattr("tolist")? {
+        return o.call_method0("tolist");
+    }
+    Err(PyTypeError::new_err(format!(
+        "Object of type {} is not JSON serializable",
+        o.get_type().name()?
+    )))
 }
 
 /// A model of the crate from a JSON text or Python objects, its errors named under `name`.
@@ -253,6 +319,11 @@ pub(crate) struct Monitor {
 }
 
 impl Monitor {
+    /// Whether the caller asked to stop.
+    pub(crate) fn cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+
     fn flow(&self) -> ControlFlow<()> {
         if self.cancel.load(Ordering::Relaxed) {
             ControlFlow::Break(())
@@ -356,11 +427,13 @@ pub(crate) fn supervised<T: Send>(
                 );
                 if now != shown || finished {
                     shown = now;
-                    match cb.call1((now.0, now.1, Monitor::stage_name(now.2))) {
-                        Ok(r) if r.is(pyo3::types::PyBool::new(py, false).to_owned()) => {
-                            monitor.cancel.store(true, Ordering::Relaxed);
-                        }
-                        Ok(_) => {}
+                    // None continues; any other false value (False, 0, numpy.False_) stops
+                    let stop = cb
+                        .call1((now.0, now.1, Monitor::stage_name(now.2)))
+                        .and_then(|r| Ok(!r.is_none() && !r.is_truthy()?));
+                    match stop {
+                        Ok(true) => monitor.cancel.store(true, Ordering::Relaxed),
+                        Ok(false) => {}
                         Err(e) => {
                             monitor.cancel.store(true, Ordering::Relaxed);
                             pending = Some(e);
@@ -389,6 +462,9 @@ pub(crate) fn supervised<T: Send>(
 #[pymodule]
 fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    // numpy's C API is loaded here, once: loaded later, inside an argument's conversion, a
+    // pending KeyboardInterrupt would make its loading fail (and rust-numpy panic)
+    let _ = numpy::PyArray1::<f64>::zeros(py, 0, false);
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("WheelrailError", py.get_type::<WheelrailError>())?;
     m.add(

@@ -2,7 +2,7 @@
 
 use crate::{array, from_json_text, json_text, supervised, to_python, IntoPy, Watch};
 use numpy::PyArray1;
-use pyo3::exceptions::{PyIndexError, PyRuntimeError};
+use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyType};
 use std::path::PathBuf;
@@ -40,19 +40,21 @@ impl Scenario {
     #[new]
     #[pyo3(signature = (spec, base_dir = None))]
     fn new(py: Python<'_>, spec: &Bound<'_, PyAny>, base_dir: Option<PathBuf>) -> PyResult<Self> {
-        let text = json_text(py, "spec", spec)?;
+        let text = document(py, spec)?;
         let inner = wheelrail::scenario::Scenario::from_json(&text)
             .py()?
-            .with_base_dir(base_dir);
+            .with_base_dir(absolute(base_dir)?);
         Ok(Self { inner })
     }
 
     /// Reads a JSON scenario file; relative paths in it are taken from its folder.
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
-        Ok(Self {
-            inner: wheelrail::scenario::Scenario::from_file(path).py()?,
-        })
+        let text = wheelrail::scenario::read_text_file("path", &path).py()?;
+        let inner = wheelrail::scenario::Scenario::from_json(&text)
+            .py()?
+            .with_base_dir(absolute(path.parent().map(PathBuf::from))?);
+        Ok(Self { inner })
     }
 
     /// The scenario as JSON text (numbers read back exactly).
@@ -121,6 +123,79 @@ impl Scenario {
             s.settings.duration_s()
         )
     }
+}
+
+/// A folder as an absolute path (relative paths in a document are read from it, also after the
+/// object was pickled and sent elsewhere); `None` and the empty path stay the working directory.
+fn absolute(dir: Option<PathBuf>) -> PyResult<Option<PathBuf>> {
+    match dir {
+        Some(d) if !d.as_os_str().is_empty() => std::path::absolute(&d)
+            .map(Some)
+            .map_err(|e| crate::bad_argument("base_dir", format!("{}: {e}", d.display()))),
+        _ => Ok(None),
+    }
+}
+
+/// A scenario or sweep document as JSON text: a dict, or a text that is JSON (a text that is
+/// not, e.g. a file's name, is refused with a hint).
+fn document(py: Python<'_>, spec: &Bound<'_, PyAny>) -> PyResult<String> {
+    let text = json_text(py, "spec", spec)?;
+    if spec.extract::<String>().is_ok() && !text.trim_start().starts_with('{') {
+        let shown: String = text.chars().take(60).collect();
+        return Err(crate::bad_argument(
+            "spec",
+            format!("`{shown}` is not a JSON document (for a file, use from_file(path))"),
+        ));
+    }
+    Ok(text)
+}
+
+/// Point indices from any iterable of integers, checked before they are gathered: at most the
+/// sweep's own limit, each an integer (not a bool, not a float) below `points`.
+fn point_indices(obj: &Bound<'_, PyAny>, points: usize) -> PyResult<Vec<usize>> {
+    let limit = wheelrail::limits::MAX_SWEEP_POINTS;
+    if let Ok(n) = obj.len() {
+        if n > limit {
+            return Err(crate::bad_argument(
+                "indices",
+                format!("holds {n} indices, more than a sweep has points at most ({limit})"),
+            ));
+        }
+    }
+    let mut out = Vec::new();
+    for (k, item) in obj.try_iter()?.enumerate() {
+        let item = item?;
+        if k >= limit {
+            return Err(crate::bad_argument(
+                "indices",
+                format!("holds more than {limit} indices"),
+            ));
+        }
+        let name = format!("indices[{k}]");
+        if item.is_instance_of::<pyo3::types::PyBool>() {
+            return Err(PyTypeError::new_err(format!(
+                "`{name}`: a bool is not a point index"
+            )));
+        }
+        let i: i128 = item.extract().map_err(|_| {
+            let kind = item
+                .get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_default();
+            PyTypeError::new_err(format!(
+                "`{name}`: expected an integer point index, got {kind}"
+            ))
+        })?;
+        if i < 0 || i >= points as i128 {
+            return Err(PyIndexError::new_err(format!(
+                "`{name}` = {i}: a sweep of {points} points has indices 0 ..= {}",
+                points.saturating_sub(1)
+            )));
+        }
+        out.push(i as usize);
+    }
+    Ok(out)
 }
 
 /// A finished run of a scenario: the files `wheelrail run` writes (`files()`), the summary as a
@@ -207,7 +282,14 @@ impl Run {
     /// A CSV file of the run (`files()`) as columns: header name → numpy float array (an empty
     /// field, a band without energy or a value not given, is NaN).
     fn table<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> {
-        csv_columns(py, name, self.file(name)?)
+        let text = self.file(name)?;
+        if !name.ends_with(".csv") {
+            return Err(crate::bad_argument(
+                "name",
+                format!("`{name}` is not a CSV file (read it from files())"),
+            ));
+        }
+        csv_columns(py, name, text)
     }
 
     /// The recorded time history, column name → numpy array: `time_s` (from the start of the
@@ -292,6 +374,9 @@ pub(crate) fn csv_columns<'py>(
     Ok(d)
 }
 
+/// The most threads a sweep runs on.
+const MAX_THREADS: usize = 1024;
+
 /// A scenario run over speeds × loads × roughness seeds (the sweep format of
 /// `docs/scenario.md`). `Sweep(spec, base_dir=None)` from a dict or JSON text,
 /// `Sweep.from_file(path)`.
@@ -305,19 +390,22 @@ impl Sweep {
     #[new]
     #[pyo3(signature = (spec, base_dir = None))]
     fn new(py: Python<'_>, spec: &Bound<'_, PyAny>, base_dir: Option<PathBuf>) -> PyResult<Self> {
-        let text = json_text(py, "spec", spec)?;
+        let text = document(py, spec)?;
         Ok(Self {
             inner: wheelrail::scenario::Sweep::from_json(&text)
                 .py()?
-                .with_base_dir(base_dir),
+                .with_base_dir(absolute(base_dir)?),
         })
     }
 
     /// Reads a JSON sweep file; relative paths in its scenario are taken from its folder.
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
+        let text = wheelrail::scenario::read_text_file("path", &path).py()?;
         Ok(Self {
-            inner: wheelrail::scenario::Sweep::from_file(path).py()?,
+            inner: wheelrail::scenario::Sweep::from_json(&text)
+                .py()?
+                .with_base_dir(absolute(path.parent().map(PathBuf::from))?),
         })
     }
 
@@ -372,20 +460,23 @@ impl Sweep {
     fn run(
         &self,
         py: Python<'_>,
-        indices: Option<Vec<usize>>,
+        indices: Option<&Bound<'_, PyAny>>,
         progress: Option<&Bound<'_, PyAny>>,
         threads: Option<usize>,
     ) -> PyResult<SweepResult> {
-        let indices = indices.unwrap_or_else(|| (0..self.inner.len()).collect());
-        if let Some(i) = indices.iter().find(|i| **i >= self.inner.len()) {
-            return Err(PyIndexError::new_err(format!(
-                "point {i} of a sweep of {} points",
-                self.inner.len()
-            )));
-        }
+        let indices = match indices {
+            None => (0..self.inner.len()).collect(),
+            Some(obj) => point_indices(obj, self.inner.len())?,
+        };
         let pool = match threads {
             None => None,
-            Some(0) => return Err(crate::bad_argument("threads", "must be at least 1")),
+            Some(n) if n == 0 || n > MAX_THREADS => {
+                return Err(crate::py_error(wheelrail::Error::InvalidParameter {
+                    name: "threads".into(),
+                    value: n as f64,
+                    reason: format!("must lie in [1, {MAX_THREADS}]"),
+                }))
+            }
             Some(n) => Some(
                 rayon::ThreadPoolBuilder::new()
                     .num_threads(n)
@@ -494,10 +585,13 @@ impl SweepResult {
             let p = part.get();
             match &sweep {
                 None => sweep = Some(p.sweep.clone()),
-                Some(s) if s.fingerprint() != p.sweep.fingerprint() => {
+                Some(s)
+                    if s.fingerprint() != p.sweep.fingerprint()
+                        || s.base_dir() != p.sweep.base_dir() =>
+                {
                     return Err(crate::bad_argument(
                         &format!("parts[{k}]"),
-                        "belongs to another sweep (its fingerprint differs)",
+                        "belongs to another sweep (its fingerprint or its base folder differs)",
                     ))
                 }
                 Some(_) => {}
@@ -538,6 +632,12 @@ impl SweepResult {
             .with_base_dir(base_dir);
         let rows: Vec<SweepRow> =
             serde_json::from_str(&rows).map_err(|e| crate::bad_argument("rows", e.to_string()))?;
+        if let Some(r) = rows.iter().find(|r| r.index >= sweep.len()) {
+            return Err(crate::bad_argument(
+                "rows",
+                format!("point {} is beyond the sweep of {}", r.index, sweep.len()),
+            ));
+        }
         Ok(Self { sweep, rows })
     }
 

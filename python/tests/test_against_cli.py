@@ -82,6 +82,7 @@ def test_single_bands_and_tables(cli, docs, tmp_path):
     assert b.reference == "force" and b.reference_label == "dB re 1 N"
     assert same(b.level_db, cli_b["level_db_re_1n"]) and same(b.low_db, cli_b["low_db_re_1n"])
     assert same(b.centre_hz, cli_b["centre_hz"])
+    assert b.confidence == run.summary["force_interval"]["confidence"] == 0.9
     sp = run.sound_power()
     assert same(sp["total_db_re_1pw"], read_csv_exact(tmp_path / "cli" / "sound_power.csv")["total_db_re_1pw"])
     eq = run.bands("equivalent_roughness.csv")

@@ -75,3 +75,9 @@ def test_sweep_progress(docs):
     seen = []
     sweep.run(progress=lambda d, n, s: seen.append((d, n, s)))
     assert seen and seen[-1][:2] == (len(sweep), len(sweep)) and seen[-1][2] == "points"
+
+
+def test_tqdm_bar_when_installed(long_scenario, docs, capsys):
+    pytest.importorskip("tqdm")
+    sweep = wr.Sweep.from_file(docs / "sweep.json")
+    assert sweep.run(progress=True).complete

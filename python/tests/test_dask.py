@@ -71,3 +71,30 @@ def test_killed_worker_gives_the_same_result(cluster, docs, tmp_path):
     assert done_before < len(futures)
     result = wr.SweepResult.concat(parts)
     assert result.complete and result.to_csv() == expected
+
+
+def test_sweeps_of_other_folders_and_failed_calls(cluster, docs, tmp_path):
+    # review findings 3 and 4: results of another folder's sweep, or of an earlier call, were
+    # returned; a call that failed left the sweep unusable on the client
+    spec = json.loads((docs / "sweep.json").read_text())
+    spec["scenario"]["excitation"] = {"roughness_csv": {"path": "r.csv", "seed": 1}}
+    spec["seeds"] = []
+    for name, level in (("A", 10), ("B", 20)):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "r.csv").write_text(
+            f"wavelength_m,level_db\n0.1,{level}\n0.05,{level - 5}\n0.02,{level - 10}\n0.01,{level - 15}\n"
+        )
+    a = wr.Sweep(spec, str(tmp_path / "A"))
+    b = wr.Sweep(spec, str(tmp_path / "B"))
+    ra, rb = wdask.run_sweep(a, cluster), wdask.run_sweep(b, cluster)
+    assert ra.to_csv() == a.run().to_csv() and rb.to_csv() == b.run().to_csv()
+    assert ra.rows[0]["peak_force_n"] != rb.rows[0]["peak_force_n"]
+    with pytest.raises(wr.WheelrailError, match="base folder"):
+        wr.SweepResult.concat([a.run([0]), b.run([1])])
+    # the file changes between calls: the new call reads it again
+    (tmp_path / "A" / "r.csv").write_text("wavelength_m,level_db\n0.1,0\n0.05,-5\n0.02,-10\n0.01,-15\n")
+    assert wdask.run_sweep(a, cluster).to_csv() == a.run().to_csv() != ra.to_csv()
+    for bad in (2.5, True, 0):
+        with pytest.raises((TypeError, ValueError), match="chunk_size"):
+            wdask.run_sweep(a, cluster, chunk_size=bad)
+    assert wdask.run_sweep(a, cluster, chunk_size=1).complete

@@ -150,8 +150,35 @@ def _read_csv(text: str):
     return pd.read_csv(io.StringIO(text), comment="#", **exact)
 
 
+def _is_band_file(text: str) -> bool:
+    header = next((line for line in text.splitlines() if not line.startswith("#")), "")
+    cols = header.split(",")
+    return "centre_hz" in cols and any(c.startswith("level_db_") for c in cols) and any(
+        c.startswith("mean_square_") for c in cols
+    )
+
+
+def _find_confidence(doc: Any) -> Optional[float]:
+    """The confidence of the intervals a summary states (its first ``confidence`` field)."""
+    if isinstance(doc, dict):
+        if isinstance(doc.get("confidence"), float):
+            return doc["confidence"]
+        for v in doc.values():
+            c = _find_confidence(v)
+            if c is not None:
+                return c
+    return None
+
+
 def _bands(d: Dict[str, Any]) -> Bands:
     return Bands(**d)
+
+
+def _input_error(name: str, reason: str) -> "InvalidInputError":
+    """An :class:`InvalidInputError` of the Python layer, named as the crate's are."""
+    e = InvalidInputError(f"invalid input `{name}`: {reason}")
+    e.parameter, e.value = name, None
+    return e
 
 
 def _progress(progress: Progress, what: str) -> Optional[Callable[[int, int, str], Any]]:
@@ -161,6 +188,12 @@ def _progress(progress: Progress, what: str) -> Optional[Callable[[int, int, str
         return None
     if callable(progress):
         return progress
+    if progress is not True:
+        e = TypeError(
+            f"`progress`: expected None, True, False or a callable (done, total, stage), got {type(progress).__name__}"
+        )
+        e.parameter = "progress"
+        raise e
     try:
         from tqdm.auto import tqdm
     except ImportError:
@@ -225,7 +258,9 @@ class Scenario:
     def run(self, progress: Progress = None) -> "Run":
         """Runs the scenario's configuration (one wheel, an ensemble, a wheel set or a lateral
         run) with the GIL released. ``progress``: a callable ``(done, total, stage)`` (return
-        ``False`` to stop), or ``True`` for a tqdm bar. Ctrl-C raises ``KeyboardInterrupt``."""
+        a false value other than None to stop), or ``True`` for a tqdm bar. Ctrl-C raises
+        ``KeyboardInterrupt``. A Run is not picklable: send the Scenario (it pickles) or the
+        run's ``files()``."""
         return Run(self._inner.run(_progress(progress, "run")))
 
     def __reduce__(self):
@@ -296,6 +331,7 @@ class Run:
         """A CSV file of :meth:`files` as a pandas DataFrame, read exactly
         (its ``#`` comment lines, e.g. the contact filter of ``sound_power.csv``, left
         out)."""
+        self.table(name)  # the same checks: a CSV file of this run
         return _read_csv(self.files()[name])
 
     def bands(self, name: str = "force_bands.csv") -> Bands:
@@ -304,14 +340,18 @@ class Run:
         interval columns when it has them."""
         t = self.table(name)
         level = [k for k in t if k.startswith("level_db_")]
-        if not level:
-            raise InvalidInputError(f"invalid input `name`: `{name}` is not a band file")
+        ms = [k for k in t if k.startswith("mean_square_")]
+        if not level or not ms or "centre_hz" not in t:
+            bands = [n for n in self.files() if n.endswith(".csv") and _is_band_file(self.files()[n])]
+            raise _input_error(
+                "name",
+                f"`{name}` is not a band file with levels and mean squares (those of this run: "
+                f"{', '.join(bands) or 'none'}; read any CSV with table())",
+            )
         suffix = level[0][len("level_db_"):]
-        ms = [k for k in t if k.startswith("mean_square_")][0]
+        ms = ms[0]
         low, high = t.get(f"low_db_{suffix}"), t.get(f"high_db_{suffix}")
-        conf = None
-        if low is not None:
-            conf = self.summary.get("confidence") if isinstance(self.summary, dict) else None
+        conf = _find_confidence(self.summary) if low is not None else None
         return Bands(
             centre_hz=t["centre_hz"],
             nominal_hz=t["nominal_hz"],
@@ -390,8 +430,6 @@ class Sweep:
         """Runs the points ``indices`` (default: all) on ``threads`` threads (default: every
         core) with the GIL released. The rows equal ``wheelrail sweep``'s bit for bit, whatever
         the threads or the grouping of points."""
-        if indices is not None:
-            indices = [int(i) for i in indices]
         return SweepResult(self._inner.run(indices, _progress(progress, "sweep"), threads))
 
     def __reduce__(self):

@@ -55,15 +55,28 @@ def _chunks(points: int, chunk_size: int) -> List[List[int]]:
 def sweep_tasks(sweep: Sweep, client, chunk_size: int = 1, retries: int = 3):
     """Submits the sweep's points to ``client`` in groups of ``chunk_size`` and returns the
     futures (each resolves to a :class:`wheelrail.SweepResult` of its points). Points of one
-    group share the track's fit; groups are independent tasks (pure: the same sweep and
-    indices give the same key, so a result Dask holds already is not recomputed)."""
-    if chunk_size < 1:
-        raise ValueError(f"chunk_size = {chunk_size}: must be at least 1")
-    remote = client.scatter(sweep, broadcast=True)
+    group share the track's fit; groups are independent tasks, new at every call (a result of
+    an earlier call is never reused: the files a sweep reads may have changed since)."""
+    _check_count("chunk_size", chunk_size, 1)
+    _check_count("retries", retries, 0)
+    # every call makes tasks of its own (pure=False): the rows depend on the files the sweep
+    # reads too, which its JSON does not hold, so a result of an earlier call is never reused
+    remote = client.scatter(sweep, broadcast=True, hash=False)
     return [
-        client.submit(_run_points, remote, chunk, retries=retries, key=f"wheelrail-{sweep.fingerprint}-{chunk[0]}-{chunk[-1]}")
+        client.submit(_run_points, remote, chunk, retries=retries, pure=False)
         for chunk in _chunks(len(sweep), chunk_size)
     ]
+
+
+def _check_count(name: str, value, least: int) -> None:
+    import numbers
+
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < least:
+        e = (TypeError if not isinstance(value, numbers.Integral) or isinstance(value, bool) else ValueError)(
+            f"`{name}` = {value!r}: must be an integer of at least {least}"
+        )
+        e.parameter = name
+        raise e
 
 
 def run_sweep(
@@ -83,6 +96,8 @@ def run_sweep(
     Dask whatever this says). ``progress(done, total)``: called as tasks finish."""
     from distributed import as_completed
 
+    if chunk_size is not None:
+        _check_count("chunk_size", chunk_size, 1)
     if chunk_size is None:
         threads = max(1, sum(client.nthreads().values()))
         chunk_size = max(1, min(64, len(sweep) // (4 * threads) or 1))

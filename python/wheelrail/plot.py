@@ -49,8 +49,14 @@ def force_history(run: Run, ax=None, preload_n: Optional[float] = None):
     load dashed and each stretch without contact shaded."""
     ax = _axes(ax)
     rec = run.record()
-    t, f = rec["time_s"], rec["force_n"]
-    ax.plot(t, f / 1e3, lw=0.7, label="contact force")
+    t = rec["time_s"]
+    # one wheel: force_n; a wheel set: a force column per wheel
+    columns = [k for k in rec if k == "force_n" or (k.startswith("force") and k.endswith("_n"))]
+    if not columns:
+        raise ValueError(f"the run's record has no force column ({', '.join(rec)})")
+    for k in columns:
+        ax.plot(t, rec[k] / 1e3, lw=0.7, label="contact force" if k == "force_n" else k)
+    f = rec[columns[0]]
     w = preload_n if preload_n is not None else float(np.median(f))
     ax.axhline(w / 1e3, ls="--", lw=0.8, color="0.4", label=f"static load {w / 1e3:.3g} kN")
     lost = f <= 0.0

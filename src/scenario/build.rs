@@ -342,12 +342,18 @@ impl Scenario {
             m if m <= crate::limits::MAX_FFT_SAMPLES_OTHER || m > MAX_SYNTHESIS_SAMPLES => n,
             m => crate::limits::fft_friendly_len(m).map_or(n, |f| f as u64),
         };
+        // the setting that asks for most of the samples is the one named
+        let (name, value) = if st.settling_samples() > st.recorded_samples() {
+            ("settings.settle_s", st.settle_s())
+        } else {
+            ("settings.duration_s", st.duration_s())
+        };
         let s = Synthesis::builder()
             .speed_m_per_s(v)
             .sample_rate_hz(st.sample_rate_hz())
             .samples(crate::limits::check_count(
-                "settings.duration_s",
-                st.duration_s(),
+                name,
+                value,
                 n as usize,
                 MAX_SYNTHESIS_SAMPLES,
                 "synthesised samples (settling included)",
