@@ -204,7 +204,7 @@ impl Roughness {
     fn __reduce__<'py>(
         &self,
         py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, (Vec<f64>, Vec<f64>))> {
+    ) -> PyResult<crate::scenario::Reduced<'py, (Vec<f64>, Vec<f64>)>> {
         Ok((
             py.get_type::<Roughness>().into_any(),
             (

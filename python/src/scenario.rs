@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use wheelrail::scenario::{AnyOutput, ScenarioRun, SweepRow};
 
 /// What `__reduce__` returns: the function that rebuilds the object, and its arguments.
-type Reduced<'py, A> = (Bound<'py, PyAny>, A);
+pub(crate) type Reduced<'py, A> = (Bound<'py, PyAny>, A);
 
 /// A complete run (wheel, track, contact, integrator, excitation, settings, speed, bands,
 /// outputs), validated: the JSON scenario format of `docs/scenario.md`.
