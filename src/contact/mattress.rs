@@ -162,11 +162,11 @@ impl Mattress {
                 cells: 0,
             };
         }
-        let inv_2r = 0.5 / self.radius_m;
         let extent = (2.0 * self.radius_m * reach).sqrt();
         // a patch of more than MAX_CELLS per side (an approach far beyond any load) is integrated
         // on a coarser grid: still exact on smooth surfaces, and the work stays bounded
         let h = self.cell_m.max(extent / MAX_CELLS as f64);
+        let grid = CellGrid::new(h, self.radius_m);
         // at least one cell: a reach so small that its extent underflows still has a top
         let cells = ((extent / h).ceil() as i64).max(1);
         let (mut area, mut length, mut sep) = (0.0, 0.0, f64::NEG_INFINITY);
@@ -182,33 +182,10 @@ impl Mattress {
                     cells: 2 * cells as u64,
                 };
             }
-            // q(t) = A + B t + C t² on t ∈ [0, h], t = x − u
-            let s = (r_v - r_u) / h;
-            let c = -inv_2r;
-            let b = -s - 2.0 * inv_2r * u;
-            let a = d - r_u - inv_2r * u * u;
-            // the largest value in the cell
-            let t_top = (-b / (2.0 * c)).clamp(0.0, h);
-            sep = sep.max(a + t_top * (b + c * t_top));
-            let disc = b * b - 4.0 * a * c;
-            if disc > 0.0 {
-                let sq = disc.sqrt();
-                let qq = -0.5 * (b + b.signum() * sq);
-                let (mut t1, mut t2) = if qq != 0.0 {
-                    (qq / c, a / qq)
-                } else {
-                    (0.0, 0.0)
-                };
-                if t1 > t2 {
-                    std::mem::swap(&mut t1, &mut t2);
-                }
-                let (lo, hi) = (t1.max(0.0), t2.min(h));
-                if hi > lo {
-                    let prim = |t: f64| t * (a + t * (0.5 * b + t * c / 3.0));
-                    area += prim(hi) - prim(lo);
-                    length += hi - lo;
-                }
-            }
+            let (da, dl, top) = cell(d, u, &grid, r_u, r_v);
+            area += da;
+            length += dl;
+            sep = sep.max(top);
             r_u = r_v;
         }
         PatchState {
@@ -427,6 +404,164 @@ impl Mattress {
     }
 }
 
+/// The cell `h` of a patch integral with the wheel's modified radius `R*`, and the reciprocals
+/// the cells use (multiplications in the hot loop rather than divisions).
+#[derive(Debug, Clone, Copy)]
+struct CellGrid {
+    h: f64,
+    inv_h: f64,
+    inv_2r: f64,
+    radius: f64,
+}
+
+impl CellGrid {
+    fn new(h: f64, radius: f64) -> Self {
+        Self {
+            h,
+            inv_h: 1.0 / h,
+            inv_2r: 0.5 / radius,
+            radius,
+        }
+    }
+}
+
+/// One cell `[u, u + h]` of the patch integral for approach `d`, the profile linear from `r_u`
+/// to `r_v` across it: the area of `q⁺` (m²), the length where `q > 0` (m) and the largest
+/// `q` in the cell (m), where `q(t) = d − r(u + t) − (u + t)²/2R*` (`inv_2r = 1/2R*`).
+#[inline]
+fn cell(d: f64, u: f64, g: &CellGrid, r_u: f64, r_v: f64) -> (f64, f64, f64) {
+    let (h, inv_2r) = (g.h, g.inv_2r);
+    // q(t) = A + B t + C t² on t ∈ [0, h], t = x − u
+    let s = (r_v - r_u) * g.inv_h;
+    let c = -inv_2r;
+    let b = -s - 2.0 * inv_2r * u;
+    let a = d - r_u - inv_2r * u * u;
+    // the largest value in the cell, at t = −B/2C = B R*
+    let t_top = (b * g.radius).clamp(0.0, h);
+    let top = a + t_top * (b + c * t_top);
+    let prim = |t: f64| t * (a + t * (0.5 * b + t * c / 3.0));
+    // q is concave: in contact over the whole cell when both ends are, nowhere when its top
+    // is not (the roots below give the same: [0, h], or nothing)
+    if a >= 0.0 && a + h * (b + c * h) >= 0.0 {
+        return (prim(h), h, top);
+    }
+    if top < 0.0 {
+        return (0.0, 0.0, top);
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc > 0.0 {
+        let sq = disc.sqrt();
+        let qq = -0.5 * (b + b.signum() * sq);
+        let (mut t1, mut t2) = if qq != 0.0 {
+            (qq / c, a / qq)
+        } else {
+            (0.0, 0.0)
+        };
+        if t1 > t2 {
+            std::mem::swap(&mut t1, &mut t2);
+        }
+        let (lo, hi) = (t1.max(0.0), t2.min(h));
+        if hi > lo {
+            return (prim(hi) - prim(lo), hi - lo, top);
+        }
+    }
+    (0.0, 0.0, top)
+}
+
+/// Cells per block of the fast force evaluation ([`Strided`]).
+const CELL_BLOCK: usize = 16;
+/// Cells per sub-block: a block that holds an edge of the patch is taken by sub-blocks.
+const FINE_BLOCK: usize = 4;
+
+/// A profile whose sample spacing divides the mattress cell `m` times, arranged for the force
+/// of the time-domain contact in time proportional to the patch's edges rather than its cells.
+///
+/// The cell ends `x_c + j h` all fall at the same fraction `f` of a sample interval, at samples
+/// `i₀ + j m`: the profile at cell end `j` is `S[i₀ + jm] + f (S[i₀ + jm + 1] − S[i₀ + jm])`.
+/// Per residue `c = i₀ mod m` the strided sequences `S[c + l m]` and `S[c + l m + 1]` are cut
+/// into blocks of [`CELL_BLOCK`] values of `l`, each with its bounds and its prefix sums (local
+/// to the block, so that they carry no rounding of the whole profile's sum): a run of cells in
+/// one block wholly in contact is integrated in closed form, one wholly out of contact is
+/// skipped, and only the blocks that hold an edge of the patch are integrated cell by cell, by
+/// [`cell`] as [`Mattress::evaluate`] does. The result is the cell-by-cell sum in another order
+/// of summation.
+#[derive(Debug, Clone, PartialEq)]
+struct Strided {
+    /// Samples per cell.
+    m: usize,
+    /// Per residue: its first block in the block arrays.
+    base: Vec<usize>,
+    /// Per block: the largest and the smallest of `S[c + l m]`, `S[c + l m + 1]` over its `l`.
+    block_max: Vec<f64>,
+    block_min: Vec<f64>,
+    /// The same bounds per sub-block of `FINE_BLOCK` values of `l` (`CELL_BLOCK / FINE_BLOCK`
+    /// per block, from the block's first entry `base · CELL_BLOCK / FINE_BLOCK`).
+    fine_max: Vec<f64>,
+    fine_min: Vec<f64>,
+    /// Per block, `CELL_BLOCK + 1` entries: `Σ_{bB ≤ l < bB + k} S[c + l m]` for
+    /// `k = 0 ..= CELL_BLOCK` (held at the block's total past its last `l`), and the same of
+    /// `S[c + l m + 1]`.
+    prefix_lo: Vec<f64>,
+    prefix_hi: Vec<f64>,
+}
+
+impl Strided {
+    /// The arrangement of `samples` (spacing `spacing_m`) for cells of `cell_m`, when the cell
+    /// is a whole number of sample spacings (to 1 part in 10⁹), at most 1 000; `None` otherwise.
+    fn new(samples: &[f64], spacing_m: f64, cell_m: f64) -> Option<Self> {
+        let ratio = cell_m / spacing_m;
+        let m = ratio.round();
+        if !((1.0..=1000.0).contains(&m) && (ratio - m).abs() <= 1e-9 * m) || samples.len() < 2 {
+            return None;
+        }
+        let m = m as usize;
+        let n = samples.len();
+        let mut s = Self {
+            m,
+            base: Vec::with_capacity(m),
+            block_max: Vec::new(),
+            block_min: Vec::new(),
+            fine_max: Vec::new(),
+            fine_min: Vec::new(),
+            prefix_lo: Vec::new(),
+            prefix_hi: Vec::new(),
+        };
+        for c in 0..m {
+            // the l with c + l m + 1 ≤ n − 1
+            let count = if c + 1 < n { (n - 2 - c) / m + 1 } else { 0 };
+            s.base.push(s.block_max.len());
+            for b in (0..count).step_by(CELL_BLOCK) {
+                let (mut top, mut bottom) = (f64::NEG_INFINITY, f64::INFINITY);
+                let (mut sum_lo, mut sum_hi) = (0.0, 0.0);
+                s.prefix_lo.push(0.0);
+                s.prefix_hi.push(0.0);
+                let (mut fine_top, mut fine_bottom) = (f64::NEG_INFINITY, f64::INFINITY);
+                for l in b..b + CELL_BLOCK {
+                    if l < count {
+                        let (lo, hi) = (samples[c + l * m], samples[c + l * m + 1]);
+                        top = top.max(lo).max(hi);
+                        bottom = bottom.min(lo).min(hi);
+                        fine_top = fine_top.max(lo).max(hi);
+                        fine_bottom = fine_bottom.min(lo).min(hi);
+                        sum_lo += lo;
+                        sum_hi += hi;
+                    }
+                    if (l + 1) % FINE_BLOCK == 0 {
+                        s.fine_max.push(fine_top);
+                        s.fine_min.push(fine_bottom);
+                        (fine_top, fine_bottom) = (f64::NEG_INFINITY, f64::INFINITY);
+                    }
+                    s.prefix_lo.push(sum_lo);
+                    s.prefix_hi.push(sum_hi);
+                }
+                s.block_max.push(top);
+                s.block_min.push(bottom);
+            }
+        }
+        Some(s)
+    }
+}
+
 /// The mattress filter of an ensemble of profiles: each profile's curve and their average (dB).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -477,7 +612,15 @@ pub struct MattressContact {
     block_min: Vec<f64>,
     global_min: f64,
     global_max: f64,
+    /// `min_levels[k − 1][i]`: the smallest of `block_min[i .. i + 2^k]`, `k = 1 ..=`
+    /// [`MIN_LEVELS`] (a sparse table: the patch's bound in a few steps, not one per block).
+    min_levels: Vec<Vec<f64>>,
+    /// The profile arranged for the force by blocks of cells, when its spacing divides the cell.
+    strided: Option<Strided>,
 }
+
+/// Levels of the sparse table of block minima (runs of up to 2⁸ blocks, 4 096 samples).
+const MIN_LEVELS: usize = 8;
 
 impl MattressContact {
     /// The mattress `mattress` rolling over `profile`.
@@ -492,12 +635,27 @@ impl MattressContact {
             .collect();
         let global_min = block_min.iter().copied().fold(f64::INFINITY, f64::min);
         let global_max = s.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let strided = Strided::new(s, profile.profile().spacing_m(), mattress.cell_m);
+        let mut min_levels: Vec<Vec<f64>> = Vec::new();
+        for k in 1..=MIN_LEVELS {
+            let half = 1usize << (k - 1);
+            let below = min_levels.last().unwrap_or(&block_min);
+            if below.len() <= half {
+                break;
+            }
+            let level = (0..below.len() - half)
+                .map(|i| below[i].min(below[i + half]))
+                .collect();
+            min_levels.push(level);
+        }
         Ok(Self {
             mattress,
             profile,
             block_min,
             global_min,
             global_max,
+            min_levels,
+            strided,
         })
     }
 
@@ -523,20 +681,206 @@ impl MattressContact {
             }
         };
         let (i0, i1) = (idx(x0) / BLOCK, (idx(x1) + 1).min(n - 1) / BLOCK);
-        self.block_min[i0..=i1.min(self.block_min.len() - 1)]
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min)
+        let i1 = i1.min(self.block_min.len() - 1);
+        // the minimum of the blocks i0 ..= i1 from the sparse table: two overlapping runs of
+        // 2^k blocks, a longer window as runs of the longest level (the minimum is exact)
+        let len = i1 - i0 + 1;
+        let k = (usize::BITS - 1 - len.leading_zeros()) as usize;
+        let k = k.min(self.min_levels.len());
+        let level = |k: usize| -> &[f64] {
+            if k == 0 {
+                &self.block_min
+            } else {
+                &self.min_levels[k - 1]
+            }
+        };
+        let run = 1usize << k;
+        let (table, mut lowest, mut i) = (level(k), f64::INFINITY, i0);
+        while i + run <= i1 + 1 {
+            lowest = lowest.min(table[i]);
+            i += run;
+        }
+        if i <= i1 {
+            lowest = lowest.min(table[i1 + 1 - run]);
+        }
+        lowest
     }
 
-    fn state(&self, d: f64, t: f64) -> PatchState {
+    /// The contact centre at `t` and the lower bound of the profile over the widest patch
+    /// the approach `d` can have there.
+    fn centre_and_bound(&self, d: f64, t: f64) -> (f64, f64) {
         let xc = self.profile.position_at_zero_m() + self.profile.speed_m_per_s() * t;
         let m = &self.mattress;
         // bound the patch by the global minimum, then by the minimum over that reach
         let wide = m.semi_length_m(d - self.global_min.min(0.0)) + m.cell_m;
-        let local = self.min_over(xc - wide, xc + wide).min(0.0);
+        (xc, self.min_over(xc - wide, xc + wide).min(0.0))
+    }
+
+    fn state(&self, d: f64, t: f64) -> PatchState {
+        let (xc, local) = self.centre_and_bound(d, t);
         let p = self.profile.profile();
-        m.evaluate(d, local, |x| p.value_at(xc + x))
+        self.mattress.evaluate(d, local, |x| p.value_at(xc + x))
+    }
+
+    /// The force of [`MattressContact::state`] by blocks of cells ([`Strided`]), for an
+    /// approach with a patch on the profile's own grid; `None` elsewhere (no patch, a patch
+    /// coarsened beyond the cell, cell ends past the samples, no arrangement).
+    fn fast_force(&self, d: f64, t: f64) -> Option<f64> {
+        let g = self.strided.as_ref()?;
+        let (xc, local) = self.centre_and_bound(d, t);
+        let m = &self.mattress;
+        let reach = d - local;
+        if !(reach > 0.0 && reach.is_finite()) {
+            return None;
+        }
+        let extent = (2.0 * m.radius_m * reach).sqrt();
+        if m.cell_m < extent / MAX_CELLS as f64 {
+            return None;
+        }
+        // the cells of Mattress::evaluate: j ∈ [−cells, cells), ends at x_c + j h
+        let cells = ((extent / m.cell_m).ceil() as i64).max(1);
+        let p = self.profile.profile();
+        let samples = p.samples();
+        let pos = (xc - p.start_m()) / p.spacing_m();
+        let first = pos.floor();
+        let span = (cells * g.m as i64) as f64;
+        if !(first - span >= 0.0 && first + span + 1.0 <= (samples.len() - 1) as f64) {
+            return None;
+        }
+        let (i0, step) = (first as i64, g.m as i64);
+        let walk = Walk {
+            g,
+            samples,
+            i0,
+            step,
+            // cell end j is l = l0 + j of residue c
+            l0: i0 / step,
+            c: (i0 % step) as usize,
+            f: pos - first,
+            d,
+            grid: CellGrid::new(m.cell_m, m.radius_m),
+        };
+        let mut area = 0.0;
+        let mut j = -cells;
+        while j < cells {
+            let block = (walk.l0 + j) as usize / CELL_BLOCK;
+            let jb = cells.min(((block + 1) * CELL_BLOCK) as i64 - walk.l0);
+            area += walk.block(block, j, jb);
+            j = jb;
+        }
+        Some((m.k * area).max(0.0))
+    }
+}
+
+/// One force evaluation by blocks of cells ([`MattressContact::fast_force`]): the profile at
+/// the cell ends `j` (samples `i₀ + j m`, at the fraction `f` of their interval), the
+/// approach `d`.
+struct Walk<'a> {
+    g: &'a Strided,
+    samples: &'a [f64],
+    i0: i64,
+    step: i64,
+    l0: i64,
+    c: usize,
+    f: f64,
+    d: f64,
+    grid: CellGrid,
+}
+
+impl Walk<'_> {
+    /// The profile at cell end `j`, m.
+    #[inline]
+    fn r_at(&self, j: i64) -> f64 {
+        let k = (self.i0 + j * self.step) as usize;
+        let s = self.samples;
+        s[k] + self.f * (s[k + 1] - s[k])
+    }
+
+    /// Whether cells `[a, b)` with the profile within `[bottom, top]` are wholly in contact
+    /// (`Some(true)`), wholly out of it (`Some(false)`) or unknown (`None`).
+    #[inline]
+    fn class(&self, a: i64, b: i64, bottom: f64, top: f64) -> Option<bool> {
+        let (h, inv_2r) = (self.grid.h, self.grid.inv_2r);
+        let (ua, ub) = (a as f64 * h, b as f64 * h);
+        let u2_max = (ua * ua).max(ub * ub);
+        let u2_min = if a <= 0 && b >= 0 {
+            0.0
+        } else {
+            (ua * ua).min(ub * ub)
+        };
+        if self.d - top - inv_2r * u2_max >= 0.0 {
+            Some(true)
+        } else if self.d - bottom - inv_2r * u2_min < 0.0 {
+            Some(false)
+        } else {
+            None
+        }
+    }
+
+    /// The integral over cells `[a, b)` of block `block` (global `gb`), wholly in contact:
+    /// `∫ (d − r − x²/2R*) dx` from the block's prefix sums.
+    fn closed(&self, block: usize, gb: usize, (a, b): (i64, i64), (r_a, r_b): (f64, f64)) -> f64 {
+        let g = self.g;
+        let at = |prefix: &[f64], l: usize| prefix[gb * (CELL_BLOCK + 1) + l % CELL_BLOCK];
+        let end = |prefix: &[f64]| {
+            let k = (self.l0 + b) as usize;
+            if k / CELL_BLOCK == block {
+                at(prefix, k)
+            } else {
+                prefix[gb * (CELL_BLOCK + 1) + CELL_BLOCK]
+            }
+        };
+        let la = (self.l0 + a) as usize;
+        let sum_lo = end(&g.prefix_lo) - at(&g.prefix_lo, la);
+        let sum_hi = end(&g.prefix_hi) - at(&g.prefix_hi, la);
+        let sum_r = sum_lo + self.f * (sum_hi - sum_lo);
+        let (h, inv_2r) = (self.grid.h, self.grid.inv_2r);
+        let (ua, ub) = (a as f64 * h, b as f64 * h);
+        (b - a) as f64 * h * self.d
+            - h * (sum_r + 0.5 * (r_b - r_a))
+            - (ub * ub * ub - ua * ua * ua) * inv_2r / 3.0
+    }
+
+    /// The area over cells `[j, jb)` of block `block`.
+    fn block(&self, block: usize, j: i64, jb: i64) -> f64 {
+        let g = self.g;
+        let gb = g.base[self.c] + block;
+        // the right end of the run may be the next block's first value
+        let (r_a, r_b) = (self.r_at(j), self.r_at(jb));
+        let (bottom, top) = (g.block_min[gb].min(r_b), g.block_max[gb].max(r_b));
+        match self.class(j, jb, bottom, top) {
+            Some(true) => self.closed(block, gb, (j, jb), (r_a, r_b)),
+            Some(false) => 0.0,
+            // an edge of the patch in the block: by sub-blocks
+            None => {
+                let (mut area, mut a, mut r_left) = (0.0, j, r_a);
+                while a < jb {
+                    let la = (self.l0 + a) as usize;
+                    let b = jb.min(((la / FINE_BLOCK + 1) * FINE_BLOCK) as i64 - self.l0);
+                    let r_right = if b == jb { r_b } else { self.r_at(b) };
+                    let fb = gb * (CELL_BLOCK / FINE_BLOCK) + (la % CELL_BLOCK) / FINE_BLOCK;
+                    let (bottom, top) = (g.fine_min[fb].min(r_right), g.fine_max[fb].max(r_right));
+                    area += match self.class(a, b, bottom, top) {
+                        Some(true) => self.closed(block, gb, (a, b), (r_left, r_right)),
+                        Some(false) => 0.0,
+                        None => self.cells(a, b, r_left, r_right),
+                    };
+                    (a, r_left) = (b, r_right);
+                }
+                area
+            }
+        }
+    }
+
+    /// The area over cells `[a, b)`, cell by cell (as [`Mattress::evaluate`]).
+    fn cells(&self, a: i64, b: i64, r_a: f64, r_b: f64) -> f64 {
+        let (mut area, mut r_u) = (0.0, r_a);
+        for j in a..b {
+            let r_v = if j + 1 == b { r_b } else { self.r_at(j + 1) };
+            area += cell(self.d, j as f64 * self.grid.h, &self.grid, r_u, r_v).0;
+            r_u = r_v;
+        }
+        area
     }
 }
 
@@ -567,7 +911,8 @@ impl ContactLaw for MattressContact {
         crate::contact::check_static_compression(preload_n, d)
     }
     fn force_at(&self, compression_m: f64, t_s: f64) -> f64 {
-        self.state(compression_m, t_s).force_n
+        self.fast_force(compression_m, t_s)
+            .unwrap_or_else(|| self.state(compression_m, t_s).force_n)
     }
     fn separation_at(&self, compression_m: f64, t_s: f64) -> f64 {
         self.state(compression_m, t_s).separation_m
@@ -657,6 +1002,117 @@ mod tests {
             let f = m.force(d, 0.0, |_| 0.0);
             assert!((f / w - 1.0).abs() < 1e-12, "{w}: {f}");
         }
+    }
+
+    /// The force by blocks of cells is the cell-by-cell force (another order of summation):
+    /// rough profiles, a flat's dip, approaches from first touch to far beyond the load, patch
+    /// positions over the whole profile, spacings dividing the cell 1, 2, 5 and 10 times.
+    #[test]
+    fn blocks_of_cells_give_the_cell_by_cell_force() {
+        use rand::{Rng, SeedableRng};
+        let m = Mattress::matched(&presets::hertz(), 100e3).unwrap();
+        let d0 = (100e3 / m.hertz_constant()).powf(2.0 / 3.0);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let (mut fast, mut worst) = (0, 0.0f64);
+        for per_cell in [1usize, 2, 5, 10] {
+            let dx = m.cell_m() / per_cell as f64;
+            let n = 4000 * per_cell;
+            for shape in 0..3 {
+                let samples: Vec<f64> = (0..n)
+                    .map(|i| {
+                        let x = i as f64 * dx;
+                        match shape {
+                            // random roughness of a few µm
+                            0 => 3e-6 * rng.random::<f64>() - 1e-6,
+                            // a dip of 2 mm over 80 mm, as a flat's
+                            1 => {
+                                let c = (x - 0.2).abs();
+                                if c < 0.04 {
+                                    2e-3 * (1.0 - (c / 0.04).powi(2))
+                                } else {
+                                    0.0
+                                }
+                            }
+                            // a corrugation
+                            _ => 20e-6 * (2.0 * std::f64::consts::PI * x / 0.05).sin(),
+                        }
+                    })
+                    .collect();
+                let profile =
+                    ProfileAtSpeed::new(SampledProfile::new(0.0, dx, samples).unwrap(), 10.0, 0.0)
+                        .unwrap();
+                let c = MattressContact::new(m, profile).unwrap();
+                assert!(c.strided.is_some(), "{per_cell}");
+                for _ in 0..300 {
+                    let t = rng.random::<f64>() * 0.04;
+                    let d = d0 * (rng.random::<f64>() * 3.0 - 0.2) + 2e-3 * f64::from(shape == 1);
+                    let slow = c.state(d, t).force_n;
+                    if let Some(f) = c.fast_force(d, t) {
+                        fast += 1;
+                        let err = (f - slow).abs() / slow.abs().max(1.0);
+                        worst = worst.max(err);
+                        assert!(err < 1e-11, "{per_cell} {shape} d {d} t {t}: {f} vs {slow}");
+                    }
+                }
+            }
+        }
+        assert!(fast > 2000, "{fast}");
+        assert!(worst < 1e-11, "{worst}");
+    }
+
+    /// A run with the force by blocks of cells is the run cell by cell, to 1e-9 of the peak:
+    /// the 2 mm new flat at 30 km/h over one wheel revolution (the benchmark's case).
+    #[test]
+    fn a_flat_run_by_blocks_is_the_run_cell_by_cell() {
+        use crate::defect::{Passage, WheelFlat};
+        use crate::excitation::Smooth;
+        use crate::integrate::Rk4;
+        use crate::solver::{InteractionSolver, RunSettings};
+        let (hertz, w) = (presets::hertz(), 100e3);
+        let flat = WheelFlat::builder().build().unwrap();
+        let v = 30.0 / 3.6;
+        let period = 2.0 * std::f64::consts::PI * flat.wheel_radius_m() / v;
+        let pass = Passage::builder()
+            .speed_m_per_s(v)
+            .arrival_s(0.025 + 0.5 * flat.length_m() / v)
+            .duration_s(0.03 + period)
+            .spacing_m(2e-5)
+            .build()
+            .unwrap();
+        let exc = flat.excitation(&pass).unwrap();
+        let settings = RunSettings::builder()
+            .preload_n(w)
+            .sample_rate_hz(40_960.0)
+            .duration_s(0.1)
+            .settle_s(0.02)
+            .build()
+            .unwrap();
+        let fast = MattressContact::new(Mattress::matched(&hertz, w).unwrap(), exc).unwrap();
+        assert!(fast.strided.is_some());
+        let slow = MattressContact {
+            strided: None,
+            ..fast.clone()
+        };
+        let run = |c: MattressContact| {
+            InteractionSolver::new(
+                presets::mass_spring_wheel(),
+                presets::standard_track_fit(),
+                c,
+                Rk4::default(),
+            )
+            .run(&Smooth, &settings)
+            .unwrap()
+        };
+        let (a, b) = (run(fast), run(slow));
+        let peak = b.peak_force_n();
+        assert!(peak > 2.0 * w, "{peak}");
+        let worst = a
+            .force_n()
+            .iter()
+            .zip(b.force_n())
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(worst <= 1e-9 * peak, "{worst} of {peak}");
     }
 
     /// A profile raised uniformly by `c` shifts the law by `c`: `F(δ; r = c) = F(δ − c; 0)`.
