@@ -16,6 +16,15 @@ fn bench(c: &mut Criterion) {
         });
     }
     g.finish();
+    // the discrete track's Floquet receptance is milliseconds a frequency: the fit's cost
+    let mut g = c.benchmark_group("rational fit of the standard discrete track at mid-span");
+    g.sample_size(10);
+    let point = wheelrail::track::DiscreteTrack::standard().at(0.3).unwrap();
+    let o6 = FitOptions::builder().order(6).build().unwrap();
+    g.bench_function("order 6", |b| {
+        b.iter(|| RationalTrack::fit(black_box(&point), &o6).unwrap())
+    });
+    g.finish();
     // the geometric filter: a 1 m profile at 0.1 mm (10 001 points) with a 2 mm flat and roughness
     let flat = wheelrail::defect::WheelFlat::builder().build().unwrap();
     let p = wheelrail::defect::Profile::sample(-0.5, 0.5, 1e-4, |x| {

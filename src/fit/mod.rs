@@ -55,6 +55,7 @@ use crate::track::RationalTrack;
 use data::Data;
 use model::{Bounds, Poles};
 use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
 use std::f64::consts::PI;
 
 /// Settings of a rational fit.
@@ -328,6 +329,9 @@ pub fn fit_rational_observed<R: Receptance + ?Sized, O: Observer + ?Sized>(
     options: &FitOptions,
     observer: &mut O,
 ) -> Result<(Rational, FitReport)> {
+    // the data, the passivity grids of every candidate and the report ask for the target at
+    // many of the same frequencies: each is evaluated once
+    let target = &Memo::new(target);
     let o = options;
     let data = Data::new(target, o, observer)?;
     let problem = Problem::new(&data, o);
@@ -391,6 +395,43 @@ impl RationalTrack {
     ) -> Result<(RationalTrack, FitReport)> {
         let (h, report) = fit_rational_observed(target, options, observer)?;
         Ok((RationalTrack::from_rational(h)?, report))
+    }
+}
+
+/// A receptance that remembers its values: each frequency is evaluated once (a discrete
+/// track's Floquet sum costs milliseconds a frequency, and a fit asks for many frequencies more
+/// than once). The values are the target's, bit for bit.
+struct Memo<'a, R: ?Sized> {
+    target: &'a R,
+    values: std::sync::Mutex<std::collections::HashMap<u64, Complex64>>,
+}
+
+impl<'a, R: Receptance + ?Sized> Memo<'a, R> {
+    fn new(target: &'a R) -> Self {
+        Self {
+            target,
+            values: std::sync::Mutex::new(std::collections::HashMap::new()),
+        }
+    }
+}
+
+impl<R: Receptance + ?Sized> Receptance for Memo<'_, R> {
+    fn receptance(&self, omega_rad_per_s: f64) -> Complex64 {
+        let key = omega_rad_per_s.to_bits();
+        let known = self
+            .values
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .get(&key)
+            .copied();
+        known.unwrap_or_else(|| {
+            let h = self.target.receptance(omega_rad_per_s);
+            self.values
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .insert(key, h);
+            h
+        })
     }
 }
 
