@@ -13,7 +13,7 @@ use wheelrail::integrate::{Exponential, Rk4};
 use wheelrail::observe::Quiet;
 use wheelrail::presets;
 use wheelrail::roughness::{PaperRoughness, Synthesis};
-use wheelrail::solver::{BandRecorder, InteractionSolver, RunSettings};
+use wheelrail::solver::{BandRecorder, FullRecorder, InteractionSolver, PeakRecorder, RunSettings};
 use wheelrail::spectrum::BandSet;
 
 fn settings() -> RunSettings {
@@ -63,6 +63,37 @@ fn bench_wheel<W: WheelModel + Clone>(c: &mut Criterion, name: &str, wheel: W) {
     });
     g.bench_function("synthesised roughness", |b| {
         b.iter(|| solver.run(black_box(&rough), &settings).unwrap())
+    });
+    g.finish();
+    // what keeping every channel of every sample costs against keeping the peaks
+    let mut g = c.benchmark_group(format!(
+        "recorders, {name} wheel, sinusoid, 1 s at 102.4 kHz"
+    ));
+    g.throughput(Throughput::Elements(N));
+    g.sample_size(10);
+    g.bench_function("full recorder", |b| {
+        b.iter(|| {
+            solver
+                .run_with(
+                    black_box(&sine),
+                    &settings,
+                    FullRecorder::default(),
+                    &mut Quiet,
+                )
+                .unwrap()
+        })
+    });
+    g.bench_function("peak recorder", |b| {
+        b.iter(|| {
+            solver
+                .run_with(
+                    black_box(&sine),
+                    &settings,
+                    PeakRecorder::default(),
+                    &mut Quiet,
+                )
+                .unwrap()
+        })
     });
     g.finish();
 }

@@ -14,6 +14,7 @@ mod hand_loop;
 
 use std::fmt::Write as _;
 use std::time::Instant;
+use wheelrail::contact::{Mattress, MattressContact};
 use wheelrail::defect::{Passage, WheelFlat};
 use wheelrail::excitation::Sinusoid;
 use wheelrail::integrate::{Exponential, Rk4};
@@ -22,7 +23,7 @@ use wheelrail::observe::Quiet;
 use wheelrail::presets;
 use wheelrail::roughness::PaperRoughness;
 use wheelrail::scenario::Sweep;
-use wheelrail::solver::{InteractionSolver, PeakRecorder, RunSettings};
+use wheelrail::solver::{FullRecorder, InteractionSolver, PeakRecorder, RunSettings};
 use wheelrail::study::{RoughnessStudy, StudyCase, StudyConfig};
 use wheelrail::system::{Receptance, StateSpace, StateSpaceModel};
 use wheelrail::wheel::{MassSpringWheel, ModalWheel, RigidWheel, WheelModel};
@@ -167,6 +168,112 @@ fn machine() -> String {
         "{cpu}, {threads} hardware threads, {}",
         std::env::consts::OS
     )
+}
+
+/// The rows of the work where users wait: the full recorder against the peak recorder, the
+/// mattress contact against the point contact, a discrete track's fit.
+fn costs_of_issue_27(row: &mut impl FnMut(&str, f64, &str, String)) -> wheelrail::Result<()> {
+    // every channel of every sample kept, against the peaks only: the same 1 s run
+    let solver = InteractionSolver::new(
+        RigidWheel::default(),
+        presets::standard_track_fit(),
+        presets::hertz(),
+        Rk4::default(),
+    );
+    let (sine, st) = (
+        Sinusoid::new(10e-6, 800.0)?,
+        settings(102_400.0, 1.0, 0.0, 100e3),
+    );
+    let (t_full, t_peak) = fastest_pair(
+        15,
+        || {
+            std::hint::black_box(solver.run_with(&sine, &st, FullRecorder::default(), &mut Quiet))
+                .ok();
+        },
+        || {
+            std::hint::black_box(solver.run_with(&sine, &st, PeakRecorder::default(), &mut Quiet))
+                .ok();
+        },
+    );
+    row(
+        "RK4, rigid wheel, 1 s at 102.4 kHz: every channel recorded / peaks only",
+        t_full / t_peak,
+        "≤ 1.10",
+        format!(
+            "{:.0} ns vs {:.0} ns per sample: the full record is one allocation per run, the \
+             channels one after the other (the allocator keeps it for the next run; five \
+             allocations were returned to the system and faulted back page by page, 1.26×)",
+            1e9 * t_full / 102_400.0,
+            1e9 * t_peak / 102_400.0
+        ),
+    );
+    // the mattress contact over a 2 mm flat, one revolution at 30 km/h (benches/sound.rs)
+    let hertz = presets::hertz();
+    let flat = WheelFlat::builder().build()?;
+    let v = 30.0 / 3.6;
+    let period = 2.0 * std::f64::consts::PI * flat.wheel_radius_m() / v;
+    let pass = Passage::builder()
+        .speed_m_per_s(v)
+        .arrival_s(0.025 + 0.5 * flat.length_m() / v)
+        .duration_s(0.03 + period)
+        .spacing_m(2e-5)
+        .build()?;
+    let exc = flat.excitation(&pass)?;
+    let st = settings(40_960.0, period, 0.02, 100e3);
+    let contact = MattressContact::new(Mattress::matched(&hertz, 100e3)?, exc.clone())?;
+    let point = InteractionSolver::new(
+        presets::mass_spring_wheel(),
+        presets::standard_track_fit(),
+        hertz,
+        Rk4::default(),
+    );
+    let matt = InteractionSolver::new(
+        presets::mass_spring_wheel(),
+        presets::standard_track_fit(),
+        contact,
+        Rk4::default(),
+    );
+    let (t_m, t_p) = fastest_pair(
+        5,
+        || {
+            std::hint::black_box(matt.run(&wheelrail::excitation::Smooth, &st)).ok();
+        },
+        || {
+            std::hint::black_box(point.run(&exc, &st)).ok();
+        },
+    );
+    row(
+        "2 mm flat, 30 km/h, one revolution at 40.96 kHz: mattress contact / point Hertz",
+        t_m / t_p,
+        "≤ 10",
+        format!(
+            "{:.0} ms vs {:.1} ms; not met: the patch is integrated by blocks of 16 cells of 0.1 mm \
+             (a block wholly in or out of contact in closed form, those at the patch's two edges \
+             by 4 cells, then cell by cell), 14.5 force evaluations a sample at about 0.3 µs \
+             each; it was about 190× (1.0 s) with every cell integrated at every evaluation, \
+             and the forces agree with that to 2e-14 of the peak",
+            1e3 * t_m,
+            1e3 * t_p
+        ),
+    );
+    // the order-6 fit of the standard discrete track at mid-span (a Floquet integral a
+    // frequency)
+    let at = wheelrail::track::DiscreteTrack::standard().at(0.3)?;
+    let o6 = wheelrail::fit::FitOptions::builder().order(6).build()?;
+    let t_fit = fastest(3, || {
+        std::hint::black_box(wheelrail::track::RationalTrack::fit(&at, &o6)).ok();
+    });
+    row(
+        "order-6 fit of the standard discrete track at mid-span, s",
+        t_fit,
+        "≤ 0.5",
+        "not met: each frequency's Floquet integral is evaluated once (a memo; it was 4.2 s \
+         with repeats), but the fit needs several hundred frequencies and the integral is \
+         milliseconds each; a closed form of the periodic sum (residues of a rational function \
+         of e^{iθ}) is the open work"
+            .into(),
+    );
+    Ok(())
 }
 
 fn main() -> wheelrail::Result<()> {
@@ -551,6 +658,8 @@ fn main() -> wheelrail::Result<()> {
         "≥ 1.8",
         format!("{:.2} s vs {:.2} s; results bit-identical", t1, t2),
     );
+
+    costs_of_issue_27(&mut row)?;
 
     let mut page = String::new();
     let _ = writeln!(page, "# Performance\n");

@@ -260,16 +260,50 @@ impl PeakSummary {
 
 /// Keeps every channel at every sample ([`Simulation`]), at most
 /// [`MAX_RECORDED_SAMPLES`] of them.
+///
+/// The channels share one allocation, channel after channel (`n` samples each): one block of
+/// memory per run rather than one per channel, which the allocator keeps for the next run of
+/// the same size instead of returning it to the system and taking it back page by page.
 #[derive(Debug, Clone, Default)]
 pub struct FullRecorder {
-    force: Vec<f64>,
-    compression: Vec<f64>,
-    wheel: Vec<f64>,
-    rail: Vec<f64>,
-    excitation: Vec<f64>,
-    /// The lateral channels, kept when the run has them ([`RunInfo::lateral`]).
-    lateral: Option<LateralChannels>,
+    /// `channels × n` values: force, compression, wheel, rail, excitation (and the lateral
+    /// force, wheel and rail displacement), each `n` long.
+    data: Vec<f64>,
+    /// Samples per channel the buffer holds.
+    n: usize,
+    /// Samples recorded.
+    len: usize,
+    /// Whether the lateral channels are kept ([`RunInfo::lateral`]).
+    lateral: bool,
     peaks: Peaks,
+}
+
+/// The vertical channels of a record.
+const VERTICAL_CHANNELS: usize = 5;
+/// The channels of a record with the lateral ones.
+const ALL_CHANNELS: usize = 8;
+
+impl FullRecorder {
+    fn channels(&self) -> usize {
+        if self.lateral {
+            ALL_CHANNELS
+        } else {
+            VERTICAL_CHANNELS
+        }
+    }
+
+    /// Room for twice the samples (a recorder driven by hand past the samples it was told
+    /// of): each channel moved to its new place.
+    #[cold]
+    fn grow(&mut self) {
+        let (old, n) = (self.n, (2 * self.n).max(16));
+        let mut data = vec![0.0; self.channels() * n];
+        for c in 0..self.channels() {
+            data[c * n..c * n + old].copy_from_slice(&self.data[c * old..(c + 1) * old]);
+        }
+        self.data = data;
+        self.n = n;
+    }
 }
 
 /// A run description a recorder can work with: a positive sample rate, a positive finite
@@ -319,46 +353,51 @@ impl Recorder for FullRecorder {
             MAX_RECORDED_SAMPLES,
             "recorded samples (use a streaming recorder)",
         )?;
-        for v in [
-            &mut self.force,
-            &mut self.compression,
-            &mut self.wheel,
-            &mut self.rail,
-            &mut self.excitation,
-        ] {
-            v.clear();
-            v.reserve_exact(n);
-        }
-        self.lateral = run.lateral.then(|| LateralChannels::with_capacity(n));
+        self.lateral = run.lateral;
+        self.n = n;
+        self.len = 0;
+        self.data = vec![0.0; self.channels() * n];
         self.peaks = Peaks::default();
         Ok(())
     }
 
     #[inline]
     fn record(&mut self, s: &Sample) {
-        self.force.push(s.force_n);
-        self.compression.push(s.compression_m);
-        self.wheel.push(s.wheel_displacement_m);
-        self.rail.push(s.rail_displacement_m);
-        self.excitation.push(s.excitation_m);
-        if let Some(l) = &mut self.lateral {
-            l.force_n.push(s.lateral_force_n);
-            l.wheel_m.push(s.wheel_lateral_m);
-            l.rail_m.push(s.rail_lateral_m);
+        if self.len == self.n {
+            self.grow();
         }
+        let (i, n) = (self.len, self.n);
+        let d = &mut self.data;
+        d[i] = s.force_n;
+        d[n + i] = s.compression_m;
+        d[2 * n + i] = s.wheel_displacement_m;
+        d[3 * n + i] = s.rail_displacement_m;
+        d[4 * n + i] = s.excitation_m;
+        if self.lateral {
+            d[5 * n + i] = s.lateral_force_n;
+            d[6 * n + i] = s.wheel_lateral_m;
+            d[7 * n + i] = s.rail_lateral_m;
+        }
+        self.len += 1;
         self.peaks.add(s);
     }
 
-    fn finish(self, run: &RunInfo, stats: StepStats) -> Result<Simulation> {
+    fn finish(mut self, run: &RunInfo, stats: StepStats) -> Result<Simulation> {
+        let summary = self.peaks.summary(run, stats)?;
+        // fewer samples than room (a recorder driven by hand): the channels closed up
+        let (len, n, channels) = (self.len, self.n, self.channels());
+        if len < n {
+            for c in 1..channels {
+                self.data.copy_within(c * n..c * n + len, c * len);
+            }
+            self.data.truncate(channels * len);
+        }
         Ok(Simulation {
             start_time_s: run.start_time_s,
             contact: run.contact,
-            summary: self.peaks.summary(run, stats)?,
-            force_n: self.force,
-            compression_m: self.compression,
-            wheel_displacement_m: self.wheel,
-            rail_displacement_m: self.rail,
-            excitation_m: self.excitation,
+            summary,
+            data: self.data,
+            len,
             lateral: self.lateral,
         })
     }
@@ -380,25 +419,6 @@ pub struct LossEpisode {
     pub impact_time_s: Option<f64>,
 }
 
-/// The lateral channels of a vertical–lateral contact's record.
-#[derive(Debug, Clone, Default, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
-struct LateralChannels {
-    force_n: Vec<f64>,
-    wheel_m: Vec<f64>,
-    rail_m: Vec<f64>,
-}
-
-impl LateralChannels {
-    fn with_capacity(n: usize) -> Self {
-        Self {
-            force_n: Vec::with_capacity(n),
-            wheel_m: Vec::with_capacity(n),
-            rail_m: Vec::with_capacity(n),
-        }
-    }
-}
-
 /// The fully recorded history of one contact: sampled time histories and derived quantities.
 ///
 /// A single-wheel run gives one; a run of several contacts (a
@@ -407,28 +427,70 @@ impl LateralChannels {
 /// channels ([`Simulation::lateral_force_n`] …) are there for a vertical–lateral contact
 /// ([`LateralSolver`](crate::lateral::LateralSolver)) and `None` otherwise.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Simulation {
     start_time_s: f64,
     contact: usize,
     summary: PeakSummary,
-    force_n: Vec<f64>,
-    compression_m: Vec<f64>,
-    wheel_displacement_m: Vec<f64>,
-    rail_displacement_m: Vec<f64>,
-    excitation_m: Vec<f64>,
-    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
-    lateral: Option<LateralChannels>,
+    /// The channels one after the other, `len` samples each (as [`FullRecorder`] keeps them).
+    data: Vec<f64>,
+    len: usize,
+    lateral: bool,
+}
+
+/// The serialised form: the channels by name, as when each was a field of its own.
+#[cfg(feature = "serde")]
+impl serde::Serialize for Simulation {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        #[derive(serde::Serialize)]
+        struct Lateral<'a> {
+            force_n: &'a [f64],
+            wheel_m: &'a [f64],
+            rail_m: &'a [f64],
+        }
+        #[derive(serde::Serialize)]
+        struct View<'a> {
+            start_time_s: f64,
+            contact: usize,
+            summary: &'a PeakSummary,
+            force_n: &'a [f64],
+            compression_m: &'a [f64],
+            wheel_displacement_m: &'a [f64],
+            rail_displacement_m: &'a [f64],
+            excitation_m: &'a [f64],
+            #[serde(skip_serializing_if = "Option::is_none")]
+            lateral: Option<Lateral<'a>>,
+        }
+        View {
+            start_time_s: self.start_time_s,
+            contact: self.contact,
+            summary: &self.summary,
+            force_n: self.channel(0),
+            compression_m: self.channel(1),
+            wheel_displacement_m: self.channel(2),
+            rail_displacement_m: self.channel(3),
+            excitation_m: self.channel(4),
+            lateral: self.lateral.then(|| Lateral {
+                force_n: self.channel(5),
+                wheel_m: self.channel(6),
+                rail_m: self.channel(7),
+            }),
+        }
+        .serialize(s)
+    }
 }
 
 impl Simulation {
+    /// Channel `c` of the record.
+    fn channel(&self, c: usize) -> &[f64] {
+        &self.data[c * self.len..(c + 1) * self.len]
+    }
     /// Number of samples (at least 1).
     pub fn len(&self) -> usize {
-        self.force_n.len()
+        self.len
     }
     /// Whether the record is empty (never, for a completed run).
     pub fn is_empty(&self) -> bool {
-        self.force_n.is_empty()
+        self.len == 0
     }
     /// Output sample rate, Hz.
     pub fn sample_rate_hz(&self) -> f64 {
@@ -457,23 +519,23 @@ impl Simulation {
     }
     /// Contact force `F`, N.
     pub fn force_n(&self) -> &[f64] {
-        &self.force_n
+        self.channel(0)
     }
     /// Contact compression `d = x_w − x_r − r`, m.
     pub fn compression_m(&self) -> &[f64] {
-        &self.compression_m
+        self.channel(1)
     }
     /// Wheel displacement at the contact `x_w`, m (downward).
     pub fn wheel_displacement_m(&self) -> &[f64] {
-        &self.wheel_displacement_m
+        self.channel(2)
     }
     /// Rail displacement `x_r`, m (downward).
     pub fn rail_displacement_m(&self) -> &[f64] {
-        &self.rail_displacement_m
+        self.channel(3)
     }
     /// The excitation `r`, m.
     pub fn excitation_m(&self) -> &[f64] {
-        &self.excitation_m
+        self.channel(4)
     }
     /// Peaks, minimum and loss of contact.
     pub fn summary(&self) -> &PeakSummary {
@@ -507,7 +569,7 @@ impl Simulation {
     /// [`Simulation::samples_without_contact`] samples.
     pub fn loss_episodes(&self) -> Vec<LossEpisode> {
         let fs = self.summary.sample_rate_hz;
-        let f = &self.force_n;
+        let f = self.force_n();
         let mut out: Vec<LossEpisode> = Vec::new();
         let mut k = 0;
         while k < f.len() {
@@ -546,19 +608,19 @@ impl Simulation {
 
     /// Whether the record holds lateral channels (a vertical–lateral contact).
     pub fn is_lateral(&self) -> bool {
-        self.lateral.is_some()
+        self.lateral
     }
     /// Lateral creep force on the rail `F_y`, N; `None` for a vertical-only contact.
     pub fn lateral_force_n(&self) -> Option<&[f64]> {
-        self.lateral.as_ref().map(|l| l.force_n.as_slice())
+        self.lateral.then(|| self.channel(5))
     }
     /// Lateral displacement of the wheel at the contact, m; `None` for a vertical-only contact.
     pub fn wheel_lateral_m(&self) -> Option<&[f64]> {
-        self.lateral.as_ref().map(|l| l.wheel_m.as_slice())
+        self.lateral.then(|| self.channel(6))
     }
     /// Lateral displacement of the rail at the contact, m; `None` for a vertical-only contact.
     pub fn rail_lateral_m(&self) -> Option<&[f64]> {
-        self.lateral.as_ref().map(|l| l.rail_m.as_slice())
+        self.lateral.then(|| self.channel(7))
     }
     /// The largest lateral creep force in magnitude, N; `None` for a vertical-only contact.
     pub fn peak_lateral_force_n(&self) -> Option<f64> {
@@ -570,7 +632,7 @@ impl Simulation {
     /// contact.
     pub fn max_lateral_force_without_contact_n(&self) -> Option<f64> {
         self.lateral_force_n().map(|fy| {
-            self.force_n
+            self.force_n()
                 .iter()
                 .zip(fy)
                 .filter(|(z, _)| **z <= 0.0)
@@ -582,7 +644,7 @@ impl Simulation {
     /// `None` for a vertical-only contact.
     pub fn max_lateral_to_normal_ratio(&self) -> Option<f64> {
         self.lateral_force_n().map(|fy| {
-            self.force_n
+            self.force_n()
                 .iter()
                 .zip(fy)
                 .filter(|(z, _)| **z > 0.0)
@@ -597,7 +659,7 @@ impl Simulation {
     /// Bands above the Nyquist frequency or not resolved by the record length.
     pub fn force_band_spectrum(&self, bands: BandSet) -> Result<BandSpectrum> {
         force_spectrum(
-            &self.force_n,
+            self.force_n(),
             self.summary.sample_rate_hz,
             self.summary.preload_n,
             bands,
@@ -701,7 +763,7 @@ impl ForceHistory {
         scratch: &mut SpectrumScratch,
     ) -> Result<BandSpectrum> {
         force_spectrum_with(
-            &self.force_n,
+            self.force_n(),
             self.summary.sample_rate_hz,
             self.summary.preload_n,
             bands,
