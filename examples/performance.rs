@@ -201,10 +201,16 @@ fn costs_of_issue_27(row: &mut impl FnMut(&str, f64, &str, String)) -> wheelrail
         "≤ 1.10",
         format!(
             "{:.0} ns vs {:.0} ns per sample: the full record is one allocation per run, the \
-             channels one after the other (the allocator keeps it for the next run; five \
-             allocations were returned to the system and faulted back page by page, 1.26×)",
+             channels one after the other, which the allocator keeps for the next run (one \
+             vector per channel was returned to the system at every drop and faulted back page \
+             by page); what is left is writing five channels a sample{}",
             1e9 * t_full / 102_400.0,
-            1e9 * t_peak / 102_400.0
+            1e9 * t_peak / 102_400.0,
+            if t_full / t_peak <= 1.10 {
+                ""
+            } else {
+                "; not met on this run"
+            }
         ),
     );
     // the mattress contact over a 2 mm flat, one revolution at 30 km/h (benches/sound.rs)
@@ -247,13 +253,14 @@ fn costs_of_issue_27(row: &mut impl FnMut(&str, f64, &str, String)) -> wheelrail
         t_m / t_p,
         "≤ 10",
         format!(
-            "{:.0} ms vs {:.1} ms; not met: the patch is integrated by blocks of 16 cells of 0.1 mm \
-             (a block wholly in or out of contact in closed form, those at the patch's two edges \
-             by 4 cells, then cell by cell), 14.5 force evaluations a sample at about 0.3 µs \
-             each; it was about 190× (1.0 s) with every cell integrated at every evaluation, \
-             and the forces agree with that to 2e-14 of the peak",
+            "{:.0} ms vs {:.1} ms{}: the patch is integrated by blocks of 16 cells of 0.1 mm (a \
+             block wholly in or out of contact in closed form, those at the patch's two edges by \
+             4 cells, then cell by cell, as every cell was before); what is left is the two \
+             edges and the walk over the blocks at each of the run's force evaluations, several \
+             a sample with RK4's substeps, against a few nanoseconds for the point law",
             1e3 * t_m,
-            1e3 * t_p
+            1e3 * t_p,
+            if t_m / t_p <= 10.0 { "" } else { "; not met" }
         ),
     );
     // the order-6 fit of the standard discrete track at mid-span (a Floquet integral a
@@ -267,11 +274,13 @@ fn costs_of_issue_27(row: &mut impl FnMut(&str, f64, &str, String)) -> wheelrail
         "order-6 fit of the standard discrete track at mid-span, s",
         t_fit,
         "≤ 0.5",
-        "not met: each frequency's Floquet integral is evaluated once (a memo; it was 4.2 s \
-         with repeats), but the fit needs several hundred frequencies and the integral is \
-         milliseconds each; a closed form of the periodic sum (residues of a rational function \
-         of e^{iθ}) is the open work"
-            .into(),
+        format!(
+            "{}each frequency's Floquet integral is evaluated once (the fit's data, passivity \
+             grids and report share a memo), but the integral is milliseconds a frequency; a \
+             closed form of the periodic sum (residues of a rational function of e^{{iθ}}) is \
+             the open work",
+            if t_fit <= 0.5 { "" } else { "not met: " }
+        ),
     );
     Ok(())
 }
