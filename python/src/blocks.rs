@@ -388,17 +388,19 @@ fn evaluate(
                         total: f.len() as u64,
                     });
                 }
-            let a = r.receptance(2.0 * std::f64::consts::PI * fi);
-            if !(a.re.is_finite() && a.im.is_finite()) {
-                return Err(wheelrail::Error::InvalidParameter {
-                    name: format!("freqs_hz[{i}]"),
-                    value: *fi,
-                    reason: "the model's receptance is not finite there (a resonance without damping?)".into(),
-                });
+                let a = r.receptance(2.0 * std::f64::consts::PI * fi);
+                if !(a.re.is_finite() && a.im.is_finite()) {
+                    return Err(wheelrail::Error::InvalidParameter {
+                        name: format!("freqs_hz[{i}]"),
+                        value: *fi,
+                        reason: "the model's receptance is not finite there \
+                             (a resonance without damping?)"
+                            .into(),
+                    });
+                }
+                out.push(a);
             }
-            out.push(a);
-        }
-        Ok(out)
+            Ok(out)
         })
     })
 }

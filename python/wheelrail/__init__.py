@@ -212,48 +212,64 @@ def _progress(progress: Progress, what: str) -> Optional[Callable[[int, int, str
     return update
 
 
-class Scenario:
-    """A complete run described by the JSON scenario format (``docs/scenario.md``).
-
-    ``Scenario(spec, base_dir=None)``: ``spec`` is a dict (plain data) or a JSON text;
-    relative file paths in it are taken from ``base_dir`` (default: the working directory).
-    Invalid documents raise :class:`ScenarioError` or :class:`InvalidParameterError` naming
-    the field's path.
-    """
+class _Document:
+    """What a scenario and a sweep share: made from a dict, a JSON text or a file; their JSON;
+    the folder relative paths are read from; pickling (through the extension's own)."""
 
     __slots__ = ("_inner",)
+    _extension: Any = None
 
     def __init__(self, spec: Union[str, Dict[str, Any]], base_dir: Optional[str] = None):
-        self._inner = _wheelrail.Scenario(spec, base_dir)
+        self._inner = self._extension(spec, base_dir)
 
     @classmethod
-    def _wrap(cls, inner: "_wheelrail.Scenario") -> "Scenario":
+    def _wrap(cls, inner):
         s = cls.__new__(cls)
         s._inner = inner
         return s
 
     @classmethod
-    def from_file(cls, path: Union[str, "os.PathLike[str]"]) -> "Scenario":
-        """Reads a scenario file; relative paths in it are taken from its folder."""
-        return cls._wrap(_wheelrail.Scenario.from_file(os.fspath(path)))
+    def from_file(cls, path: Union[str, "os.PathLike[str]"]):
+        """Reads a document file; relative paths in it are taken from its folder."""
+        return cls._wrap(cls._extension.from_file(os.fspath(path)))
+
+    @property
+    def base_dir(self) -> Optional[str]:
+        """The folder relative file paths are taken from (absolute; None: the working
+        directory)."""
+        return self._inner.base_dir
+
+    def to_json(self) -> str:
+        """The document as JSON text (numbers read back exactly)."""
+        return self._inner.to_json()
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The document as plain data, every default filled in."""
+        return self._inner.to_dict()
+
+    def __reduce__(self):
+        return (self._wrap, (self._inner,))
+
+    def __repr__(self) -> str:
+        return repr(self._inner)
+
+
+class Scenario(_Document):
+    """A complete run described by the JSON scenario format (``docs/scenario.md``).
+
+    ``Scenario(spec, base_dir=None)``: ``spec`` is a dict (plain data) or a JSON text;
+    relative file paths in it are taken from ``base_dir`` (default: the working directory).
+    ``Scenario.from_file(path)`` reads a file. Invalid documents raise :class:`ScenarioError`
+    or :class:`InvalidParameterError` naming the field's path.
+    """
+
+    __slots__ = ()
+    _extension = _wheelrail.Scenario
 
     @property
     def kind(self) -> str:
         """``single``, ``ensemble``, ``wheel_set`` or ``lateral``."""
         return self._inner.kind
-
-    @property
-    def base_dir(self) -> Optional[str]:
-        """The folder relative file paths are taken from."""
-        return self._inner.base_dir
-
-    def to_json(self) -> str:
-        """The scenario as JSON text (numbers read back exactly)."""
-        return self._inner.to_json()
-
-    def to_dict(self) -> Dict[str, Any]:
-        """The scenario as plain data, every default filled in."""
-        return self._inner.to_dict()
 
     def run(self, progress: Progress = None) -> "Run":
         """Runs the scenario's configuration (one wheel, an ensemble, a wheel set or a lateral
@@ -262,12 +278,6 @@ class Scenario:
         ``KeyboardInterrupt``. A Run is not picklable: send the Scenario (it pickles) or the
         run's ``files()``."""
         return Run(self._inner.run(_progress(progress, "run")))
-
-    def __reduce__(self):
-        return (Scenario._wrap, (self._inner,))
-
-    def __repr__(self) -> str:
-        return repr(self._inner)
 
 
 class Run:
@@ -375,7 +385,7 @@ class Run:
         return repr(self._inner)
 
 
-class Sweep:
+class Sweep(_Document):
     """A scenario run over speeds × loads × roughness seeds (``docs/scenario.md``, sweeps).
 
     ``Sweep(spec, base_dir=None)`` from a dict or JSON text; ``Sweep.from_file(path)``. A
@@ -383,21 +393,8 @@ class Sweep:
     (:mod:`wheelrail.dask`).
     """
 
-    __slots__ = ("_inner",)
-
-    def __init__(self, spec: Union[str, Dict[str, Any]], base_dir: Optional[str] = None):
-        self._inner = _wheelrail.Sweep(spec, base_dir)
-
-    @classmethod
-    def _wrap(cls, inner: "_wheelrail.Sweep") -> "Sweep":
-        s = cls.__new__(cls)
-        s._inner = inner
-        return s
-
-    @classmethod
-    def from_file(cls, path: Union[str, "os.PathLike[str]"]) -> "Sweep":
-        """Reads a sweep file; relative paths in its scenario are taken from its folder."""
-        return cls._wrap(_wheelrail.Sweep.from_file(os.fspath(path)))
+    __slots__ = ()
+    _extension = _wheelrail.Sweep
 
     def __len__(self) -> int:
         return len(self._inner)
@@ -406,16 +403,6 @@ class Sweep:
     def fingerprint(self) -> str:
         """16 hex digits that tell sweeps apart (in the first line of ``sweep.csv``)."""
         return self._inner.fingerprint
-
-    @property
-    def base_dir(self) -> Optional[str]:
-        return self._inner.base_dir
-
-    def to_json(self) -> str:
-        return self._inner.to_json()
-
-    def to_dict(self) -> Dict[str, Any]:
-        return self._inner.to_dict()
 
     def shard(self, k: int, n: int) -> list:
         """The indices of shard ``k`` of ``n`` (``i % n == k``), as ``wheelrail sweep --shard``."""
@@ -431,12 +418,6 @@ class Sweep:
         core) with the GIL released. The rows equal ``wheelrail sweep``'s bit for bit, whatever
         the threads or the grouping of points."""
         return SweepResult(self._inner.run(indices, _progress(progress, "sweep"), threads))
-
-    def __reduce__(self):
-        return (Sweep._wrap, (self._inner,))
-
-    def __repr__(self) -> str:
-        return repr(self._inner)
 
 
 class SweepResult:
