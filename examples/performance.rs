@@ -170,6 +170,158 @@ fn machine() -> String {
     )
 }
 
+/// What a study costs before it is started: wall time on 1 and on 2 threads of one scenario of
+/// each kind, an ensemble, a sweep, a discrete track's fit and each paper figure's example
+/// (a separate process, when its binary is built), as rows `(what, 1 thread, 2 threads, note)`.
+fn time_to_answer() -> wheelrail::Result<Vec<(String, f64, f64, String)>> {
+    use wheelrail::scenario::Scenario;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let doc = |name: &str| -> wheelrail::Result<serde_json::Value> {
+        let text = wheelrail::scenario::read_text_file("docs", root.join("docs").join(name))?;
+        wheelrail::scenario::from_json_str(&text)
+    };
+    let pool = |k: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(k)
+            .build()
+            .expect("a thread pool")
+    };
+    let (one, two) = (pool(1), pool(2));
+    let mut rows = Vec::new();
+    let mut scenario = |what: &str, v: serde_json::Value, note: &str| -> wheelrail::Result<()> {
+        let sc = Scenario::from_json(&v.to_string())?.with_base_dir(Some(root.join("docs")));
+        let run = |p: &rayon::ThreadPool| {
+            let t = Instant::now();
+            p.install(|| {
+                if sc.spec().ensemble.is_some() {
+                    sc.run_ensemble().map(|_| ())
+                } else {
+                    sc.run_any().map(|_| ())
+                }
+            })
+            .map(|()| t.elapsed().as_secs_f64())
+        };
+        let (t1, t2) = (run(&one)?, run(&two)?);
+        rows.push((what.to_string(), t1, t2, note.to_string()));
+        Ok(())
+    };
+    let base = doc("scenario.json")?;
+    scenario(
+        "roughness (docs/scenario.json: corrugated, 0.5 s at 32.8 kHz)",
+        base.clone(),
+        "",
+    )?;
+    let mut full = base.clone();
+    full["outputs"] = serde_json::json!({"linear": true, "equivalent_roughness": true, "advice": true, "sound": {"sleepers": true}});
+    scenario(
+        "the same with eq. 3, equivalent roughness, advice and sound power",
+        full,
+        "",
+    )?;
+    let mut flat = base.clone();
+    flat["excitation"] =
+        serde_json::json!({"flat": {"flat": {"depth_m": 2e-3, "wheel_radius_m": 0.46}}});
+    flat["settings"]["sample_rate_hz"] = 102_400.0.into();
+    flat["settings"]["duration_s"] = 0.1.into();
+    scenario("2 mm flat, 0.1 s at 102.4 kHz", flat, "")?;
+    let mut joint = base.clone();
+    joint["excitation"] = serde_json::json!({"joint": {"joint": {"gap_m": 7e-3, "step_up_m": 0.0, "dip_depth_m": 5e-3, "dip_length_m": 0.5}}});
+    joint["settings"]["sample_rate_hz"] = 102_400.0.into();
+    joint["settings"]["duration_s"] = 0.1.into();
+    scenario("rail joint, 0.1 s at 102.4 kHz", joint, "")?;
+    scenario(
+        "wheel set on the moving-load rail (docs/scenario_bogie.json)",
+        doc("scenario_bogie.json")?,
+        "",
+    )?;
+    scenario(
+        "lateral coupling (docs/scenario_lateral.json)",
+        doc("scenario_lateral.json")?,
+        "three rational fits",
+    )?;
+    let mut discrete = base.clone();
+    discrete["track"] = serde_json::json!({"fit": {"target": {"discrete": {"track": {}, "position_m": 0.3}}, "options": {"order": 6}}});
+    scenario(
+        "roughness on a discrete track at mid-span (its order-6 fit included)",
+        discrete,
+        "the fit is serial",
+    )?;
+    let mut ensemble = base.clone();
+    ensemble["ensemble"] = serde_json::json!({"seeds": 32});
+    scenario(
+        "32-seed ensemble of docs/scenario.json",
+        ensemble,
+        "seeds in parallel",
+    )?;
+    // a sweep of 100 points: 10 speeds × 10 seeds of docs/sweep.json's scenario
+    let mut sweep = doc("sweep.json")?;
+    sweep["speeds_m_per_s"] = (1..=10).map(|k| 5.0 * k as f64).collect::<Vec<_>>().into();
+    sweep["loads_n"] = serde_json::json!([1e5]);
+    sweep["seeds"] = (1..=10).collect::<Vec<u64>>().into();
+    let sw: Sweep = wheelrail::scenario::from_json_str(&sweep.to_string())?;
+    let all: Vec<usize> = (0..sw.len()).collect();
+    let time = |p: &rayon::ThreadPool| {
+        let t = Instant::now();
+        p.install(|| sw.run_observed(&all, &Quiet))
+            .map(|_| t.elapsed().as_secs_f64())
+    };
+    let (t1, t2) = (time(&one)?, time(&two)?);
+    rows.push((
+        format!(
+            "sweep of {} points (docs/sweep.json: 10 speeds × 10 seeds)",
+            sw.len()
+        ),
+        t1,
+        t2,
+        String::new(),
+    ));
+    rows.extend(figure_examples(root));
+    Ok(rows)
+}
+
+/// Each paper figure's example run whole as its own process (`RAYON_NUM_THREADS` = 1, 2),
+/// when its binary is built (`cargo build --release --features parallel,plot --examples`).
+fn figure_examples(root: &std::path::Path) -> Vec<(String, f64, f64, String)> {
+    let bin = root.join("target/release/examples");
+    let mut rows = Vec::new();
+    for name in [
+        "paper_fig4_fig5",
+        "paper_fig8_fig9",
+        "paper_joints",
+        "paper_fig10_fig11",
+        "paper_fig12_fig13",
+        "paper_fig16",
+    ] {
+        let exe = bin.join(name);
+        if !exe.is_file() {
+            rows.push((
+                format!("example {name}"),
+                f64::NAN,
+                f64::NAN,
+                "not built".into(),
+            ));
+            continue;
+        }
+        let run = |threads: &str| {
+            let t = Instant::now();
+            let ok = std::process::Command::new(&exe)
+                .env("RAYON_NUM_THREADS", threads)
+                .stdout(std::process::Stdio::null())
+                .status()
+                .is_ok_and(|s| s.success());
+            ok.then(|| t.elapsed().as_secs_f64()).unwrap_or(f64::NAN)
+        };
+        let (t1, t2) = (run("1"), run("2"));
+        rows.push((
+            format!("example {name} (the whole figure)"),
+            t1,
+            t2,
+            String::new(),
+        ));
+    }
+    rows
+}
+
 /// The rows of the work where users wait: the full recorder against the peak recorder, the
 /// mattress contact against the point contact, a discrete track's fit.
 fn costs_of_issue_27(row: &mut impl FnMut(&str, f64, &str, String)) -> wheelrail::Result<()> {
@@ -690,6 +842,26 @@ fn main() -> wheelrail::Result<()> {
         "\nA target that the value misses is open work (see the CHANGELOG); numbers taken on a \
          machine that was busy at the time are noisy, the sweep ratios most of all."
     );
+    let _ = writeln!(
+        page,
+        "\n## Time to answer\n\nWall time of one run on this machine, in this process (the \
+         examples as processes of their own), on a pool of 1 and of 2 threads: what a study \
+         costs before it is started. A process's first run also fits the standard track once \
+         (the preset's fit, a fraction of a second), not counted here.\n"
+    );
+    let _ = writeln!(page, "| run | 1 thread, s | 2 threads, s | notes |");
+    let _ = writeln!(page, "|---|---|---|---|");
+    for (what, t1, t2, note) in time_to_answer()? {
+        let cell = |t: f64| {
+            if t.is_finite() {
+                format!("{t:.3}")
+            } else {
+                "—".into()
+            }
+        };
+        println!("{what:70} {:>9} {:>9}  {note}", cell(t1), cell(t2));
+        let _ = writeln!(page, "| {what} | {} | {} | {note} |", cell(t1), cell(t2));
+    }
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/performance.md");
     std::fs::write(&path, page).expect("cannot write docs/performance.md");
     println!("wrote {}", path.display());
