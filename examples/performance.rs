@@ -309,7 +309,11 @@ fn figure_examples(root: &std::path::Path) -> Vec<(String, f64, f64, String)> {
                 .stdout(std::process::Stdio::null())
                 .status()
                 .is_ok_and(|s| s.success());
-            ok.then(|| t.elapsed().as_secs_f64()).unwrap_or(f64::NAN)
+            if ok {
+                t.elapsed().as_secs_f64()
+            } else {
+                f64::NAN
+            }
         };
         let (t1, t2) = (run("1"), run("2"));
         rows.push((
