@@ -170,6 +170,126 @@ fn machine() -> String {
     )
 }
 
+/// The hand loop of `model` in C, built with the system C compiler (`cc -O3`) and run `n` steps
+/// at 102.4 kHz, the best of `reps` runs: `(seconds per run, peak force, minimum force,
+/// compiler)`; `None` (with the reason) when there is no C compiler or the build fails.
+fn c_loop(
+    model: &hand_loop::HandModel,
+    n: u64,
+    reps: u32,
+) -> Result<(f64, f64, f64, String), String> {
+    let (w0, a1, a2, a3, a4, c1, c2, c3, c4, c_h, w, m) = model.parameters();
+    let y0 = model.initial_state();
+    let v = |x: f64| format!("{x:e}");
+    let source = format!(
+        r#"#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+/* The hand loop of benches/common/hand_loop.rs, in C: the same model and arithmetic. */
+static const double W0 = {w0}, A[4] = {{{a1}, {a2}, {a3}, {a4}}}, C[4] = {{{c1}, {c2}, {c3}, {c4}}};
+static const double CH = {c_h}, WL = {w}, M = {m}, AMP = {amp}, OM = {om};
+static const double Y0[6] = {{{y0}}};
+static inline double force_of(const double *y, double r) {{
+    double d = (y[4] - r) - (C[0] * y[0] + C[1] * y[1] + C[2] * y[2] + C[3] * y[3]);
+    return d > 0.0 ? CH * d * sqrt(d) : 0.0;
+}}
+static inline void f(const double *y, double r, double *k) {{
+    double force = force_of(y, r);
+    k[0] = W0 * y[1]; k[1] = W0 * y[2]; k[2] = W0 * y[3];
+    k[3] = W0 * (force - (A[3] * y[0] + A[2] * y[1] + A[1] * y[2] + A[0] * y[3]));
+    k[4] = y[5]; k[5] = (WL - force) / M;
+}}
+static void run(long n, double fs, double *peak, double *min) {{
+    double h = 1.0 / fs, y[6], k1[6], k2[6], k3[6], k4[6], t[6];
+    for (int j = 0; j < 6; j++) y[j] = Y0[j];
+    *peak = -INFINITY; *min = INFINITY;
+    for (long i = 0; i < n; i++) {{
+        double t0 = (double)i * h;
+        double r0 = AMP * sin(OM * t0), rm = AMP * sin(OM * (t0 + 0.5 * h)), r1 = AMP * sin(OM * (t0 + h));
+        double force = force_of(y, r0);
+        if (force > *peak) *peak = force;
+        if (force < *min) *min = force;
+        f(y, r0, k1);
+        for (int j = 0; j < 6; j++) t[j] = y[j] + 0.5 * h * k1[j];
+        f(t, rm, k2);
+        for (int j = 0; j < 6; j++) t[j] = y[j] + 0.5 * h * k2[j];
+        f(t, rm, k3);
+        for (int j = 0; j < 6; j++) t[j] = y[j] + h * k3[j];
+        f(t, r1, k4);
+        for (int j = 0; j < 6; j++) y[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+    }}
+}}
+int main(int argc, char **argv) {{
+    long n = atol(argv[1]); int reps = atoi(argv[2]);
+    double best = 1e300, peak = 0.0, min = 0.0;
+    for (int k = 0; k < reps; k++) {{
+        struct timespec a, b;
+        clock_gettime(CLOCK_MONOTONIC, &a);
+        run(n, 102400.0, &peak, &min);
+        clock_gettime(CLOCK_MONOTONIC, &b);
+        double dt = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
+        if (dt < best) best = dt;
+    }}
+    printf("%.17g %.17g %.17g\n", best, peak, min);
+    return 0;
+}}
+"#,
+        w0 = v(w0),
+        a1 = v(a1),
+        a2 = v(a2),
+        a3 = v(a3),
+        a4 = v(a4),
+        c1 = v(c1),
+        c2 = v(c2),
+        c3 = v(c3),
+        c4 = v(c4),
+        c_h = v(c_h),
+        w = v(w),
+        m = v(m),
+        amp = v(model.amplitude_m),
+        om = v(model.omega_rad_per_s),
+        y0 = y0.iter().map(|x| v(*x)).collect::<Vec<_>>().join(", "),
+    );
+    let dir = std::env::temp_dir().join(format!("wheelrail-c-loop-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot make {}: {e}", dir.display()))?;
+    let (src, exe) = (dir.join("hand_loop.c"), dir.join("hand_loop"));
+    std::fs::write(&src, source).map_err(|e| format!("cannot write {}: {e}", src.display()))?;
+    let version = std::process::Command::new("cc")
+        .arg("--version")
+        .output()
+        .map_err(|_| "no C compiler (`cc`) on this machine".to_string())?;
+    let compiler = String::from_utf8_lossy(&version.stdout)
+        .lines()
+        .next()
+        .unwrap_or("cc")
+        .to_string();
+    let built = std::process::Command::new("cc")
+        .args(["-O3", "-o"])
+        .arg(&exe)
+        .arg(&src)
+        .arg("-lm")
+        .status()
+        .map_err(|e| format!("cc failed to start: {e}"))?;
+    if !built.success() {
+        return Err("cc -O3 failed on the C loop".into());
+    }
+    let out = std::process::Command::new(&exe)
+        .args([n.to_string(), reps.to_string()])
+        .output()
+        .map_err(|e| format!("the C loop failed to run: {e}"))?;
+    let _ = std::fs::remove_dir_all(&dir);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let nums: Vec<f64> = text
+        .split_whitespace()
+        .filter_map(|x| x.parse().ok())
+        .collect();
+    match nums.as_slice() {
+        [t, peak, min] => Ok((*t, *peak, *min, compiler)),
+        _ => Err(format!("the C loop printed `{}`", text.trim())),
+    }
+}
+
 /// What a study costs before it is started: wall time on 1 and on 2 threads of one scenario of
 /// each kind, an ensemble, a sweep, a discrete track's fit and each paper figure's example
 /// (a separate process, when its binary is built), as rows `(what, 1 thread, 2 threads, note)`.
@@ -516,6 +636,31 @@ fn main() -> wheelrail::Result<()> {
             }
         ),
     );
+    match c_loop(&hand, n, 101) {
+        Ok((t_c, c_peak, c_min, compiler)) => {
+            let t_c = t_c / n as f64;
+            let hand_min = hand.run_recording(n, 102_400.0).1;
+            row(
+                "RK4, rigid wheel, peak and minimum force kept: library / the hand loop in C (cc -O3)",
+                t_lib / t_c,
+                "≤ 1.05",
+                format!(
+                    "{:.0} ns vs {:.0} ns per step ({compiler}; its peak and minimum force are the \
+                     Rust loops' to {:.1e} relative){}",
+                    1e9 * t_lib,
+                    1e9 * t_c,
+                    ((c_peak / lib_peak - 1.0).abs()).max((c_min - hand_min).abs() / lib_peak),
+                    if t_lib / t_c <= 1.05 { "" } else { "; not met on this run" }
+                ),
+            );
+        }
+        Err(why) => row(
+            "RK4, rigid wheel, peak and minimum force kept: library / the hand loop in C (cc -O3)",
+            f64::NAN,
+            "≤ 1.05",
+            format!("skipped: {why}"),
+        ),
+    }
     row(
         "hand loop keeping the force's peak and minimum / hand loop keeping the wheel's",
         t_hand_rec / t_hand2,
