@@ -11,7 +11,6 @@ use std::path::PathBuf;
 use wheelrail::config::{AnyContact, AnyWheel};
 use wheelrail::contact::ContactLaw;
 use wheelrail::linear::LinearCoupling;
-use wheelrail::radiation::{NoiseModel, Radiation, SleeperRadiation};
 use wheelrail::roughness::{
     Amplitudes, BrakeType, PaperRoughness, ProfileAnalysis, ProfileAnalysisSpec, RoughnessSpectrum,
     Synthesis, Verdict, ISO3095_LONGEST_M,
@@ -19,7 +18,6 @@ use wheelrail::roughness::{
 use wheelrail::scenario::{FilterConfig, FitTarget, SoundSpec, TrackConfig};
 use wheelrail::spectrum::{BandSet, BandSpectrum, Reference};
 use wheelrail::system::Receptance;
-use wheelrail::track::TimoshenkoTrack;
 
 /// The most frequencies a receptance is evaluated at in one call.
 const MAX_FREQUENCIES: usize = 10_000_000;
@@ -354,11 +352,9 @@ impl AnyReceptance {
     }
 }
 
-fn evaluate(
-    py: Python<'_>,
-    model: AnyReceptance,
-    freqs_hz: &Bound<'_, PyAny>,
-) -> PyResult<Vec<Complex64>> {
+/// The frequencies of `freqs_hz`, each finite and positive (else an error naming
+/// `freqs_hz[i]` and its value).
+fn frequencies(py: Python<'_>, freqs_hz: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     let f = finite_floats(py, "freqs_hz", freqs_hz)?;
     if let Some((i, x)) = f.iter().enumerate().find(|(_, x)| **x <= 0.0) {
         return Err(crate::py_error(wheelrail::Error::InvalidParameter {
@@ -367,6 +363,15 @@ fn evaluate(
             reason: "must be positive".into(),
         }));
     }
+    Ok(f)
+}
+
+fn evaluate(
+    py: Python<'_>,
+    model: AnyReceptance,
+    freqs_hz: &Bound<'_, PyAny>,
+) -> PyResult<Vec<Complex64>> {
+    let f = frequencies(py, freqs_hz)?;
     if f.len() > MAX_FREQUENCIES {
         return Err(crate::py_error(wheelrail::Error::TooLarge {
             name: "freqs_hz".into(),
@@ -589,28 +594,9 @@ fn rolling_noise<'py>(
     let bands = BandSet::new(low_hz, high_hz).py()?;
     let rough = &roughness.inner;
     let (power, described) = supervised(py, None, move |_| {
-        let wheel = spec
-            .detailed_wheel
-            .clone()
-            .unwrap_or_else(wheelrail::presets::modal_wheel);
-        let track = spec
-            .detailed_track
-            .unwrap_or_else(TimoshenkoTrack::standard);
-        let mut m = NoiseModel::new(&wheel, &track, &c, preload_n, Radiation::reference())?;
-        if spec.sleepers {
-            m = m
-                .with_sleepers(&track, SleeperRadiation::reference())
-                .map_err(|e| e.within("sound.sleepers"))?;
-        }
-        let filter = spec.filter.build(preload_n)?;
-        match &filter {
-            Some(f) => Ok((
-                m.with_filter(f.as_ref())
-                    .rolling_noise(rough, speed_m_per_s, bands)?,
-                Some(f.describe()),
-            )),
-            None => Ok((m.rolling_noise(rough, speed_m_per_s, bands)?, None)),
-        }
+        spec.with_noise_model(&c, preload_n, "sound", |m| {
+            m.rolling_noise(rough, speed_m_per_s, bands)
+        })
     })?;
     if !power.lwa_db().is_finite() {
         return Err(bad_argument(
@@ -695,14 +681,7 @@ fn a_weighting_db<'py>(
     py: Python<'py>,
     freqs_hz: &Bound<'_, PyAny>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let f = finite_floats(py, "freqs_hz", freqs_hz)?;
-    if let Some((i, x)) = f.iter().enumerate().find(|(_, x)| **x <= 0.0) {
-        return Err(crate::py_error(wheelrail::Error::InvalidParameter {
-            name: format!("freqs_hz[{i}]"),
-            value: *x,
-            reason: "must be positive".into(),
-        }));
-    }
+    let f = frequencies(py, freqs_hz)?;
     Ok(array(
         py,
         f.iter()

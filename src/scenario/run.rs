@@ -663,34 +663,17 @@ impl Scenario {
         contact: &AnyContact,
     ) -> Result<SoundPower> {
         let s = &self.s;
-        let w = s.settings.preload_n();
-        let wheel = spec
-            .detailed_wheel
-            .clone()
-            .unwrap_or_else(crate::presets::modal_wheel);
-        let track = spec
-            .detailed_track
-            .unwrap_or_else(TimoshenkoTrack::standard);
-        let mut model = NoiseModel::new(&wheel, &track, contact, w, Radiation::reference())?;
-        if spec.sleepers {
-            model = model
-                .with_sleepers(&track, SleeperRadiation::reference())
-                .map_err(|e| e.within("outputs.sound.sleepers"))?;
-        }
-        let filter = spec.filter.build(w)?;
-        let run = |m: &NoiseModel| {
-            m.from_force_lines(
-                &lines.frequencies_hz,
-                &lines.mean_squares_n2,
-                coupling,
-                s.speed_m_per_s,
-                s.bands,
-            )
-        };
-        match &filter {
-            Some(f) => run(&model.with_filter(f.as_ref())),
-            None => run(&model),
-        }
+        let (power, _) =
+            spec.with_noise_model(contact, s.settings.preload_n(), "outputs.sound", |m| {
+                m.from_force_lines(
+                    &lines.frequencies_hz,
+                    &lines.mean_squares_n2,
+                    coupling,
+                    s.speed_m_per_s,
+                    s.bands,
+                )
+            })?;
+        Ok(power)
     }
 }
 

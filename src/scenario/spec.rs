@@ -362,6 +362,47 @@ pub struct SoundSpec {
     pub sleepers: bool,
 }
 
+impl SoundSpec {
+    /// Calls `f` with the detailed noise model this spec describes — its `detailed_wheel`
+    /// (default the preset modal wheel), its `detailed_track` (default the standard Timoshenko
+    /// track), the sleepers when asked for, its contact `filter` — with `contact` linearised at
+    /// `preload_n`, and returns `f`'s result with the filter's description (`None` without
+    /// one). The scenario's sound output and the Python package's `rolling_noise` both use it.
+    ///
+    /// # Errors
+    /// A preload the contact cannot carry; sleepers or a filter their models refuse (named
+    /// under `path`, e.g. `outputs.sound`); as `f`.
+    pub fn with_noise_model<T>(
+        &self,
+        contact: &AnyContact,
+        preload_n: f64,
+        path: &str,
+        f: impl FnOnce(&NoiseModel) -> Result<T>,
+    ) -> Result<(T, Option<String>)> {
+        let wheel = self
+            .detailed_wheel
+            .clone()
+            .unwrap_or_else(crate::presets::modal_wheel);
+        let track = self
+            .detailed_track
+            .unwrap_or_else(TimoshenkoTrack::standard);
+        let mut model =
+            NoiseModel::new(&wheel, &track, contact, preload_n, Radiation::reference())?;
+        if self.sleepers {
+            model = model
+                .with_sleepers(&track, SleeperRadiation::reference())
+                .map_err(|e| e.within(&format!("{path}.sleepers")))?;
+        }
+        match self.filter.build(preload_n)? {
+            Some(filter) => Ok((
+                f(&model.with_filter(filter.as_ref()))?,
+                Some(filter.describe()),
+            )),
+            None => Ok((f(&model)?, None)),
+        }
+    }
+}
+
 pub(super) fn yes() -> bool {
     true
 }
