@@ -40,21 +40,17 @@ impl Scenario {
     #[new]
     #[pyo3(signature = (spec, base_dir = None))]
     fn new(py: Python<'_>, spec: &Bound<'_, PyAny>, base_dir: Option<PathBuf>) -> PyResult<Self> {
-        let text = document(py, spec)?;
-        let inner = wheelrail::scenario::Scenario::from_json(&text)
-            .py()?
-            .with_base_dir(absolute(base_dir)?);
-        Ok(Self { inner })
+        Ok(Self {
+            inner: parse(&document(py, spec)?, absolute(base_dir)?)?,
+        })
     }
 
     /// Reads a JSON scenario file; relative paths in it are taken from its folder.
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
-        let text = wheelrail::scenario::read_text_file("path", &path).py()?;
-        let inner = wheelrail::scenario::Scenario::from_json(&text)
-            .py()?
-            .with_base_dir(absolute(path.parent().map(PathBuf::from))?);
-        Ok(Self { inner })
+        Ok(Self {
+            inner: read(&path)?,
+        })
     }
 
     /// The scenario as JSON text (numbers read back exactly).
@@ -107,9 +103,7 @@ impl Scenario {
     #[staticmethod]
     fn _restore(json: String, base_dir: Option<PathBuf>) -> PyResult<Self> {
         Ok(Self {
-            inner: wheelrail::scenario::Scenario::from_json(&json)
-                .py()?
-                .with_base_dir(base_dir),
+            inner: parse(&json, base_dir)?,
         })
     }
 
@@ -134,6 +128,41 @@ fn absolute(dir: Option<PathBuf>) -> PyResult<Option<PathBuf>> {
             .map_err(|e| crate::bad_argument("base_dir", format!("{}: {e}", d.display()))),
         _ => Ok(None),
     }
+}
+
+/// A scenario or a sweep: read from JSON, its relative paths taken from a folder.
+trait Doc: Sized {
+    fn from_json(json: &str) -> wheelrail::Result<Self>;
+    fn with_base_dir(self, dir: Option<PathBuf>) -> Self;
+}
+
+impl Doc for wheelrail::scenario::Scenario {
+    fn from_json(json: &str) -> wheelrail::Result<Self> {
+        Self::from_json(json)
+    }
+    fn with_base_dir(self, dir: Option<PathBuf>) -> Self {
+        self.with_base_dir(dir)
+    }
+}
+
+impl Doc for wheelrail::scenario::Sweep {
+    fn from_json(json: &str) -> wheelrail::Result<Self> {
+        Self::from_json(json)
+    }
+    fn with_base_dir(self, dir: Option<PathBuf>) -> Self {
+        self.with_base_dir(dir)
+    }
+}
+
+/// A document from its JSON text, relative paths from `base_dir`.
+fn parse<D: Doc>(json: &str, base_dir: Option<PathBuf>) -> PyResult<D> {
+    Ok(D::from_json(json).py()?.with_base_dir(base_dir))
+}
+
+/// A document from its file (an unreadable file named `path`), relative paths from its folder.
+fn read<D: Doc>(path: &std::path::Path) -> PyResult<D> {
+    let text = wheelrail::scenario::read_text_file("path", path).py()?;
+    parse(&text, absolute(path.parent().map(PathBuf::from))?)
 }
 
 /// A scenario or sweep document as JSON text: a dict, or a text that is JSON (a text that is
@@ -282,6 +311,11 @@ impl Run {
     /// A CSV file of the run (`files()`) as columns: header name → numpy float array (an empty
     /// field, a band without energy or a value not given, is NaN).
     fn table<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> {
+        csv_columns(py, name, self.csv_text(name)?)
+    }
+
+    /// The text of one CSV file of the run (as `table` checks it: a CSV file of this run).
+    fn csv_text(&self, name: &str) -> PyResult<&str> {
         let text = self.file(name)?;
         if !name.ends_with(".csv") {
             return Err(crate::bad_argument(
@@ -289,7 +323,12 @@ impl Run {
                 format!("`{name}` is not a CSV file (read it from files())"),
             ));
         }
-        csv_columns(py, name, text)
+        Ok(text)
+    }
+
+    /// The names of the run's files, in `files()`'s order (their texts are not copied).
+    fn file_names(&self) -> PyResult<Vec<String>> {
+        Ok(self.files_list()?.iter().map(|(n, _)| n.clone()).collect())
     }
 
     /// The recorded time history, column name → numpy array: `time_s` (from the start of the
@@ -390,22 +429,16 @@ impl Sweep {
     #[new]
     #[pyo3(signature = (spec, base_dir = None))]
     fn new(py: Python<'_>, spec: &Bound<'_, PyAny>, base_dir: Option<PathBuf>) -> PyResult<Self> {
-        let text = document(py, spec)?;
         Ok(Self {
-            inner: wheelrail::scenario::Sweep::from_json(&text)
-                .py()?
-                .with_base_dir(absolute(base_dir)?),
+            inner: parse(&document(py, spec)?, absolute(base_dir)?)?,
         })
     }
 
     /// Reads a JSON sweep file; relative paths in its scenario are taken from its folder.
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
-        let text = wheelrail::scenario::read_text_file("path", &path).py()?;
         Ok(Self {
-            inner: wheelrail::scenario::Sweep::from_json(&text)
-                .py()?
-                .with_base_dir(absolute(path.parent().map(PathBuf::from))?),
+            inner: read(&path)?,
         })
     }
 
@@ -508,9 +541,7 @@ impl Sweep {
     #[staticmethod]
     fn _restore(json: String, base_dir: Option<PathBuf>) -> PyResult<Self> {
         Ok(Self {
-            inner: wheelrail::scenario::Sweep::from_json(&json)
-                .py()?
-                .with_base_dir(base_dir),
+            inner: parse(&json, base_dir)?,
         })
     }
 
@@ -627,9 +658,7 @@ impl SweepResult {
 
     #[staticmethod]
     fn _restore(sweep: String, base_dir: Option<PathBuf>, rows: String) -> PyResult<Self> {
-        let sweep = wheelrail::scenario::Sweep::from_json(&sweep)
-            .py()?
-            .with_base_dir(base_dir);
+        let sweep: wheelrail::scenario::Sweep = parse(&sweep, base_dir)?;
         let rows: Vec<SweepRow> =
             serde_json::from_str(&rows).map_err(|e| crate::bad_argument("rows", e.to_string()))?;
         if let Some(r) = rows.iter().find(|r| r.index >= sweep.len()) {

@@ -341,8 +341,7 @@ class Run:
         """A CSV file of :meth:`files` as a pandas DataFrame, read exactly
         (its ``#`` comment lines, e.g. the contact filter of ``sound_power.csv``, left
         out)."""
-        self.table(name)  # the same checks: a CSV file of this run
-        return _read_csv(self.files()[name])
+        return _read_csv(self._inner.csv_text(name))
 
     def bands(self, name: str = "force_bands.csv") -> Bands:
         """A band file of the run (``force_bands.csv``, ``linear_force_bands.csv``,
@@ -352,7 +351,11 @@ class Run:
         level = [k for k in t if k.startswith("level_db_")]
         ms = [k for k in t if k.startswith("mean_square_")]
         if not level or not ms or "centre_hz" not in t:
-            bands = [n for n in self.files() if n.endswith(".csv") and _is_band_file(self.files()[n])]
+            bands = [
+                n
+                for n in self._inner.file_names()
+                if n.endswith(".csv") and _is_band_file(self._inner.csv_text(n))
+            ]
             raise _input_error(
                 "name",
                 f"`{name}` is not a band file with levels and mean squares (those of this run: "
@@ -376,8 +379,7 @@ class Run:
     def sound_power(self) -> Optional[Dict[str, Any]]:
         """``sound_power.csv`` as a dict of numpy columns (per component, dB re 1 pW), or None
         when the run computed no sound."""
-        files = self.files()
-        if "sound_power.csv" not in files:
+        if "sound_power.csv" not in self._inner.file_names():
             return None
         return self.table("sound_power.csv")
 
