@@ -1,17 +1,17 @@
 //! Cost of the sound chain: contact filters, the mattress contact (per evaluation and per run
 //! against the point Hertz law on the same flat), the rolling-noise and hybrid sound powers.
+#[path = "common/flat_case.rs"]
+mod flat_case;
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use wheelrail::contact::filter::{AnalyticalFilter, CnossosFilter, ContactFilter};
-use wheelrail::contact::{ContactLaw, Mattress, MattressContact};
-use wheelrail::defect::{Passage, WheelFlat};
+use wheelrail::contact::ContactLaw;
 use wheelrail::excitation::Smooth;
-use wheelrail::integrate::Rk4;
 use wheelrail::observe::Quiet;
 use wheelrail::presets;
 use wheelrail::radiation::{NoiseModel, Radiation};
 use wheelrail::roughness::PaperRoughness;
-use wheelrail::solver::{InteractionSolver, RunSettings};
 use wheelrail::spectrum::BandSet;
 use wheelrail::track::TimoshenkoTrack;
 
@@ -28,49 +28,25 @@ fn bench(c: &mut Criterion) {
     });
 
     // a 2 mm new flat at 30 km/h, one wheel revolution at 40.96 kHz (the examples' settings)
-    let flat = WheelFlat::builder().build().unwrap();
+    let case = flat_case::FlatCase::new().unwrap();
     let v = 30.0 / 3.6;
-    let period = 2.0 * std::f64::consts::PI * flat.wheel_radius_m() / v;
-    let pass = Passage::builder()
-        .speed_m_per_s(v)
-        .arrival_s(0.025 + 0.5 * flat.length_m() / v)
-        .duration_s(0.03 + period)
-        .spacing_m(2e-5)
-        .build()
-        .unwrap();
-    let exc = flat.excitation(&pass).unwrap();
-    let settings = RunSettings::builder()
-        .preload_n(w)
-        .sample_rate_hz(40_960.0)
-        .duration_s(period)
-        .settle_s(0.02)
-        .build()
-        .unwrap();
-    let mattress = Mattress::matched(&hertz, w).unwrap();
-    let contact = MattressContact::new(mattress, exc.clone()).unwrap();
+    let (exc, settings) = (&case.excitation, &case.settings);
     let d0 = hertz.static_compression(w).unwrap();
     c.bench_function("mattress force_at, 100 kN patch, 0.1 mm cells", |b| {
-        b.iter(|| contact.force_at(black_box(d0), black_box(0.03)))
+        b.iter(|| {
+            case.mattress
+                .contact()
+                .force_at(black_box(d0), black_box(0.03))
+        })
     });
-    let point = InteractionSolver::new(
-        presets::mass_spring_wheel(),
-        presets::standard_track_fit(),
-        hertz,
-        Rk4::default(),
-    );
-    let matt = InteractionSolver::new(
-        presets::mass_spring_wheel(),
-        presets::standard_track_fit(),
-        contact,
-        Rk4::default(),
-    );
+    let (point, matt) = (&case.point, &case.mattress);
     let mut g = c.benchmark_group("2 mm flat, 30 km/h, one revolution at 40.96 kHz");
     g.sample_size(10);
     g.bench_function("point Hertz", |b| {
-        b.iter(|| point.run(black_box(&exc), &settings).unwrap())
+        b.iter(|| point.run(black_box(exc), settings).unwrap())
     });
     g.bench_function("mattress contact", |b| {
-        b.iter(|| matt.run(black_box(&Smooth), &settings).unwrap())
+        b.iter(|| matt.run(black_box(&Smooth), settings).unwrap())
     });
     let (wheel, track) = (presets::modal_wheel(), TimoshenkoTrack::standard());
     let model = NoiseModel::new(&wheel, &track, &hertz, w, Radiation::reference()).unwrap();
@@ -79,9 +55,9 @@ fn bench(c: &mut Criterion) {
         |b| {
             b.iter(|| {
                 wheelrail::hybrid::impact_noise(
-                    &point,
-                    black_box(&exc),
-                    &settings,
+                    point,
+                    black_box(exc),
+                    settings,
                     &model,
                     v,
                     BandSet::new(50.0, 10_000.0).unwrap(),

@@ -12,9 +12,11 @@
 #[path = "../benches/common/hand_loop.rs"]
 mod hand_loop;
 
+#[path = "../benches/common/flat_case.rs"]
+mod flat_case;
+
 use std::fmt::Write as _;
 use std::time::Instant;
-use wheelrail::contact::{Mattress, MattressContact};
 use wheelrail::defect::{Passage, WheelFlat};
 use wheelrail::excitation::Sinusoid;
 use wheelrail::integrate::{Exponential, Rk4};
@@ -490,38 +492,20 @@ fn costs_of_issue_27(row: &mut impl FnMut(&str, f64, &str, String)) -> wheelrail
         ),
     );
     // the mattress contact over a 2 mm flat, one revolution at 30 km/h (benches/sound.rs)
-    let hertz = presets::hertz();
-    let flat = WheelFlat::builder().build()?;
-    let v = 30.0 / 3.6;
-    let period = 2.0 * std::f64::consts::PI * flat.wheel_radius_m() / v;
-    let pass = Passage::builder()
-        .speed_m_per_s(v)
-        .arrival_s(0.025 + 0.5 * flat.length_m() / v)
-        .duration_s(0.03 + period)
-        .spacing_m(2e-5)
-        .build()?;
-    let exc = flat.excitation(&pass)?;
-    let st = settings(40_960.0, period, 0.02, 100e3);
-    let contact = MattressContact::new(Mattress::matched(&hertz, 100e3)?, exc.clone())?;
-    let point = InteractionSolver::new(
-        presets::mass_spring_wheel(),
-        presets::standard_track_fit(),
-        hertz,
-        Rk4::default(),
-    );
-    let matt = InteractionSolver::new(
-        presets::mass_spring_wheel(),
-        presets::standard_track_fit(),
-        contact,
-        Rk4::default(),
+    let case = flat_case::FlatCase::new()?;
+    let (exc, st, point, matt) = (
+        &case.excitation,
+        &case.settings,
+        &case.point,
+        &case.mattress,
     );
     let (t_m, t_p) = fastest_pair(
         5,
         || {
-            std::hint::black_box(matt.run(&wheelrail::excitation::Smooth, &st)).ok();
+            std::hint::black_box(matt.run(&wheelrail::excitation::Smooth, st)).ok();
         },
         || {
-            std::hint::black_box(point.run(&exc, &st)).ok();
+            std::hint::black_box(point.run(exc, st)).ok();
         },
     );
     row(
