@@ -47,7 +47,14 @@ const MAX_DIRECT_HALF: usize = 512;
 /// Ĝ_x(θ) = Σ_n G(n d − x) e^{inθ}     (geometric series of each wave: closed form)
 /// ```
 ///
-/// The integrand is smooth and 2π-periodic, so the trapezoid rule converges exponentially; the
+/// For a load and a response in the same bay (every point receptance) the integrand is a
+/// rational function of `cos θ` and the integral is evaluated in closed form from its four
+/// poles: the free rail's two waves, whose contributions cancel the direct term, and the two
+/// Floquet waves of the supported rail, `1 + k_s Ĝ_0 = 0` (see `floquet_closed_form` in the
+/// source), a few microseconds a frequency. Elsewhere, and where that form is ill-conditioned
+/// (its terms more than 10⁴ times the result: a double Floquet root, or a transfer receptance
+/// decayed to their rounding), the integral is evaluated numerically:
+/// the integrand is smooth and 2π-periodic, so the trapezoid rule converges exponentially; the
 /// number of points is doubled until two estimates agree to 1e-10 of the receptance plus
 /// 1e-13 of the integrand's size (at most 2²⁰ points). At low frequency the free rail's
 /// propagating wave hardly decays over a bay and the integrand has a narrow peak; there (when
@@ -59,9 +66,12 @@ const MAX_DIRECT_HALF: usize = 512;
 /// almost no stiffness or damping at very low frequency) the fallible methods return an error;
 /// each call is bounded (about a second at worst).
 ///
-/// Accuracy: relative 1e-10 for point receptances; a transfer receptance is accurate to about
-/// 1e-13 of the point receptance in absolute terms, so far from the load, where it has decayed
-/// below that, its value is rounding noise.
+/// Accuracy: point receptances by the closed form to relative 1e-11 above 0.5 Hz and 5e-10 at
+/// 0.1 Hz (measured against the trapezoid sum in extended precision, for the standard track:
+/// `tests/oracles/floquet_extended.py`; the double-precision trapezoid's own error there is
+/// 9e-9); by the trapezoid rule 1e-10 above 1 Hz. A transfer receptance between bays is
+/// accurate to about 1e-13 of the point receptance in absolute terms, so far from the load,
+/// where it has decayed below that, its value is rounding noise.
 ///
 /// Frequencies: the free rail has no Green's function at 0 Hz, and below 0.1 Hz the value at
 /// 0.1 Hz is returned (the receptance is flat there to about `(0.1 Hz / f₁)²`, parts in 10⁴ for
@@ -294,6 +304,11 @@ impl DiscreteTrack {
         // feature; the trapezoid rule needs about 30 / that many points
         let narrowest = g.k.iter().map(|k| k.im.abs()).fold(f64::INFINITY, f64::min) * d;
         let xr = m as f64 * d + ur;
+        if m == 0 {
+            if let Some(a) = self.floquet_closed_form(&g, ks, uf, ur) {
+                return Ok((a, true));
+            }
+        }
         if 30.0 / narrowest > (MAX_POINTS / 4) as f64 {
             if let Ok(a) = self.direct(&g, ks, uf, xr) {
                 return Ok((a, true));
@@ -307,6 +322,87 @@ impl DiscreteTrack {
             Ok(a) => Ok((a, true)),
             Err(_) => Ok((estimate, false)),
         }
+    }
+
+    /// The Floquet integral for a load and a response in the same bay (offsets `uf`, `ur`) in
+    /// closed form, `None` where the form is ill-conditioned or overflows (the caller then
+    /// integrates numerically).
+    ///
+    /// With `t = cos θ` the lattice sums are rational in `t`: for wave `j`, with
+    /// `c_j = cos k_j d`, `Ĝ_u(±θ) = Σ_j (P_j z^{±1} + Q_j)/(t − c_j)`,
+    /// `P_j = −i a_j sin k_j u`, `Q_j = −i a_j sin k_j(d − u)`, and
+    /// `Ĝ_0 = Σ_j β_j/(t − c_j)`, `β_j = −i a_j sin k_j d`. The odd part of `Ĝ_F(θ)Ĝ_R(−θ)`
+    /// integrates to zero against the even `1/(1 + k_s Ĝ_0)`, so the integrand is a proper
+    /// rational function of `t` with simple poles at `c_j` and at the two roots `τ` of
+    /// `1 + k_s Ĝ_0(τ) = 0` (the Floquet waves, `cos κd = τ`), and
+    /// `(1/2π) ∫ dθ / (τ − cos θ) = 1/√(τ² − 1)` (the branch with `|τ + √(τ² − 1)| > 1`).
+    /// The poles at `c_j` (the free rail's waves) have residues `n_jj(c_j)/β_j`; with the
+    /// direct term they sum to `−i Σ_j a_j sin k_j|u_R − u_F|` (zero for a point receptance:
+    /// the free rail's waves cancel exactly), which leaves
+    ///
+    /// ```text
+    /// α = −i Σ_j a_j sin k_j|u_R − u_F| + Σ_τ N(τ) / (G₀′(τ) √(τ² − 1))
+    /// N(t) = Σ_{jj′} (P_j^F P_j′^R + Q_j^F Q_j′^R + t (P_j^F Q_j′^R + Q_j^F P_j′^R)) / ((t − c_j)(t − c_j′))
+    /// ```
+    ///
+    /// Refused (`None`) when the terms are more than 10⁴ times the result (a double Floquet
+    /// root, where the two residues cancel) or anything is not finite.
+    fn floquet_closed_form(
+        &self,
+        g: &FreeRail,
+        ks: Complex64,
+        uf: f64,
+        ur: f64,
+    ) -> Option<Complex64> {
+        let d = self.spacing_m();
+        let i = Complex64::i();
+        let (mut c, mut beta) = ([Complex64::new(0.0, 0.0); 2], [Complex64::new(0.0, 0.0); 2]);
+        let (mut pf, mut qf, mut pr, mut qr) = (c, c, c, c);
+        let mut direct = Complex64::new(0.0, 0.0);
+        for j in 0..2 {
+            let (a, k) = (g.a[j], g.k[j]);
+            c[j] = (k * d).cos();
+            beta[j] = -i * a * (k * d).sin();
+            pf[j] = -i * a * (k * uf).sin();
+            qf[j] = -i * a * (k * (d - uf)).sin();
+            pr[j] = -i * a * (k * ur).sin();
+            qr[j] = -i * a * (k * (d - ur)).sin();
+            direct += -i * a * (k * (ur - uf).abs()).sin();
+        }
+        // (t − c₀)(t − c₁) + k_s β₀ (t − c₁) + k_s β₁ (t − c₀) = t² − b t + p
+        let (s0, s1) = (ks * beta[0], ks * beta[1]);
+        let b = c[0] + c[1] - s0 - s1;
+        let p = c[0] * c[1] - s0 * c[1] - s1 * c[0];
+        let disc = (b * b - 4.0 * p).sqrt();
+        let big = if (b.conj() * disc).re >= 0.0 {
+            0.5 * (b + disc)
+        } else {
+            0.5 * (b - disc)
+        };
+        let roots = [big, p / big];
+        let numerator = |t: Complex64| {
+            let mut n = Complex64::new(0.0, 0.0);
+            for j in 0..2 {
+                for l in 0..2 {
+                    let top = pf[j] * pr[l] + qf[j] * qr[l] + t * (pf[j] * qr[l] + qf[j] * pr[l]);
+                    n += top / ((t - c[j]) * (t - c[l]));
+                }
+            }
+            n
+        };
+        let slope = |t: Complex64| {
+            -(beta[0] / ((t - c[0]) * (t - c[0])) + beta[1] / ((t - c[1]) * (t - c[1])))
+        };
+        let one = Complex64::new(1.0, 0.0);
+        let mut value = direct;
+        let mut size = direct.norm();
+        for tau in roots {
+            let term = numerator(tau) / (slope(tau) * (tau - one).sqrt() * (tau + one).sqrt());
+            value += term;
+            size += term.norm();
+        }
+        let finite = value.re.is_finite() && value.im.is_finite() && size.is_finite();
+        (finite && size <= 1e4 * value.norm()).then_some(value)
     }
 
     /// The Floquet integral for a load at offset `uf` and the response at offset `ur` in the
@@ -855,6 +951,74 @@ mod tests {
         }
     }
 
+    /// The closed form of the Floquet integral against the trapezoid rule from 1 Hz to
+    /// 100 kHz, both beam theories, three foundations, point and within-bay transfer
+    /// receptances: within 3e-10 (the trapezoid's own rounding error is up to 1.6e-11 at 2 Hz
+    /// and 3e-10 at 0.5 Hz, measured against the same sum in extended precision by
+    /// `tests/oracles/floquet_extended.py`; below 1 Hz it reaches 9e-9, so the comparison starts
+    /// at 1 Hz). Point receptances are never refused; transfer receptances are where they
+    /// have decayed to the rounding of the terms (far from the load at high frequency).
+    #[test]
+    fn closed_form_is_the_floquet_integral() {
+        let mut transfers_refused = 0;
+        for beam in [BeamTheory::Timoshenko, BeamTheory::EulerBernoulli] {
+            for f0 in [
+                Foundation::standard_ballasted(),
+                with_pad(5e7),
+                with_pad(1e9),
+            ] {
+                let t = DiscreteTrack::new(Rail::uic60(), f0, beam).unwrap();
+                let d = t.spacing_m();
+                for n in 0..=100 {
+                    let w = hz(10f64.powf(n as f64 / 20.0));
+                    let g = t.free_rail(w);
+                    let ks = t.foundation.support_stiffness(w);
+                    for (uf, ur) in [(0.0, 0.0), (0.3, 0.3), (0.1, 0.1), (0.1, 0.45), (0.5, 0.05)] {
+                        let Some(c) = t.floquet_closed_form(&g, ks, uf, ur) else {
+                            assert!(uf != ur, "{beam:?} {w} rad/s at {uf} m refused");
+                            transfers_refused += 1;
+                            continue;
+                        };
+                        let (fl, converged, _) = t.floquet(&g, ks, d, uf, ur, 0, MAX_POINTS);
+                        assert!(converged);
+                        let err = (c - fl).norm() / fl.norm();
+                        assert!(
+                            err < 3e-10,
+                            "{beam:?} {} Hz {uf}→{ur}: {c} vs {fl} ({err:e})",
+                            w / (2.0 * PI)
+                        );
+                    }
+                }
+            }
+        }
+        assert!(transfers_refused < 100, "{transfers_refused} refused");
+    }
+
+    /// The inputs and results of the closed form and of the trapezoid rule at a few
+    /// frequencies, one line each, for `tests/oracles/floquet_extended.py` (which redoes the
+    /// trapezoid sum in extended precision): `cargo test --release --lib oracle_cases --
+    /// --ignored --nocapture | grep CASE > cases.txt`.
+    #[test]
+    #[ignore]
+    fn oracle_cases() {
+        for beam in [BeamTheory::EulerBernoulli, BeamTheory::Timoshenko] {
+            let t = DiscreteTrack::standard().with_beam(beam);
+            for f in [0.1, 0.5, 2.0, 1000.0] {
+                let w = hz(f);
+                let g = t.free_rail(w);
+                let ks = t.foundation.support_stiffness(w);
+                for u in [0.0, 0.3] {
+                    let c = t.floquet_closed_form(&g, ks, u, u).unwrap();
+                    let (fl, _, _) = t.floquet(&g, ks, t.spacing_m(), u, u, 0, MAX_POINTS);
+                    let v = [g.a[0], g.a[1], g.k[0], g.k[1], ks, c, fl];
+                    let v: Vec<String> =
+                        v.iter().map(|z| format!("{:e} {:e}", z.re, z.im)).collect();
+                    println!("CASE {beam:?} {f} {u} {} {}", t.spacing_m(), v.join(" "));
+                }
+            }
+        }
+    }
+
     /// The free rail's Green's function is the continuous track's transfer receptance with a
     /// vanishing foundation (1e-3 N/m per 0.6 m, against a rail inertia ρAω² of 10⁵ N/m² and
     /// more): Timoshenko against `TimoshenkoTrack::transfer_receptance` (itself checked against
@@ -1033,8 +1197,8 @@ mod tests {
     }
 
     /// The batched point receptances (the moving-load rail's static residual) are the ones
-    /// `receptance_at` gives: bit for bit by the Floquet integral, and by the direct solution
-    /// with its rounding floor; a budget too small for one integral is refused naming the
+    /// `receptance_at` gives (its closed form): by the trapezoid rule within that rule's
+    /// rounding, by the direct solution with its rounding floor; a budget too small for one integral is refused naming the
     /// foundation.
     #[test]
     fn batched_point_receptances_are_the_single_ones() {
@@ -1046,8 +1210,14 @@ mod tests {
                 .iter()
                 .map(|u| t.receptance_at(w, *u).unwrap())
                 .collect();
+            // the trapezoid rule against the closed form: within the trapezoid's rounding
+            // (9e-9 at 0.1 Hz against an extended-precision sum, see
+            // `closed_form_is_the_floquet_integral`)
             let floquet = t.point_receptances_floquet(w, &offsets, 1 << 24).unwrap();
-            assert_eq!(floquet, single, "{f} Hz");
+            let tolerance = if f < 1.0 { 2e-8 } else { 3e-10 };
+            for (a, b) in floquet.iter().zip(&single) {
+                assert!((a - b).norm() < tolerance * b.norm(), "{f} Hz: {a} vs {b}");
+            }
             // the direct solution settles where the waves decay within ±256 supports
             let Ok(direct) = t.point_receptances_direct_each(w, &offsets) else {
                 assert!(f > 1000.0, "{f} Hz");

@@ -1125,12 +1125,16 @@ fn a_lateral_track_fit_is_observed_and_cancellable() {
 /// A discrete track's point receptance (the `Receptance` of `DiscreteTrack::at`) returned its
 /// best unconverged Floquet estimate where neither method converged, and that estimate was
 /// active (Im > 0: 2.9e-7 + 1.6e-7i m/N at 1.55 Hz on supports 4.2 mm apart; harness seed 302,
-/// case 4925). An estimate that is not passive is NaN; a converged value is unchanged.
+/// case 4925). An estimate that is not passive is NaN; a converged value is unchanged. Since the
+/// point receptance has a closed form (issue 27) this case converges: supports 4.2 mm apart act
+/// as the smeared foundation, and the value is the continuous Euler–Bernoulli track's within
+/// 1e-8 (the truncated direct solution of ±300 supports, 2.5 m of rail, is 3e-7 away).
 #[test]
 fn an_unconverged_discrete_receptance_is_never_active() {
     use wheelrail::system::Receptance;
     use wheelrail::track::{
-        BeamTheory, DiscreteTrack, Foundation, FoundationSpec, Rail, SupportLayer,
+        BeamTheory, DiscreteTrack, EulerBernoulliTrack, Foundation, FoundationSpec, Rail,
+        SupportLayer,
     };
     let f = Foundation::new(FoundationSpec::TwoLayer {
         pad: SupportLayer::viscous(192921117.82467213, 1e-12).unwrap(),
@@ -1142,12 +1146,17 @@ fn an_unconverged_discrete_receptance_is_never_active() {
     let t = DiscreteTrack::new(Rail::uic60(), f, BeamTheory::EulerBernoulli).unwrap();
     let w = 9.739959607479422;
     let x = 1.5938009723653806e4;
-    assert_eq!(named(t.receptance_at(w, x)), "omega_rad_per_s");
-    let a = t.at(x).unwrap().receptance(w);
+    let smeared = EulerBernoulliTrack::new(Rail::uic60(), f)
+        .unwrap()
+        .receptance(w);
+    let exact = t.receptance_at(w, x).unwrap();
     assert!(
-        a.re.is_nan() || (a.re.is_finite() && a.im <= 1e-9 * a.norm()),
-        "{a}"
+        (exact - smeared).norm() < 1e-8 * smeared.norm(),
+        "{exact} vs {smeared}"
     );
+    let a = t.at(x).unwrap().receptance(w);
+    assert_eq!(a, exact);
+    assert!(a.re.is_finite() && a.im <= 1e-9 * a.norm(), "{a}");
     // where the methods converge, the trait's value is receptance_at's
     let std = DiscreteTrack::standard();
     for f_hz in [100.0, 1000.0] {
