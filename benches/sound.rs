@@ -48,6 +48,20 @@ fn bench(c: &mut Criterion) {
     g.bench_function("mattress contact", |b| {
         b.iter(|| matt.run(black_box(&Smooth), settings).unwrap())
     });
+    // a corrugation everywhere: the profile is nowhere constant under the patch
+    let (rough_exc, rough_contact) = case.corrugated().unwrap();
+    let rough = wheelrail::solver::InteractionSolver::new(
+        presets::mass_spring_wheel(),
+        presets::standard_track_fit(),
+        rough_contact,
+        wheelrail::integrate::Rk4::default(),
+    );
+    g.bench_function("point Hertz, 0.1 µm corrugation everywhere", |b| {
+        b.iter(|| point.run(black_box(&rough_exc), settings).unwrap())
+    });
+    g.bench_function("mattress contact, 0.1 µm corrugation everywhere", |b| {
+        b.iter(|| rough.run(black_box(&Smooth), settings).unwrap())
+    });
     let (wheel, track) = (presets::modal_wheel(), TimoshenkoTrack::standard());
     let model = NoiseModel::new(&wheel, &track, &hertz, w, Radiation::reference()).unwrap();
     g.bench_function(

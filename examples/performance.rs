@@ -508,19 +508,43 @@ fn costs_of_issue_27(row: &mut impl FnMut(&str, f64, &str, String)) -> wheelrail
             std::hint::black_box(point.run(exc, st)).ok();
         },
     );
+    // the same with a corrugation everywhere: no constant profile under the patch
+    let (rough_exc, rough_contact) = case.corrugated()?;
+    let rough_matt = InteractionSolver::new(
+        presets::mass_spring_wheel(),
+        presets::standard_track_fit(),
+        rough_contact,
+        Rk4::default(),
+    );
+    let (t_rm, t_rp) = fastest_pair(
+        5,
+        || {
+            std::hint::black_box(rough_matt.run(&wheelrail::excitation::Smooth, st)).ok();
+        },
+        || {
+            std::hint::black_box(point.run(&rough_exc, st)).ok();
+        },
+    );
     row(
         "2 mm flat, 30 km/h, one revolution at 40.96 kHz: mattress contact / point Hertz",
         t_m / t_p,
         "≤ 10",
         format!(
-            "{:.0} ms vs {:.1} ms{}: the patch is integrated by blocks of 16 cells of 0.1 mm (a \
-             block wholly in or out of contact in closed form, those at the patch's two edges by \
-             4 cells, then cell by cell, as every cell was before); what is left is the two \
-             edges and the walk over the blocks at each of the run's force evaluations, several \
-             a sample with RK4's substeps, against a few nanoseconds for the point law",
+            "{:.1} ms vs {:.1} ms{}: where the profile is one constant under the widest patch \
+             the approach can have (the flat's profile away from the flat, most of a \
+             revolution) the force is the smooth law, which the cells' exact integrals sum to; \
+             elsewhere the patch is integrated by blocks of 16 cells of 0.1 mm (a block wholly \
+             in or out of contact in closed form, those at the patch's two edges by 4 cells, \
+             then cell by cell). The same run with a 0.1 µm corrugation everywhere (no constant \
+             profile): {:.0} ms vs {:.1} ms, {:.1}× — the walk over the blocks and the two edges \
+             at each of the run's force evaluations, several a sample with RK4's substeps, \
+             against a few nanoseconds for the point law",
             1e3 * t_m,
             1e3 * t_p,
-            if t_m / t_p <= 10.0 { "" } else { "; not met" }
+            if t_m / t_p <= 10.0 { "" } else { "; not met" },
+            1e3 * t_rm,
+            1e3 * t_rp,
+            t_rm / t_rp,
         ),
     );
     // the order-6 fit of the standard discrete track at mid-span (a Floquet integral a
@@ -535,10 +559,10 @@ fn costs_of_issue_27(row: &mut impl FnMut(&str, f64, &str, String)) -> wheelrail
         t_fit,
         "≤ 0.5",
         format!(
-            "{}each frequency's Floquet integral is evaluated once (the fit's data, passivity \
-             grids and report share a memo), but the integral is milliseconds a frequency; a \
-             closed form of the periodic sum (residues of a rational function of e^{{iθ}}) is \
-             the open work",
+            "{}each point receptance is the Floquet integral in closed form (its four poles in \
+             cos θ, microseconds a frequency; the trapezoid rule took milliseconds, up to 2²⁰ \
+             points below 10 Hz) and each frequency is evaluated once (the fit's data, \
+             passivity grids and report share a memo); what is left is the fit itself",
             if t_fit <= 0.5 { "" } else { "not met: " }
         ),
     );
@@ -630,11 +654,15 @@ fn main() -> wheelrail::Result<()> {
                 "≤ 1.05",
                 format!(
                     "{:.0} ns vs {:.0} ns per step ({compiler}; its peak and minimum force are the \
-                     Rust loops' to {:.1e} relative){}",
+                     Rust loops' to {:.1e} relative){}. The hand loop in Rust, the same \
+                     arithmetic in the same order, is {:.2}× the C loop: the gap is between the \
+                     two compilers' code for one loop (both call the C library's sin three times \
+                     a step), not work the library adds",
                     1e9 * t_lib,
                     1e9 * t_c,
                     ((c_peak / lib_peak - 1.0).abs()).max((c_min - hand_min).abs() / lib_peak),
-                    if t_lib / t_c <= 1.05 { "" } else { "; not met on this run" }
+                    if t_lib / t_c <= 1.05 { "" } else { "; not met on this run" },
+                    t_hand / t_c,
                 ),
             );
         }

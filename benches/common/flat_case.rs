@@ -6,7 +6,7 @@
 
 use wheelrail::contact::{Hertz, Mattress, MattressContact};
 use wheelrail::defect::{Passage, WheelFlat};
-use wheelrail::excitation::ProfileAtSpeed;
+use wheelrail::excitation::{ProfileAtSpeed, SampledProfile};
 use wheelrail::integrate::Rk4;
 use wheelrail::presets;
 use wheelrail::solver::{InteractionSolver, RunSettings};
@@ -61,5 +61,32 @@ impl FlatCase {
             excitation,
             settings,
         })
+    }
+
+    /// The same case with a 0.1 µm corrugation of 50 mm wavelength added to the flat's profile
+    /// everywhere, so that the profile is nowhere constant under the patch (the mattress cannot
+    /// take the smooth law anywhere): the point and the mattress solvers' excitation and
+    /// contact.
+    pub fn corrugated(&self) -> wheelrail::Result<(ProfileAtSpeed, MattressContact)> {
+        let p = self.excitation.profile();
+        let samples: Vec<f64> = p
+            .samples()
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let x = p.start_m() + i as f64 * p.spacing_m();
+                r + 1e-7 * (2.0 * std::f64::consts::PI * x / 0.05).sin()
+            })
+            .collect();
+        let excitation = ProfileAtSpeed::new(
+            SampledProfile::new(p.start_m(), p.spacing_m(), samples)?,
+            self.excitation.speed_m_per_s(),
+            self.excitation.position_at_zero_m(),
+        )?;
+        let contact = MattressContact::new(
+            Mattress::matched(&presets::hertz(), LOAD_N)?,
+            excitation.clone(),
+        )?;
+        Ok((excitation, contact))
     }
 }

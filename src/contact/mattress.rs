@@ -617,6 +617,10 @@ pub struct MattressContact {
     min_levels: Vec<Vec<f64>>,
     /// The profile arranged for the force by blocks of cells, when its spacing divides the cell.
     strided: Option<Strided>,
+    /// `run_end[i]`: the first sample after `i` whose value differs from sample `i`'s (the
+    /// samples `i .. run_end[i]` are equal); empty for a profile of more than `u32::MAX`
+    /// samples.
+    run_end: Vec<u32>,
 }
 
 /// Levels of the sparse table of block minima (runs of up to 2⁸ blocks, 4 096 samples).
@@ -636,6 +640,17 @@ impl MattressContact {
         let global_min = block_min.iter().copied().fold(f64::INFINITY, f64::min);
         let global_max = s.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let strided = Strided::new(s, profile.profile().spacing_m(), mattress.cell_m);
+        let mut run_end = Vec::new();
+        if u32::try_from(s.len()).is_ok() {
+            run_end = vec![s.len() as u32; s.len()];
+            for i in (0..s.len().saturating_sub(1)).rev() {
+                if s[i + 1] == s[i] {
+                    run_end[i] = run_end[i + 1];
+                } else {
+                    run_end[i] = (i + 1) as u32;
+                }
+            }
+        }
         let mut min_levels: Vec<Vec<f64>> = Vec::new();
         for k in 1..=MIN_LEVELS {
             let half = 1usize << (k - 1);
@@ -656,6 +671,7 @@ impl MattressContact {
             global_max,
             min_levels,
             strided,
+            run_end,
         })
     }
 
@@ -722,10 +738,36 @@ impl MattressContact {
         self.mattress.evaluate(d, local, |x| p.value_at(xc + x))
     }
 
+    /// The force where the profile is one constant `r₀` over the widest patch the approach
+    /// `d` can have at `t` (every sample from the patch's reach, one cell more, to the other
+    /// end): the smooth law at `d − r₀`, which the cells' exact integrals sum to (a wheel flat
+    /// or a rail joint away from the defect). `None` elsewhere.
+    fn constant_patch_force(&self, d: f64, t: f64) -> Option<f64> {
+        let p = self.profile.profile();
+        let samples = p.samples();
+        if self.run_end.len() != samples.len() {
+            return None;
+        }
+        let xc = self.profile.position_at_zero_m() + self.profile.speed_m_per_s() * t;
+        let wide = self.mattress.semi_length_m(d - self.global_min.min(0.0)) + self.mattress.cell_m;
+        let first = (xc - wide - p.start_m()) / p.spacing_m() - 1.0;
+        let last = (xc + wide - p.start_m()) / p.spacing_m() + 2.0;
+        // within the samples (a NaN fails too); the casts truncate a non-negative value
+        if !(first >= 0.0 && last < samples.len() as f64) {
+            return None;
+        }
+        let (first, last) = (first as usize, last as usize);
+        (self.run_end[first] as usize > last)
+            .then(|| self.mattress.smooth_force(d - samples[first]))
+    }
+
     /// The force of [`MattressContact::state`] by blocks of cells ([`Strided`]), for an
     /// approach with a patch on the profile's own grid; `None` elsewhere (no patch, a patch
     /// coarsened beyond the cell, cell ends past the samples, no arrangement).
     fn fast_force(&self, d: f64, t: f64) -> Option<f64> {
+        if let Some(force) = self.constant_patch_force(d, t) {
+            return Some(force);
+        }
         let g = self.strided.as_ref()?;
         let (xc, local) = self.centre_and_bound(d, t);
         let m = &self.mattress;
@@ -1006,14 +1048,15 @@ mod tests {
 
     /// The force by blocks of cells is the cell-by-cell force (another order of summation):
     /// rough profiles, a flat's dip, approaches from first touch to far beyond the load, patch
-    /// positions over the whole profile, spacings dividing the cell 1, 2, 5 and 10 times.
+    /// positions over the whole profile, spacings dividing the cell 1, 2, 5 and 10 times; where
+    /// the dip's profile is constant under the widest patch, the smooth law.
     #[test]
     fn blocks_of_cells_give_the_cell_by_cell_force() {
         use rand::{Rng, SeedableRng};
         let m = Mattress::matched(&presets::hertz(), 100e3).unwrap();
         let d0 = (100e3 / m.hertz_constant()).powf(2.0 / 3.0);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
-        let (mut fast, mut worst) = (0, 0.0f64);
+        let (mut fast, mut constant, mut worst) = (0, 0, 0.0f64);
         for per_cell in [1usize, 2, 5, 10] {
             let dx = m.cell_m() / per_cell as f64;
             let n = 4000 * per_cell;
@@ -1047,6 +1090,7 @@ mod tests {
                     let t = rng.random::<f64>() * 0.04;
                     let d = d0 * (rng.random::<f64>() * 3.0 - 0.2) + 2e-3 * f64::from(shape == 1);
                     let slow = c.state(d, t).force_n;
+                    constant += usize::from(c.constant_patch_force(d, t).is_some());
                     if let Some(f) = c.fast_force(d, t) {
                         fast += 1;
                         let err = (f - slow).abs() / slow.abs().max(1.0);
@@ -1057,6 +1101,8 @@ mod tests {
             }
         }
         assert!(fast > 2000, "{fast}");
+        // the dip's profile is 0 away from it: there the smooth law (the cells' sum)
+        assert!(constant > 300, "{constant}");
         assert!(worst < 1e-11, "{worst}");
     }
 
@@ -1091,6 +1137,7 @@ mod tests {
         assert!(fast.strided.is_some());
         let slow = MattressContact {
             strided: None,
+            run_end: Vec::new(),
             ..fast.clone()
         };
         let run = |c: MattressContact| {
