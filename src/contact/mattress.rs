@@ -644,7 +644,8 @@ impl MattressContact {
         if u32::try_from(s.len()).is_ok() {
             run_end = vec![s.len() as u32; s.len()];
             for i in (0..s.len().saturating_sub(1)).rev() {
-                if s[i + 1] == s[i] {
+                // exactly equal (a different zero breaks the run: only a shorter run)
+                if s[i + 1].to_bits() == s[i].to_bits() {
                     run_end[i] = run_end[i + 1];
                 } else {
                     run_end[i] = (i + 1) as u32;
