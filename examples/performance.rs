@@ -79,6 +79,32 @@ fn fastest_pair(reps: usize, mut a: impl FnMut(), mut b: impl FnMut()) -> (f64, 
     })
 }
 
+/// A two-thread speed-up measured from `reps` alternating runs of the serial `a` and the
+/// parallel `b`: `(fastest a, fastest b, note)`, the note stating the fastest times and the
+/// spread of the ratio over the pairs (the machine's variance).
+fn speedup(reps: usize, mut a: impl FnMut(), mut b: impl FnMut()) -> (f64, f64, String) {
+    let time = |f: &mut dyn FnMut()| {
+        let s = Instant::now();
+        f();
+        s.elapsed().as_secs_f64()
+    };
+    a(); // warm up
+    b();
+    let pairs: Vec<(f64, f64)> = (0..reps).map(|_| (time(&mut a), time(&mut b))).collect();
+    let ta = pairs.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let tb = pairs.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let mut ratios: Vec<f64> = pairs.iter().map(|(x, y)| x / y).collect();
+    ratios.sort_by(f64::total_cmp);
+    let note = format!(
+        "{ta:.3} s vs {tb:.3} s, the fastest of {reps} alternating runs each; the ratio of each \
+         pair ranged {:.2}–{:.2} (median {:.2})",
+        ratios[0],
+        ratios[reps - 1],
+        ratios[reps / 2]
+    );
+    (ta, tb, note)
+}
+
 /// The fastest wall time of `reps` calls, s.
 fn fastest(reps: usize, f: impl FnMut()) -> f64 {
     fastest_pair(reps, f, || {}).0
@@ -933,8 +959,8 @@ fn main() -> wheelrail::Result<()> {
         serial == parallel,
         "the study differs between 1 and 2 threads"
     );
-    let (t1, t2) = fastest_pair(
-        9,
+    let (t1, t2, spread) = speedup(
+        15,
         || {
             let _ = one.install(|| study.sweep(&cases));
         },
@@ -945,8 +971,15 @@ fn main() -> wheelrail::Result<()> {
     row(
         "Fig. 4 study (28 cases, 0.25 s each): 1 thread / 2 threads",
         t1 / t2,
-        "≥ 1.8",
-        format!("{:.2} s vs {:.2} s; results bit-identical", t1, t2),
+        "≥ 1.85",
+        format!(
+            "{spread}; results bit-identical{}",
+            if t1 / t2 >= 1.85 {
+                ""
+            } else {
+                "; not met on this run"
+            }
+        ),
     );
 
     let scenario = r#"{
@@ -965,8 +998,8 @@ fn main() -> wheelrail::Result<()> {
     let s1 = one.install(|| sweep.run_observed(&all, &Quiet))?;
     let s2 = two.install(|| sweep.run_observed(&all, &Quiet))?;
     assert!(s1 == s2, "the flat sweep differs between 1 and 2 threads");
-    let (t1, t2) = fastest_pair(
-        9,
+    let (t1, t2, spread) = speedup(
+        15,
         || {
             let _ = one.install(|| sweep.run_observed(&all, &Quiet));
         },
@@ -977,8 +1010,15 @@ fn main() -> wheelrail::Result<()> {
     row(
         "Fig. 9 flat speed sweep (12 speeds): 1 thread / 2 threads",
         t1 / t2,
-        "≥ 1.8",
-        format!("{:.2} s vs {:.2} s; results bit-identical", t1, t2),
+        "≥ 1.85",
+        format!(
+            "{spread}; results bit-identical{}",
+            if t1 / t2 >= 1.85 {
+                ""
+            } else {
+                "; not met on this run"
+            }
+        ),
     );
 
     costs_of_issue_27(&mut row)?;
