@@ -476,6 +476,50 @@ fn figure_examples(root: &std::path::Path) -> Vec<(String, f64, f64, String)> {
 
 /// The rows of the work where users wait: the full recorder against the peak recorder, the
 /// mattress contact against the point contact, a discrete track's fit.
+/// The wheel set's loop per contact: 2 and 4 wheels on the standard moving-load rail against
+/// one wheel on it, in time per wheel (the rail's modes are shared by the wheels).
+fn wheel_set_per_contact(row: &mut impl FnMut(&str, f64, &str, String)) -> wheelrail::Result<()> {
+    use wheelrail::excitation::Excitation;
+    use wheelrail::solver::WheelSetSolver;
+    let rail = wheelrail::track::MovingLoadRail::builder().build()?;
+    let st = settings(20_480.0, 0.05, 0.0, 100e3);
+    let sine = Sinusoid::new(1e-6, 800.0)?;
+    let time = |offsets: Vec<f64>| -> wheelrail::Result<f64> {
+        let n = offsets.len();
+        let set = WheelSetSolver::new(
+            RigidWheel::default(),
+            rail.clone(),
+            presets::hertz(),
+            Rk4::default(),
+            offsets,
+        )?;
+        let exc: Vec<&dyn Excitation> = (0..n).map(|_| &sine as &dyn Excitation).collect();
+        Ok(fastest(3, || {
+            std::hint::black_box(set.run(&exc, &st)).ok();
+        }) / n as f64)
+    };
+    let one = time(vec![0.0])?;
+    let two = time(vec![0.0, -2.5])?;
+    let four = time(vec![0.0, -2.5, -6.0, -8.5])?;
+    row(
+        "wheel set on the moving-load rail, time per wheel: 2 wheels / 1 wheel",
+        two / one,
+        "≤ 1.2",
+        format!(
+            "{:.1} ms vs {:.1} ms per wheel for 0.05 s at 20.48 kHz (4 wheels: {:.1} ms per \
+             wheel, {:.2}×); rigid wheels on the default rail, its modes shared by every \
+             wheel, so a wheel more costs its contact (the rail's mode shapes at its position, \
+             its force) and not a run. The lateral contact's loop is not timed against the \
+             vertical one: it carries three rational tracks and the creep force, other work",
+            1e3 * two,
+            1e3 * one,
+            1e3 * four,
+            four / one
+        ),
+    );
+    Ok(())
+}
+
 fn costs_of_issue_27(row: &mut impl FnMut(&str, f64, &str, String)) -> wheelrail::Result<()> {
     // every channel of every sample kept, against the peaks only: the same 1 s run
     let solver = InteractionSolver::new(
@@ -573,6 +617,7 @@ fn costs_of_issue_27(row: &mut impl FnMut(&str, f64, &str, String)) -> wheelrail
             t_rm / t_rp,
         ),
     );
+    wheel_set_per_contact(row)?;
     // the order-6 fit of the standard discrete track at mid-span (a Floquet integral a
     // frequency)
     let at = wheelrail::track::DiscreteTrack::standard().at(0.3)?;
