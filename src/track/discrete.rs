@@ -51,9 +51,13 @@ const MAX_DIRECT_HALF: usize = 512;
 /// rational function of `cos θ` and the integral is evaluated in closed form from its four
 /// poles: the free rail's two waves, whose contributions cancel the direct term, and the two
 /// Floquet waves of the supported rail, `1 + k_s Ĝ_0 = 0` (see `floquet_closed_form` in the
-/// source), a few microseconds a frequency. Elsewhere, and where that form is ill-conditioned
-/// (its terms more than 10⁴ times the result: a double Floquet root, or a transfer receptance
-/// decayed to their rounding), the integral is evaluated numerically:
+/// source), a few microseconds a frequency. Its rounding error is estimated by evaluating it
+/// twice more with every operation's rounding perturbed (Monte Carlo arithmetic); the form is
+/// used where ten times that estimate is below 1e-9 of the value, or where the estimate is
+/// below the numerical methods' own floor (1e-13 of the free rail's receptance), and not
+/// where its terms exceed the value 10⁵-fold. Elsewhere — closely spaced supports (`|k d|`
+/// small, where the two waves' terms cancel inside the form), transfer receptances decayed to
+/// their terms' rounding, between bays — the integral is evaluated numerically:
 /// the integrand is smooth and 2π-periodic, so the trapezoid rule converges exponentially; the
 /// number of points is doubled until two estimates agree to 1e-10 of the receptance plus
 /// 1e-13 of the integrand's size (at most 2²⁰ points). At low frequency the free rail's
@@ -66,12 +70,18 @@ const MAX_DIRECT_HALF: usize = 512;
 /// almost no stiffness or damping at very low frequency) the fallible methods return an error;
 /// each call is bounded (about a second at worst).
 ///
-/// Accuracy: point receptances by the closed form to relative 1e-11 above 0.5 Hz and 5e-10 at
-/// 0.1 Hz (measured against the trapezoid sum in extended precision, for the standard track:
-/// `tests/oracles/floquet_extended.py`; the double-precision trapezoid's own error there is
-/// 9e-9); by the trapezoid rule 1e-10 above 1 Hz. A transfer receptance between bays is
-/// accurate to about 1e-13 of the point receptance in absolute terms, so far from the load,
-/// where it has decayed below that, its value is rounding noise.
+/// Accuracy, relative, of point receptances over a support, measured against a trapezoid sum
+/// of the same receptance in a form without the free rail's cancellation
+/// (`cargo test --release --lib accuracy_table -- --ignored --nocapture`): the standard track
+/// 2e-12 at 1 Hz, 1e-11 at 0.5 Hz, 3e-10 at 0.1 Hz (the double-precision trapezoid of the
+/// method above: 9e-9 there, against an extended-precision sum,
+/// `tests/oracles/floquet_extended.py`); in general about 1e-9 or 1e-13 of the free rail's
+/// receptance, whichever is larger. That floor matters where the supports are stiff for the
+/// rail at low frequency (`|G_free(0)| ≫ |α|`), where every method here loses digits: with
+/// 1e10 N/m supports 0.6 m apart 2e-7 at 0.1 Hz, with 1e12 N/m up to 4e-6 below 1 Hz. A
+/// transfer receptance between bays is accurate to about 1e-13 of the point receptance in
+/// absolute terms, so far from the load, where it has decayed below that, its value is
+/// rounding noise.
 ///
 /// Frequencies: the free rail has no Green's function at 0 Hz, and below 0.1 Hz the value at
 /// 0.1 Hz is returned (the receptance is flat there to about `(0.1 Hz / f₁)²`, parts in 10⁴ for
@@ -136,6 +146,144 @@ impl FreeRail {
 struct Offset {
     a: [Complex64; 2],
     b: [Complex64; 2],
+}
+
+/// The closed form is used where ten times its estimated rounding error ([`Noisy`]; the
+/// estimate was up to 7 times below the error measured against the trapezoid rule) is below
+/// this, relative.
+const CLOSED_FORM_TOLERANCE: f64 = 1e-9;
+/// The factor on the closed form's error estimate.
+const CLOSED_FORM_SAFETY: f64 = 10.0;
+/// The closed form is used where its terms are at most this many times its value (their sum's
+/// rounding then below 1e-10 of it).
+const CLOSED_FORM_MAX_TERMS: f64 = 1e5;
+/// Where neither numerical method converges, the closed form is used if its estimated rounding
+/// error is below this, relative.
+const CLOSED_FORM_FALLBACK: f64 = 1e-6;
+
+/// A complex value in an arithmetic whose every operation may perturb its result by a
+/// pseudo-random relative amount of up to one unit roundoff (Monte Carlo arithmetic, the
+/// CESTAC method: J. Vignes, *Math. Comput. Simul.* 35 (1993) 233–261): the spread of a few
+/// evaluations so perturbed estimates the rounding error of the plain one, cancellations
+/// inside the formula included, where a worst-case running bound overestimates it by orders of
+/// magnitude. `s` is the perturbation's seed, mixed through every operation (0: the plain
+/// arithmetic, no perturbation).
+#[derive(Debug, Clone, Copy)]
+struct Noisy {
+    v: Complex64,
+    s: u64,
+}
+
+impl Noisy {
+    /// A value of evaluation `run` (0: plain), the `n`-th input.
+    fn input(v: Complex64, run: u64, n: u64) -> Self {
+        let s = if run == 0 {
+            0
+        } else {
+            mix(run.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ n) | 1
+        };
+        Self { v, s }.rounded()
+    }
+    /// `v` perturbed by the seed's relative amount in each part.
+    fn rounded(self) -> Self {
+        if self.s == 0 {
+            return self;
+        }
+        let s = mix(self.s) | 1;
+        let unit = |bits: u64| (bits >> 11) as f64 / (1u64 << 52) as f64 - 1.0;
+        let (a, b) = (unit(s), unit(mix(s ^ 0x5851_f42d_4c95_7f2d)));
+        Self {
+            v: Complex64::new(
+                self.v.re * (1.0 + a * f64::EPSILON),
+                self.v.im * (1.0 + b * f64::EPSILON),
+            ),
+            s,
+        }
+    }
+    fn of(v: Complex64, a: u64, b: u64, op: u64) -> Self {
+        let s = if a == 0 && b == 0 {
+            0
+        } else {
+            mix(a ^ b.rotate_left(23) ^ op) | 1
+        };
+        Self { v, s }.rounded()
+    }
+    fn sin(self) -> Self {
+        Self::of(self.v.sin(), self.s, 0, 1)
+    }
+    fn cos(self) -> Self {
+        Self::of(self.v.cos(), self.s, 0, 2)
+    }
+    fn sqrt(self) -> Self {
+        Self::of(self.v.sqrt(), self.s, 0, 3)
+    }
+}
+
+/// A 64-bit mixer (splitmix64's finaliser).
+fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+impl std::ops::Add for Noisy {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Self::of(self.v + o.v, self.s, o.s, 4)
+    }
+}
+
+impl std::ops::Sub for Noisy {
+    type Output = Self;
+    fn sub(self, o: Self) -> Self {
+        Self::of(self.v - o.v, self.s, o.s, 5)
+    }
+}
+
+impl std::ops::Mul for Noisy {
+    type Output = Self;
+    fn mul(self, o: Self) -> Self {
+        Self::of(self.v * o.v, self.s, o.s, 6)
+    }
+}
+
+/// Scaling by a real (a position, 4, ½).
+impl std::ops::Mul<f64> for Noisy {
+    type Output = Self;
+    fn mul(self, x: f64) -> Self {
+        Self::of(self.v * x, self.s, 0, 7)
+    }
+}
+
+impl std::ops::Div for Noisy {
+    type Output = Self;
+    fn div(self, o: Self) -> Self {
+        Self::of(self.v / o.v, self.s, o.s, 8)
+    }
+}
+
+/// The closed form of the Floquet integral: its value, the estimate of its rounding error
+/// (m/N) and the sum of its terms' magnitudes (m/N).
+#[derive(Debug, Clone, Copy)]
+struct ClosedForm {
+    value: Complex64,
+    spread: f64,
+    size: f64,
+}
+
+impl ClosedForm {
+    /// Whether it is used: its terms within 10⁵ of the result (a transfer receptance decayed
+    /// below its terms' rounding is not, nor the two residues of a double Floquet root; the
+    /// spread underestimated such a cancellation 27-fold), and either ten times its estimated
+    /// error within the tolerance, or its estimated error within the floor of the numerical
+    /// methods (1e-13 of the free rail's receptance, their convergence tests' own: estimated no
+    /// worse than they, where at low frequency every method loses digits).
+    fn accepted(&self, g: &FreeRail) -> bool {
+        let n = self.value.norm();
+        self.size <= CLOSED_FORM_MAX_TERMS * n
+            && (CLOSED_FORM_SAFETY * self.spread <= CLOSED_FORM_TOLERANCE * n
+                || self.spread <= 1e-13 * g.at(0.0).norm())
+    }
 }
 
 /// The position of `x` in its bay: `(bay index, offset in [0, d))`.
@@ -304,10 +452,13 @@ impl DiscreteTrack {
         // feature; the trapezoid rule needs about 30 / that many points
         let narrowest = g.k.iter().map(|k| k.im.abs()).fold(f64::INFINITY, f64::min) * d;
         let xr = m as f64 * d + ur;
-        if m == 0 {
-            if let Some(a) = self.floquet_closed_form(&g, ks, uf, ur) {
-                return Ok((a, true));
-            }
+        // within a bay the closed form, where its estimated rounding error is within the
+        // tolerance or the numerical methods' own floor (1e-13 of the free rail's receptance)
+        let closed = (m == 0)
+            .then(|| self.floquet_closed_form(&g, ks, uf, ur))
+            .flatten();
+        if let Some(cf) = closed.filter(|cf| cf.accepted(&g)) {
+            return Ok((cf.value, true));
         }
         if 30.0 / narrowest > (MAX_POINTS / 4) as f64 {
             if let Ok(a) = self.direct(&g, ks, uf, xr) {
@@ -318,15 +469,23 @@ impl DiscreteTrack {
         if converged {
             return Ok((estimate, true));
         }
-        match self.direct(&g, ks, uf, xr) {
-            Ok(a) => Ok((a, true)),
-            Err(_) => Ok((estimate, false)),
+        match (self.direct(&g, ks, uf, xr), closed) {
+            (Ok(a), _) => Ok((a, true)),
+            // neither numerical method converges (closely spaced supports, waves that hardly
+            // decay): the closed form where its estimated error is below the fallback's bound
+            (Err(_), Some(cf))
+                if cf.size <= CLOSED_FORM_MAX_TERMS * cf.value.norm()
+                    && CLOSED_FORM_SAFETY * cf.spread <= CLOSED_FORM_FALLBACK * cf.value.norm() =>
+            {
+                Ok((cf.value, true))
+            }
+            (Err(_), _) => Ok((estimate, false)),
         }
     }
 
     /// The Floquet integral for a load and a response in the same bay (offsets `uf`, `ur`) in
-    /// closed form, `None` where the form is ill-conditioned or overflows (the caller then
-    /// integrates numerically).
+    /// closed form, with an estimate of its rounding error (m/N; the spread of two evaluations
+    /// whose every operation's rounding is perturbed, [`Noisy`]); `None` where it overflows.
     ///
     /// With `t = cos θ` the lattice sums are rational in `t`: for wave `j`, with
     /// `c_j = cos k_j d`, `Ĝ_u(±θ) = Σ_j (P_j z^{±1} + Q_j)/(t − c_j)`,
@@ -345,64 +504,94 @@ impl DiscreteTrack {
     /// N(t) = Σ_{jj′} (P_j^F P_j′^R + Q_j^F Q_j′^R + t (P_j^F Q_j′^R + Q_j^F P_j′^R)) / ((t − c_j)(t − c_j′))
     /// ```
     ///
-    /// Refused (`None`) when the terms are more than 10⁴ times the result (a double Floquet
-    /// root, where the two residues cancel) or anything is not finite.
+    /// The form loses digits where `|k_j d|` is small — the two waves' terms then nearly cancel
+    /// in `β₀ + β₁` and in `N`, and `τ` and the `c_j` crowd near 1 — that is at low frequency
+    /// with stiff supports and at any frequency with closely spaced ones, and near a double
+    /// Floquet root; the error estimate sees each of these (a worst-case running bound
+    /// overestimated it by 10⁴–10⁶ on the standard track at 0.1 Hz).
     fn floquet_closed_form(
         &self,
         g: &FreeRail,
         ks: Complex64,
         uf: f64,
         ur: f64,
-    ) -> Option<Complex64> {
+    ) -> Option<ClosedForm> {
+        let (value, size) = self.floquet_closed_form_in(g, ks, uf, ur, 0);
+        // the rounding error: the spread of two evaluations with perturbed rounding
+        let spread = (1..=2)
+            .map(|run| (self.floquet_closed_form_in(g, ks, uf, ur, run).0 - value).norm())
+            .fold(0.0, f64::max);
+        let finite = value.re.is_finite() && value.im.is_finite() && spread.is_finite();
+        finite.then_some(ClosedForm {
+            value,
+            spread,
+            size,
+        })
+    }
+
+    /// The closed form of [`DiscreteTrack::floquet_closed_form`] in the arithmetic of
+    /// evaluation `run` (0: plain; others perturb each operation's rounding, [`Noisy`]).
+    // the two waves indexed alike in several arrays read like the formula
+    #[allow(clippy::needless_range_loop)]
+    fn floquet_closed_form_in(
+        &self,
+        g: &FreeRail,
+        ks: Complex64,
+        uf: f64,
+        ur: f64,
+        run: u64,
+    ) -> (Complex64, f64) {
         let d = self.spacing_m();
-        let i = Complex64::i();
-        let (mut c, mut beta) = ([Complex64::new(0.0, 0.0); 2], [Complex64::new(0.0, 0.0); 2]);
+        let zero = Noisy::input(Complex64::new(0.0, 0.0), 0, 0);
+        let minus_i = Noisy::input(-Complex64::i(), 0, 0);
+        let (mut c, mut beta) = ([zero; 2], [zero; 2]);
         let (mut pf, mut qf, mut pr, mut qr) = (c, c, c, c);
-        let mut direct = Complex64::new(0.0, 0.0);
+        let mut direct = zero;
         for j in 0..2 {
-            let (a, k) = (g.a[j], g.k[j]);
+            let a = Noisy::input(g.a[j], run, 2 * j as u64);
+            let k = Noisy::input(g.k[j], run, 2 * j as u64 + 1);
+            let ia = minus_i * a;
             c[j] = (k * d).cos();
-            beta[j] = -i * a * (k * d).sin();
-            pf[j] = -i * a * (k * uf).sin();
-            qf[j] = -i * a * (k * (d - uf)).sin();
-            pr[j] = -i * a * (k * ur).sin();
-            qr[j] = -i * a * (k * (d - ur)).sin();
-            direct += -i * a * (k * (ur - uf).abs()).sin();
+            beta[j] = ia * (k * d).sin();
+            pf[j] = ia * (k * uf).sin();
+            qf[j] = ia * (k * (d - uf)).sin();
+            pr[j] = ia * (k * ur).sin();
+            qr[j] = ia * (k * (d - ur)).sin();
+            direct = direct + ia * (k * (ur - uf).abs()).sin();
         }
         // (t − c₀)(t − c₁) + k_s β₀ (t − c₁) + k_s β₁ (t − c₀) = t² − b t + p
+        let ks = Noisy::input(ks, run, 4);
         let (s0, s1) = (ks * beta[0], ks * beta[1]);
         let b = c[0] + c[1] - s0 - s1;
         let p = c[0] * c[1] - s0 * c[1] - s1 * c[0];
-        let disc = (b * b - 4.0 * p).sqrt();
-        let big = if (b.conj() * disc).re >= 0.0 {
-            0.5 * (b + disc)
+        let disc = (b * b - p * 4.0).sqrt();
+        let big = if (b.v.conj() * disc.v).re >= 0.0 {
+            (b + disc) * 0.5
         } else {
-            0.5 * (b - disc)
+            (b - disc) * 0.5
         };
         let roots = [big, p / big];
-        let numerator = |t: Complex64| {
-            let mut n = Complex64::new(0.0, 0.0);
+        let numerator = |t: Noisy| {
+            let mut n = zero;
             for j in 0..2 {
                 for l in 0..2 {
                     let top = pf[j] * pr[l] + qf[j] * qr[l] + t * (pf[j] * qr[l] + qf[j] * pr[l]);
-                    n += top / ((t - c[j]) * (t - c[l]));
+                    n = n + top / ((t - c[j]) * (t - c[l]));
                 }
             }
             n
         };
-        let slope = |t: Complex64| {
-            -(beta[0] / ((t - c[0]) * (t - c[0])) + beta[1] / ((t - c[1]) * (t - c[1])))
+        let slope = |t: Noisy| {
+            zero - (beta[0] / ((t - c[0]) * (t - c[0])) + beta[1] / ((t - c[1]) * (t - c[1])))
         };
-        let one = Complex64::new(1.0, 0.0);
-        let mut value = direct;
-        let mut size = direct.norm();
+        let one = Noisy::input(Complex64::new(1.0, 0.0), 0, 0);
+        let (mut value, mut size) = (direct, direct.v.norm());
         for tau in roots {
             let term = numerator(tau) / (slope(tau) * (tau - one).sqrt() * (tau + one).sqrt());
-            value += term;
-            size += term.norm();
+            value = value + term;
+            size += term.v.norm();
         }
-        let finite = value.re.is_finite() && value.im.is_finite() && size.is_finite();
-        (finite && size <= 1e4 * value.norm()).then_some(value)
+        (value.v, size)
     }
 
     /// The Floquet integral for a load at offset `uf` and the response at offset `ur` in the
@@ -953,14 +1142,14 @@ mod tests {
 
     /// The closed form of the Floquet integral against the trapezoid rule from 1 Hz to
     /// 100 kHz, both beam theories, three foundations, point and within-bay transfer
-    /// receptances: within 3e-10 (the trapezoid's own rounding error is up to 1.6e-11 at 2 Hz
-    /// and 3e-10 at 0.5 Hz, measured against the same sum in extended precision by
-    /// `tests/oracles/floquet_extended.py`; below 1 Hz it reaches 9e-9, so the comparison starts
-    /// at 1 Hz). Point receptances are never refused; transfer receptances are where they
-    /// have decayed to the rounding of the terms (far from the load at high frequency).
+    /// receptances: where its error estimate accepts it, within 3e-10 (the trapezoid's own
+    /// rounding error is up to 1.6e-11 at 2 Hz and 3e-10 at 0.5 Hz, measured against the same
+    /// sum in extended precision by `tests/oracles/floquet_extended.py`; below 1 Hz it reaches
+    /// 9e-9, so the comparison starts at 1 Hz); everywhere, the difference is within ten times
+    /// the estimate and the trapezoid's error. Point receptances are always accepted.
     #[test]
     fn closed_form_is_the_floquet_integral() {
-        let mut transfers_refused = 0;
+        let mut refused = 0;
         for beam in [BeamTheory::Timoshenko, BeamTheory::EulerBernoulli] {
             for f0 in [
                 Foundation::standard_ballasted(),
@@ -974,24 +1163,124 @@ mod tests {
                     let g = t.free_rail(w);
                     let ks = t.foundation.support_stiffness(w);
                     for (uf, ur) in [(0.0, 0.0), (0.3, 0.3), (0.1, 0.1), (0.1, 0.45), (0.5, 0.05)] {
-                        let Some(c) = t.floquet_closed_form(&g, ks, uf, ur) else {
-                            assert!(uf != ur, "{beam:?} {w} rad/s at {uf} m refused");
-                            transfers_refused += 1;
-                            continue;
-                        };
+                        let cf = t.floquet_closed_form(&g, ks, uf, ur).unwrap();
+                        let (c, spread) = (cf.value, cf.spread);
                         let (fl, converged, _) = t.floquet(&g, ks, d, uf, ur, 0, MAX_POINTS);
                         assert!(converged);
-                        let err = (c - fl).norm() / fl.norm();
+                        let err = (c - fl).norm();
+                        let what = format!("{beam:?} {} Hz {uf}→{ur}: {c} vs {fl}", w / (2.0 * PI));
                         assert!(
-                            err < 3e-10,
-                            "{beam:?} {} Hz {uf}→{ur}: {c} vs {fl} ({err:e})",
-                            w / (2.0 * PI)
+                            cf.size > CLOSED_FORM_MAX_TERMS * c.norm()
+                                || err <= 10.0 * spread + 3e-10 * fl.norm(),
+                            "{what} ({err:e}, estimate {spread:e})"
                         );
+                        if cf.accepted(&g) {
+                            assert!(err < (CLOSED_FORM_TOLERANCE + 3e-10) * fl.norm(), "{what}");
+                        } else {
+                            assert!(uf != ur, "{what}: a point receptance refused");
+                            refused += 1;
+                        }
                     }
                 }
             }
         }
-        assert!(transfers_refused < 100, "{transfers_refused} refused");
+        assert!(refused < 100, "{refused} refused");
+    }
+
+    /// Closely spaced supports (1 cm, Euler–Bernoulli, 100 Hz: `|k d|` ≈ 0.03): the two waves'
+    /// terms cancel inside the closed form, which is then 9.5e-9 from the value (an outside
+    /// review's finding: the receptance jumped at the bay's end, where the closed form gave
+    /// way to the numerical integral); its error estimate sees it, and the receptance is the
+    /// trapezoid's.
+    #[test]
+    fn the_closed_form_is_refused_where_it_loses_digits() {
+        let f0 = Foundation::new(FoundationSpec::OneLayer {
+            pad: SupportLayer::hysteretic(1e6, 0.1).unwrap(),
+            spacing_m: 1e-2,
+        })
+        .unwrap();
+        let t = DiscreteTrack::new(Rail::uic60(), f0, BeamTheory::EulerBernoulli).unwrap();
+        let w = hz(100.0);
+        let (g, ks) = (t.free_rail(w), t.foundation.support_stiffness(w));
+        let cf = t.floquet_closed_form(&g, ks, 0.0, 0.0).unwrap();
+        let (c, spread) = (cf.value, cf.spread);
+        let (trapezoid, converged, _) = t.floquet(&g, ks, 1e-2, 0.0, 0.0, 0, MAX_POINTS);
+        assert!(converged);
+        let err = (c - trapezoid).norm() / trapezoid.norm();
+        assert!(err > 1e-9 && !cf.accepted(&g), "{err:e} {spread:e}");
+        assert!(
+            err < CLOSED_FORM_SAFETY * spread / c.norm(),
+            "{err:e} {spread:e}"
+        );
+        assert_eq!(t.receptance_at(w, 0.0).unwrap(), trapezoid);
+        // the point receptance of the next support, by periodicity, and the transfer receptance
+        // from one support to the next (the trapezoid both) are continuous at the bay's end
+        let end = t.transfer_receptance(w, 0.0, 1e-2 * (1.0 - 1e-12)).unwrap();
+        let next = t.transfer_receptance(w, 0.0, 1e-2).unwrap();
+        assert!((end - next).norm() < 1e-10 * next.norm(), "{end} vs {next}");
+    }
+
+    /// The accuracy table of the type's documentation: `receptance_at` over a support against
+    /// the trapezoid rule on `(1/2π) ∫ Ĝ₀/(1 + k_s Ĝ₀) dθ`, the same receptance in a form
+    /// without the free rail's cancellation (points doubled until the sums agree to 1e-14),
+    /// for the standard track and for stiff one-layer supports at 0.6 m:
+    /// `cargo test --release --lib accuracy_table -- --ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn accuracy_table() {
+        let stiff = |k: f64| {
+            Foundation::new(FoundationSpec::OneLayer {
+                pad: SupportLayer::hysteretic(k, 0.1).unwrap(),
+                spacing_m: 0.6,
+            })
+            .unwrap()
+        };
+        let i = Complex64::i();
+        for beam in [BeamTheory::Timoshenko, BeamTheory::EulerBernoulli] {
+            for (name, f0) in [
+                ("standard", Foundation::standard_ballasted()),
+                ("1e10 N/m", stiff(1e10)),
+                ("1e12 N/m", stiff(1e12)),
+            ] {
+                let t = DiscreteTrack::new(Rail::uic60(), f0, beam).unwrap();
+                let d = t.spacing_m();
+                let mut line = format!("{beam:?} {name}:");
+                for f in [0.1, 0.2, 0.5, 1.0, 2.0, 10.0, 100.0, 1000.0] {
+                    let w = hz(f);
+                    let (g, ks) = (t.free_rail(w), t.foundation.support_stiffness(w));
+                    let e = [(-i * g.k[0] * d).exp(), (-i * g.k[1] * d).exp()];
+                    let h = |theta: f64| {
+                        let (z, zc) = (Complex64::cis(theta), Complex64::cis(-theta));
+                        let g0: Complex64 = (0..2)
+                            .map(|j| {
+                                g.a[j] * (z * e[j] / (1.0 - z * e[j]) + 1.0 / (1.0 - zc * e[j]))
+                            })
+                            .sum();
+                        g0 / (1.0 + ks * g0)
+                    };
+                    let mut n = 1024usize;
+                    let mut sum: Complex64 =
+                        (0..n).map(|j| h(2.0 * PI * j as f64 / n as f64)).sum();
+                    let mut last = sum / n as f64;
+                    while n < 1 << 23 {
+                        let mid: Complex64 = (0..n)
+                            .map(|j| h(2.0 * PI * (j as f64 + 0.5) / n as f64))
+                            .sum();
+                        sum += mid;
+                        n *= 2;
+                        let next = sum / n as f64;
+                        let done = (next - last).norm() <= 1e-14 * next.norm();
+                        last = next;
+                        if done {
+                            break;
+                        }
+                    }
+                    let a = t.receptance_at(w, 0.0).unwrap();
+                    line += &format!("  {f} Hz {:.0e}", (a - last).norm() / last.norm());
+                }
+                println!("{line}");
+            }
+        }
     }
 
     /// The inputs and results of the closed form and of the trapezoid rule at a few
@@ -1008,7 +1297,7 @@ mod tests {
                 let g = t.free_rail(w);
                 let ks = t.foundation.support_stiffness(w);
                 for u in [0.0, 0.3] {
-                    let c = t.floquet_closed_form(&g, ks, u, u).unwrap();
+                    let c = t.floquet_closed_form(&g, ks, u, u).unwrap().value;
                     let (fl, _, _) = t.floquet(&g, ks, t.spacing_m(), u, u, 0, MAX_POINTS);
                     let v = [g.a[0], g.a[1], g.k[0], g.k[1], ks, c, fl];
                     let v: Vec<String> =
