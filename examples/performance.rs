@@ -65,42 +65,49 @@ impl<W: WheelModel> WheelModel for UserWheel<W> {
     }
 }
 
-/// The fastest wall time of `reps` calls of `a` and of `b`, taken alternately, s.
-fn fastest_pair(reps: usize, mut a: impl FnMut(), mut b: impl FnMut()) -> (f64, f64) {
+/// The wall times of `reps` calls of `a` and of `b`, taken alternately after one call of each
+/// to warm up, s.
+fn alternating(reps: usize, mut a: impl FnMut(), mut b: impl FnMut()) -> Vec<(f64, f64)> {
     let time = |f: &mut dyn FnMut()| {
         let s = Instant::now();
         f();
         s.elapsed().as_secs_f64()
     };
-    a(); // warm up
+    a();
     b();
-    (0..reps).fold((f64::INFINITY, f64::INFINITY), |(ta, tb), _| {
-        (ta.min(time(&mut a)), tb.min(time(&mut b)))
-    })
+    (0..reps).map(|_| (time(&mut a), time(&mut b))).collect()
+}
+
+/// The fastest wall time of `reps` calls of `a` and of `b`, taken alternately, s.
+fn fastest_pair(reps: usize, a: impl FnMut(), b: impl FnMut()) -> (f64, f64) {
+    alternating(reps, a, b)
+        .into_iter()
+        .fold((f64::INFINITY, f64::INFINITY), |(ta, tb), (x, y)| {
+            (ta.min(x), tb.min(y))
+        })
 }
 
 /// A two-thread speed-up measured from `reps` alternating runs of the serial `a` and the
-/// parallel `b`: `(fastest a, fastest b, note)`, the note stating the fastest times and the
-/// spread of the ratio over the pairs (the machine's variance).
-fn speedup(reps: usize, mut a: impl FnMut(), mut b: impl FnMut()) -> (f64, f64, String) {
-    let time = |f: &mut dyn FnMut()| {
-        let s = Instant::now();
-        f();
-        s.elapsed().as_secs_f64()
-    };
-    a(); // warm up
-    b();
-    let pairs: Vec<(f64, f64)> = (0..reps).map(|_| (time(&mut a), time(&mut b))).collect();
+/// parallel `b` (whose results the caller has found equal): `(fastest a, fastest b, note)`,
+/// the note stating the fastest times, the spread of the ratio over the pairs (the machine's
+/// variance) and whether the target of 1.85 is met.
+fn speedup(reps: usize, a: impl FnMut(), b: impl FnMut()) -> (f64, f64, String) {
+    let pairs = alternating(reps, a, b);
     let ta = pairs.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
     let tb = pairs.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
     let mut ratios: Vec<f64> = pairs.iter().map(|(x, y)| x / y).collect();
     ratios.sort_by(f64::total_cmp);
     let note = format!(
         "{ta:.3} s vs {tb:.3} s, the fastest of {reps} alternating runs each; the ratio of each \
-         pair ranged {:.2}–{:.2} (median {:.2})",
+         pair ranged {:.2}–{:.2} (median {:.2}); results bit-identical{}",
         ratios[0],
         ratios[reps - 1],
-        ratios[reps / 2]
+        ratios[reps / 2],
+        if ta / tb >= 1.85 {
+            ""
+        } else {
+            "; not met on this run"
+        }
     );
     (ta, tb, note)
 }
@@ -1017,14 +1024,7 @@ fn main() -> wheelrail::Result<()> {
         "Fig. 4 study (28 cases, 0.25 s each): 1 thread / 2 threads",
         t1 / t2,
         "≥ 1.85",
-        format!(
-            "{spread}; results bit-identical{}",
-            if t1 / t2 >= 1.85 {
-                ""
-            } else {
-                "; not met on this run"
-            }
-        ),
+        spread,
     );
 
     let scenario = r#"{
@@ -1056,14 +1056,7 @@ fn main() -> wheelrail::Result<()> {
         "Fig. 9 flat speed sweep (12 speeds): 1 thread / 2 threads",
         t1 / t2,
         "≥ 1.85",
-        format!(
-            "{spread}; results bit-identical{}",
-            if t1 / t2 >= 1.85 {
-                ""
-            } else {
-                "; not met on this run"
-            }
-        ),
+        spread,
     );
 
     costs_of_issue_27(&mut row)?;
