@@ -1026,6 +1026,28 @@ fn main() -> wheelrail::Result<()> {
         "≥ 1.85",
         spread,
     );
+    // the same study with 32 seeds per point, on 2 threads
+    let seeded = StudyConfig::builder()
+        .duration_s(0.25)
+        .settle_s(0.1)
+        .seeds(32)
+        .build()?;
+    let study32 = RoughnessStudy::new(&wheel, &track, presets::hertz(), Rk4::default(), seeded);
+    let t32 = fastest(2, || {
+        let _ = two.install(|| study32.sweep(&cases));
+    });
+    row(
+        "Fig. 4 study on 2 threads: 32 seeds per point / 1 seed",
+        t32 / t2,
+        "≤ 8",
+        format!(
+            "{t32:.2} s vs {t2:.3} s{}: each seed is a run of its own (its own realisation of \
+             the roughness, stepped sample by sample), so 32 seeds are 32 times the stepping of \
+             one; what the seeds share (the track's fit, the set-up, FFT plans and buffers per \
+             thread: the set-up is under 3 % of a run, rows above) cannot bring that to 8",
+            if t32 / t2 <= 8.0 { "" } else { "; not met" }
+        ),
+    );
 
     let scenario = r#"{
       "wheel": { "mass_spring": { "mass_kg": 600, "stiffness_n_per_m": 1e10, "contact_mass_kg": 3 } },
