@@ -72,14 +72,17 @@ const MAX_DIRECT_HALF: usize = 512;
 ///
 /// Accuracy, relative, of point receptances over a support, measured against a trapezoid sum
 /// of the same receptance in a form without the free rail's cancellation
-/// (`cargo test --release --lib accuracy_table -- --ignored --nocapture`): the standard track
-/// 2e-12 at 1 Hz, 1e-11 at 0.5 Hz, 3e-10 at 0.1 Hz (the double-precision trapezoid of the
-/// method above: 9e-9 there, against an extended-precision sum,
-/// `tests/oracles/floquet_extended.py`); in general about 1e-9 or 1e-13 of the free rail's
-/// receptance, whichever is larger. That floor matters where the supports are stiff for the
-/// rail at low frequency (`|G_free(0)| ≫ |α|`), where every method here loses digits: with
-/// 1e10 N/m supports 0.6 m apart 2e-7 at 0.1 Hz, with 1e12 N/m up to 4e-6 below 1 Hz. A
-/// transfer receptance between bays is accurate to about 1e-13 of the point receptance in
+/// (`cargo test --release --lib accuracy_table -- --ignored --nocapture`; an outside harness
+/// with its own free rail agreed): the standard track 2e-12 at 1 Hz, 1e-11 at 0.5 Hz, 3e-10 at
+/// 0.1 Hz (the double-precision trapezoid of the method above: 9e-9 there, against an
+/// extended-precision sum, `tests/oracles/floquet_extended.py`); in general about 1e-9 or
+/// 1e-13 of the free rail's receptance, whichever is larger, for supports 5 cm apart or more.
+/// That floor matters where the supports are stiff for the rail at low frequency
+/// (`|G_free(0)| ≫ |α|`), where every method here loses digits: 1e10 N/m supports 0.6 m apart
+/// 2e-7 at 0.1 Hz; 1e12 N/m up to 4e-6 at 0.6 m and 2e-5 at 5 cm below 1 Hz. Closely spaced
+/// supports are outside that claim: 1 cm apart (1e6 N/m) the numerical integral is within
+/// 7e-9 (2–10 Hz); 3 mm apart and closer, below 100 Hz, neither method converges (an error).
+/// A transfer receptance between bays is accurate to about 1e-13 of the point receptance in
 /// absolute terms, so far from the load, where it has decayed below that, its value is
 /// rounding noise.
 ///
@@ -1223,15 +1226,16 @@ mod tests {
     /// The accuracy table of the type's documentation: `receptance_at` over a support against
     /// the trapezoid rule on `(1/2π) ∫ Ĝ₀/(1 + k_s Ĝ₀) dθ`, the same receptance in a form
     /// without the free rail's cancellation (points doubled until the sums agree to 1e-14),
-    /// for the standard track and for stiff one-layer supports at 0.6 m:
+    /// for the standard track, stiff one-layer supports 0.6 m and 5 cm apart, and soft ones
+    /// 1 cm and 3 mm apart:
     /// `cargo test --release --lib accuracy_table -- --ignored --nocapture`.
     #[test]
     #[ignore]
     fn accuracy_table() {
-        let stiff = |k: f64| {
+        let pads = |k: f64, spacing_m: f64| {
             Foundation::new(FoundationSpec::OneLayer {
                 pad: SupportLayer::hysteretic(k, 0.1).unwrap(),
-                spacing_m: 0.6,
+                spacing_m,
             })
             .unwrap()
         };
@@ -1239,8 +1243,11 @@ mod tests {
         for beam in [BeamTheory::Timoshenko, BeamTheory::EulerBernoulli] {
             for (name, f0) in [
                 ("standard", Foundation::standard_ballasted()),
-                ("1e10 N/m", stiff(1e10)),
-                ("1e12 N/m", stiff(1e12)),
+                ("1e10 N/m", pads(1e10, 0.6)),
+                ("1e12 N/m", pads(1e12, 0.6)),
+                ("1e12 N/m, 5 cm", pads(1e12, 0.05)),
+                ("1e6 N/m, 1 cm", pads(1e6, 0.01)),
+                ("1e6 N/m, 3 mm", pads(1e6, 0.003)),
             ] {
                 let t = DiscreteTrack::new(Rail::uic60(), f0, beam).unwrap();
                 let d = t.spacing_m();
@@ -1262,7 +1269,7 @@ mod tests {
                     let mut sum: Complex64 =
                         (0..n).map(|j| h(2.0 * PI * j as f64 / n as f64)).sum();
                     let mut last = sum / n as f64;
-                    while n < 1 << 23 {
+                    while n < 1 << 24 {
                         let mid: Complex64 = (0..n)
                             .map(|j| h(2.0 * PI * (j as f64 + 0.5) / n as f64))
                             .sum();
@@ -1275,8 +1282,10 @@ mod tests {
                             break;
                         }
                     }
-                    let a = t.receptance_at(w, 0.0).unwrap();
-                    line += &format!("  {f} Hz {:.0e}", (a - last).norm() / last.norm());
+                    line += &match t.receptance_at(w, 0.0) {
+                        Ok(a) => format!("  {f} Hz {:.0e}", (a - last).norm() / last.norm()),
+                        Err(_) => format!("  {f} Hz error"),
+                    };
                 }
                 println!("{line}");
             }
