@@ -723,13 +723,19 @@ impl MattressContact {
         lowest
     }
 
+    /// The contact centre at `t` and the half-width of the widest patch the approach `d` can
+    /// have there (bounded by the profile's global minimum), one cell more, m.
+    fn widest_patch(&self, d: f64, t: f64) -> (f64, f64) {
+        let xc = self.profile.position_at_zero_m() + self.profile.speed_m_per_s() * t;
+        let m = &self.mattress;
+        (xc, m.semi_length_m(d - self.global_min.min(0.0)) + m.cell_m)
+    }
+
     /// The contact centre at `t` and the lower bound of the profile over the widest patch
     /// the approach `d` can have there.
     fn centre_and_bound(&self, d: f64, t: f64) -> (f64, f64) {
-        let xc = self.profile.position_at_zero_m() + self.profile.speed_m_per_s() * t;
-        let m = &self.mattress;
         // bound the patch by the global minimum, then by the minimum over that reach
-        let wide = m.semi_length_m(d - self.global_min.min(0.0)) + m.cell_m;
+        let (xc, wide) = self.widest_patch(d, t);
         (xc, self.min_over(xc - wide, xc + wide).min(0.0))
     }
 
@@ -749,8 +755,7 @@ impl MattressContact {
         if self.run_end.len() != samples.len() {
             return None;
         }
-        let xc = self.profile.position_at_zero_m() + self.profile.speed_m_per_s() * t;
-        let wide = self.mattress.semi_length_m(d - self.global_min.min(0.0)) + self.mattress.cell_m;
+        let (xc, wide) = self.widest_patch(d, t);
         let first = (xc - wide - p.start_m()) / p.spacing_m() - 1.0;
         let last = (xc + wide - p.start_m()) / p.spacing_m() + 2.0;
         // within the samples (a NaN fails too); the casts truncate a non-negative value

@@ -282,10 +282,19 @@ impl ClosedForm {
     /// methods (1e-13 of the free rail's receptance, their convergence tests' own: estimated no
     /// worse than they, where at low frequency every method loses digits).
     fn accepted(&self, g: &FreeRail) -> bool {
-        let n = self.value.norm();
-        self.size <= CLOSED_FORM_MAX_TERMS * n
-            && (CLOSED_FORM_SAFETY * self.spread <= CLOSED_FORM_TOLERANCE * n
-                || self.spread <= 1e-13 * g.at(0.0).norm())
+        self.within(CLOSED_FORM_TOLERANCE)
+            || (self.terms_within_limit() && self.spread <= 1e-13 * g.at(0.0).norm())
+    }
+
+    /// Its terms within 10⁵ of the result and ten times its estimated error within `relative`
+    /// of it.
+    fn within(&self, relative: f64) -> bool {
+        self.terms_within_limit()
+            && CLOSED_FORM_SAFETY * self.spread <= relative * self.value.norm()
+    }
+
+    fn terms_within_limit(&self) -> bool {
+        self.size <= CLOSED_FORM_MAX_TERMS * self.value.norm()
     }
 }
 
@@ -476,12 +485,7 @@ impl DiscreteTrack {
             (Ok(a), _) => Ok((a, true)),
             // neither numerical method converges (closely spaced supports, waves that hardly
             // decay): the closed form where its estimated error is below the fallback's bound
-            (Err(_), Some(cf))
-                if cf.size <= CLOSED_FORM_MAX_TERMS * cf.value.norm()
-                    && CLOSED_FORM_SAFETY * cf.spread <= CLOSED_FORM_FALLBACK * cf.value.norm() =>
-            {
-                Ok((cf.value, true))
-            }
+            (Err(_), Some(cf)) if cf.within(CLOSED_FORM_FALLBACK) => Ok((cf.value, true)),
             (Err(_), _) => Ok((estimate, false)),
         }
     }
@@ -1173,8 +1177,8 @@ mod tests {
                         let err = (c - fl).norm();
                         let what = format!("{beam:?} {} Hz {uf}→{ur}: {c} vs {fl}", w / (2.0 * PI));
                         assert!(
-                            cf.size > CLOSED_FORM_MAX_TERMS * c.norm()
-                                || err <= 10.0 * spread + 3e-10 * fl.norm(),
+                            !cf.terms_within_limit()
+                                || err <= CLOSED_FORM_SAFETY * spread + 3e-10 * fl.norm(),
                             "{what} ({err:e}, estimate {spread:e})"
                         );
                         if cf.accepted(&g) {
