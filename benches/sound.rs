@@ -49,13 +49,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| matt.run(black_box(&Smooth), settings).unwrap())
     });
     // a corrugation everywhere: the profile is nowhere constant under the patch
-    let (rough_exc, rough_contact) = case.corrugated().unwrap();
-    let rough = wheelrail::solver::InteractionSolver::new(
-        presets::mass_spring_wheel(),
-        presets::standard_track_fit(),
-        rough_contact,
-        wheelrail::integrate::Rk4::default(),
-    );
+    let (rough_exc, rough) = case.corrugated().unwrap();
     g.bench_function("point Hertz, 0.1 µm corrugation everywhere", |b| {
         b.iter(|| point.run(black_box(&rough_exc), settings).unwrap())
     });

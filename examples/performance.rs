@@ -586,13 +586,7 @@ fn costs_of_issue_27(row: &mut impl FnMut(&str, f64, &str, String)) -> wheelrail
         },
     );
     // the same with a corrugation everywhere: no constant profile under the patch
-    let (rough_exc, rough_contact) = case.corrugated()?;
-    let rough_matt = InteractionSolver::new(
-        presets::mass_spring_wheel(),
-        presets::standard_track_fit(),
-        rough_contact,
-        Rk4::default(),
-    );
+    let (rough_exc, rough_matt) = case.corrugated()?;
     let (t_rm, t_rp) = fastest_pair(
         5,
         || {

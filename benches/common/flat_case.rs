@@ -44,7 +44,6 @@ impl FlatCase {
             .duration_s(period)
             .settle_s(0.02)
             .build()?;
-        let contact = MattressContact::new(Mattress::matched(&hertz, LOAD_N)?, excitation.clone())?;
         Ok(Self {
             point: InteractionSolver::new(
                 presets::mass_spring_wheel(),
@@ -52,12 +51,7 @@ impl FlatCase {
                 hertz,
                 Rk4::default(),
             ),
-            mattress: InteractionSolver::new(
-                presets::mass_spring_wheel(),
-                presets::standard_track_fit(),
-                contact,
-                Rk4::default(),
-            ),
+            mattress: mattress_solver(&excitation)?,
             excitation,
             settings,
         })
@@ -65,9 +59,14 @@ impl FlatCase {
 
     /// The same case with a 0.1 µm corrugation of 50 mm wavelength added to the flat's profile
     /// everywhere, so that the profile is nowhere constant under the patch (the mattress cannot
-    /// take the smooth law anywhere): the point and the mattress solvers' excitation and
-    /// contact.
-    pub fn corrugated(&self) -> wheelrail::Result<(ProfileAtSpeed, MattressContact)> {
+    /// take the smooth law anywhere): the point solver's excitation and the mattress solver.
+    #[allow(clippy::type_complexity)]
+    pub fn corrugated(
+        &self,
+    ) -> wheelrail::Result<(
+        ProfileAtSpeed,
+        InteractionSolver<MassSpringWheel, RationalTrack, MattressContact, Rk4>,
+    )> {
         let p = self.excitation.profile();
         let samples: Vec<f64> = p
             .samples()
@@ -83,10 +82,24 @@ impl FlatCase {
             self.excitation.speed_m_per_s(),
             self.excitation.position_at_zero_m(),
         )?;
-        let contact = MattressContact::new(
-            Mattress::matched(&presets::hertz(), LOAD_N)?,
-            excitation.clone(),
-        )?;
-        Ok((excitation, contact))
+        let mattress = mattress_solver(&excitation)?;
+        Ok((excitation, mattress))
     }
+}
+
+/// The mass–spring wheel on the preset track with the mattress matched to the preset Hertz law
+/// at the load, rolling over `excitation`.
+fn mattress_solver(
+    excitation: &ProfileAtSpeed,
+) -> wheelrail::Result<InteractionSolver<MassSpringWheel, RationalTrack, MattressContact, Rk4>> {
+    let contact = MattressContact::new(
+        Mattress::matched(&presets::hertz(), LOAD_N)?,
+        excitation.clone(),
+    )?;
+    Ok(InteractionSolver::new(
+        presets::mass_spring_wheel(),
+        presets::standard_track_fit(),
+        contact,
+        Rk4::default(),
+    ))
 }
